@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.20)
+project(sonar VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SONAR_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+set(SONAR_OPENCV_MODULES core imgproc imgcodecs)
+include(${PROJECT_SOURCE_DIR}/cmake/SonarOpenCV.cmake)
+find_package(Threads REQUIRED)
+
+# Warnings are attached per target through this interface library, never globally.
+add_library(sonar_warnings INTERFACE)
+target_compile_options(sonar_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+add_subdirectory(src/sonar/core)
+add_subdirectory(src/sonar/sim)
+add_subdirectory(src/apps/sonar)
+
+if(SONAR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+# Entry points: `make demo` and `make test` are the two commands of the README.
+# Everything comes from Debian 12 packages; nothing is downloaded by the build.
+
+BUILD_DIR ?= build
+JOBS ?= 2
+SONAR := $(BUILD_DIR)/bin/sonar
+
+DEB_PACKAGES := build-essential cmake pkg-config \
+  libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev \
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev \
+  libgtest-dev libgmock-dev
+
+.PHONY: deps build test demo clean format
+
+deps:
+	@bash scripts/install-deps.sh $(DEB_PACKAGES)
+
+build: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD_DIR) -j$(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
+
+demo: build
+	$(SONAR) demo --out demo
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD_DIR)

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace sonar::apps {
+
+/// A subcommand's action, run after parsing; returns the process exit status.
+using Action = std::function<int()>;
+
+/// Registers `sonar scene ...` and `sonar demo`; the chosen command stores its action.
+void addSceneCommands(CLI::App& app, Action& action);
+
+/// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
+void emitJson(const nlohmann::json& json, const std::string& out_path);
+
+}  // namespace sonar::apps

@@ -1,0 +1,258 @@
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "apps/sonar/commands.hpp"
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/core/json_reader.hpp"
+#include "sonar/sim/house_generator.hpp"
+#include "sonar/sim/house_priors.hpp"
+#include "sonar/sim/scene_check.hpp"
+#include "sonar/sim/scene_io.hpp"
+#include "sonar/sim/topdown.hpp"
+
+namespace sonar::apps {
+
+namespace fs = std::filesystem;
+
+void emitJson(const nlohmann::json& json, const std::string& out_path) {
+  const std::string text = json.dump(2) + "\n";
+  std::cout << text;
+  if (!out_path.empty()) core::writeFileAtomic(out_path, text);
+}
+
+namespace {
+
+struct GenerateOptions {
+  std::uint64_t seed = 0;
+  int min_rooms = 4;
+  int max_rooms = 14;
+  std::string priors_path;
+  std::string out;
+};
+
+std::unique_ptr<sim::HousePriors> loadPriors(const std::string& path) {
+  if (path.empty()) return std::make_unique<sim::HousePriors>(sim::defaultHousePriors());
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, "", "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return std::make_unique<sim::HousePriors>(sim::parseHousePriors(text.str(), path));
+}
+
+void requireParentDir(const std::string& path, const std::string& flag) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent)) {
+    throw core::InputError(flag, "", "folder '" + parent.string() + "' does not exist");
+  }
+}
+
+double elapsedMs(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double frac = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - frac) + v[i + 1] * frac : v[i];
+}
+
+std::pair<std::uint64_t, std::uint64_t> parseSeedRange(const std::string& text) {
+  const auto dash = text.find('-');
+  try {
+    if (dash == std::string::npos) {
+      const auto s = std::stoull(text);
+      return {s, s};
+    }
+    const auto a = std::stoull(text.substr(0, dash)), b = std::stoull(text.substr(dash + 1));
+    if (a <= b) return {a, b};
+  } catch (const std::exception&) {
+  }
+  throw core::InputError("--seeds", "", "expected N or A-B with A <= B, got '" + text + "'");
+}
+
+}  // namespace
+
+void addSceneCommands(CLI::App& app, Action& action) {
+  CLI::App* scene = app.add_subcommand("scene", "Procedural houses: generate, inspect, check, draw");
+  scene->require_subcommand(1);
+
+  auto gen = std::make_shared<GenerateOptions>();
+  CLI::App* generate = scene->add_subcommand("generate", "Generate a furnished house from a seed");
+  generate->add_option("--seed", gen->seed, "Random seed")->required();
+  generate->add_option("--min-rooms", gen->min_rooms, "Fewest rooms (default 4)");
+  generate->add_option("--max-rooms", gen->max_rooms, "Most rooms (default 14)");
+  generate->add_option("--priors", gen->priors_path, "Furniture priors YAML (default: embedded)");
+  generate->add_option("--out", gen->out, "Output scene JSON")->required();
+  generate->callback([gen, &action] {
+    action = [gen] {
+      requireParentDir(gen->out, "--out");
+      const auto priors = loadPriors(gen->priors_path);
+      sim::HouseGeneratorConfig config;
+      config.min_rooms = gen->min_rooms;
+      config.max_rooms = gen->max_rooms;
+      const auto t0 = std::chrono::steady_clock::now();
+      const sim::Scene house = sim::generateHouse(gen->seed, config, *priors);
+      const double ms = elapsedMs(t0);
+      sim::saveScene(house, gen->out);
+      std::cerr << "wrote " << gen->out << ": " << house.rooms.size() << " rooms, "
+                << house.objects.size() << " objects, " << house.floorArea() << " m2 in " << ms
+                << " ms\n";
+      return 0;
+    };
+  });
+
+  auto info_path = std::make_shared<std::string>();
+  auto info_out = std::make_shared<std::string>();
+  CLI::App* info = scene->add_subcommand("info", "Rooms, objects and areas of a house as JSON");
+  info->add_option("scene", *info_path, "Scene JSON")->required();
+  info->add_option("--out", *info_out, "Also write the JSON here");
+  info->callback([info_path, info_out, &action] {
+    action = [info_path, info_out] {
+      emitJson(sim::sceneInfo(sim::loadScene(*info_path)), *info_out);
+      return 0;
+    };
+  });
+
+  auto check_path = std::make_shared<std::string>();
+  CLI::App* check = scene->add_subcommand("check", "Exit 0 iff the house is valid (connected, every object seen)");
+  check->add_option("scene", *check_path, "Scene JSON")->required();
+  check->callback([check_path, &action] {
+    action = [check_path] {
+      const auto result = sim::checkScene(sim::loadScene(*check_path));
+      nlohmann::json j;
+      j["scene"] = *check_path;
+      j["valid"] = result.valid;
+      j["problems"] = result.problems;
+      j["navigable_area_m2"] = result.navigable_area_m2;
+      const auto& counts = result.view_point_counts;
+      j["objects"] = counts.size();
+      j["min_view_points"] = counts.empty() ? 0 : *std::min_element(counts.begin(), counts.end());
+      emitJson(j, "");
+      return result.valid ? 0 : 1;
+    };
+  });
+
+  auto top_path = std::make_shared<std::string>();
+  auto top_out = std::make_shared<std::string>();
+  CLI::App* topdown = scene->add_subcommand("topdown", "Draw a house from above as PNG");
+  topdown->add_option("scene", *top_path, "Scene JSON")->required();
+  topdown->add_option("--out", *top_out, "Output PNG")->required();
+  topdown->callback([top_path, top_out, &action] {
+    action = [top_path, top_out] {
+      requireParentDir(*top_out, "--out");
+      const sim::Scene house = sim::loadScene(*top_path);
+      sim::writePng(sim::drawTopdown(house, sim::buildNavGrid(house, {})), *top_out);
+      std::cerr << "wrote " << *top_out << "\n";
+      return 0;
+    };
+  });
+
+  struct SurveyOptions {
+    std::string seeds = "1-100";
+    int min_rooms = 4;
+    int max_rooms = 14;
+    std::string out;
+  };
+  auto sv = std::make_shared<SurveyOptions>();
+  CLI::App* survey = scene->add_subcommand(
+      "survey", "Generate and check many houses: validity, category coverage, generation time");
+  survey->add_option("--seeds", sv->seeds, "Seed range A-B (default 1-100)");
+  survey->add_option("--min-rooms", sv->min_rooms, "Fewest rooms (default 4)");
+  survey->add_option("--max-rooms", sv->max_rooms, "Most rooms (default 14)");
+  survey->add_option("--out", sv->out, "Also write the JSON here");
+  survey->callback([sv, &action] {
+    action = [sv] {
+      const auto [first, last] = parseSeedRange(sv->seeds);
+      sim::HouseGeneratorConfig config;
+      config.min_rooms = sv->min_rooms;
+      config.max_rooms = sv->max_rooms;
+      std::map<std::string, int> houses_with;
+      std::map<std::string, int> room_types;
+      std::vector<double> gen_ms, rooms, areas;
+      int valid = 0, distinct_total = 0;
+      nlohmann::json failures = nlohmann::json::array();
+      for (std::uint64_t seed = first; seed <= last; ++seed) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const sim::Scene house = sim::generateHouse(seed, config);
+        gen_ms.push_back(elapsedMs(t0));
+        const auto result = sim::checkScene(house);
+        if (result.valid) {
+          ++valid;
+        } else {
+          failures.push_back({{"seed", seed}, {"problems", result.problems}});
+        }
+        std::set<std::string> cats;
+        for (const auto& o : house.objects) {
+          if (core::isGoalCategory(*core::labelId(o.category))) cats.insert(o.category);
+        }
+        for (const auto& c : cats) ++houses_with[c];
+        distinct_total += static_cast<int>(cats.size());
+        std::set<std::string> types;
+        for (const auto& r : house.rooms) types.insert(std::string(sim::roomTypeName(r.type)));
+        for (const auto& t : types) ++room_types[t];
+        rooms.push_back(static_cast<double>(house.rooms.size()));
+        areas.push_back(house.floorArea());
+      }
+      const double n = static_cast<double>(last - first + 1);
+      nlohmann::json j;
+      j["seeds"] = sv->seeds;
+      j["houses"] = static_cast<int>(n);
+      j["check_passed"] = valid;
+      j["failures"] = failures;
+      nlohmann::json fractions = nlohmann::json::object();
+      double min_fraction = 1.0;
+      for (const auto& c : core::goalCategories()) {
+        const double f = houses_with[c] / n;
+        fractions[c] = f;
+        min_fraction = std::min(min_fraction, f);
+      }
+      j["category_house_fraction"] = fractions;
+      j["min_category_house_fraction"] = min_fraction;
+      j["mean_distinct_goal_categories"] = distinct_total / n;
+      nlohmann::json type_fractions = nlohmann::json::object();
+      for (const auto& [t, count] : room_types) type_fractions[t] = count / n;
+      j["room_type_house_fraction"] = type_fractions;
+      j["rooms_mean"] = quantile(rooms, 0.5);
+      j["floor_area_m2_min"] = *std::min_element(areas.begin(), areas.end());
+      j["floor_area_m2_max"] = *std::max_element(areas.begin(), areas.end());
+      j["generate_ms_median"] = quantile(gen_ms, 0.5);
+      j["generate_ms_p90"] = quantile(gen_ms, 0.9);
+      j["generate_ms_max"] = quantile(gen_ms, 1.0);
+      emitJson(j, sv->out);
+      return valid == static_cast<int>(n) ? 0 : 1;
+    };
+  });
+
+  auto demo_out = std::make_shared<std::string>("demo");
+  CLI::App* demo = app.add_subcommand("demo", "The main job on the embedded default (for now: a house and its picture)");
+  demo->add_option("--out", *demo_out, "Output folder (default demo/)");
+  demo->callback([demo_out, &action] {
+    action = [demo_out] {
+      fs::create_directories(*demo_out);
+      const std::uint64_t seed = 1;
+      const sim::Scene house = sim::generateHouse(seed, {});
+      const std::string scene_path = (fs::path(*demo_out) / "house.json").string();
+      const std::string png_path = (fs::path(*demo_out) / "house.png").string();
+      sim::saveScene(house, scene_path);
+      sim::writePng(sim::drawTopdown(house, sim::buildNavGrid(house, {})), png_path);
+      emitJson(sim::sceneInfo(house), (fs::path(*demo_out) / "house_info.json").string());
+      std::cout << "scene:   " << scene_path << "\n"
+                << "picture: " << png_path << "\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace sonar::apps

@@ -1,0 +1,152 @@
+#include "sonar/core/json_reader.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "sonar/core/error.hpp"
+
+namespace sonar::core {
+
+JsonReader::JsonReader(const nlohmann::json& value, std::string source, std::string path)
+    : value_(&value), source_(std::move(source)), path_(std::move(path)) {}
+
+void JsonReader::fail(const std::string& what) const { throw InputError(source_, path_, what); }
+
+void JsonReader::requireObject() const {
+  if (!value_->is_object()) fail("expected an object");
+}
+
+JsonReader JsonReader::field(const std::string& key) const {
+  requireObject();
+  const auto it = value_->find(key);
+  const std::string child = path_.empty() ? key : path_ + "." + key;
+  if (it == value_->end()) throw InputError(source_, child, "missing field");
+  return JsonReader(*it, source_, child);
+}
+
+std::optional<JsonReader> JsonReader::optionalField(const std::string& key) const {
+  requireObject();
+  const auto it = value_->find(key);
+  if (it == value_->end()) return std::nullopt;
+  return JsonReader(*it, source_, path_.empty() ? key : path_ + "." + key);
+}
+
+JsonReader JsonReader::at(std::size_t i) const {
+  return JsonReader((*value_)[i], source_, path_ + "[" + std::to_string(i) + "]");
+}
+
+std::size_t JsonReader::arraySize(std::size_t min_size) const {
+  if (!value_->is_array()) fail("expected an array");
+  if (value_->size() < min_size) {
+    fail("expected an array of at least " + std::to_string(min_size) + " elements");
+  }
+  return value_->size();
+}
+
+double JsonReader::number() const {
+  if (!value_->is_number()) fail("expected a number");
+  const double v = value_->get<double>();
+  if (!std::isfinite(v)) fail("expected a finite number");
+  return v;
+}
+
+double JsonReader::positiveNumber() const {
+  if (!value_->is_number() || !(value_->get<double>() > 0.0) ||
+      !std::isfinite(value_->get<double>())) {
+    fail("expected a positive number");
+  }
+  return value_->get<double>();
+}
+
+double JsonReader::nonNegativeNumber() const {
+  if (!value_->is_number() || !(value_->get<double>() >= 0.0) ||
+      !std::isfinite(value_->get<double>())) {
+    fail("expected a non-negative number");
+  }
+  return value_->get<double>();
+}
+
+int JsonReader::integer() const {
+  if (!value_->is_number_integer()) fail("expected an integer");
+  return value_->get<int>();
+}
+
+std::string JsonReader::string() const {
+  if (!value_->is_string()) fail("expected a string");
+  return value_->get<std::string>();
+}
+
+namespace {
+bool isFiniteNumberArray(const nlohmann::json& v, std::size_t n, bool positive) {
+  if (!v.is_array() || v.size() != n) return false;
+  for (const auto& e : v) {
+    if (!e.is_number()) return false;
+    const double x = e.get<double>();
+    if (!std::isfinite(x) || (positive && !(x > 0.0))) return false;
+  }
+  return true;
+}
+}  // namespace
+
+Eigen::Vector2d JsonReader::vec2() const {
+  if (!isFiniteNumberArray(*value_, 2, false)) fail("expected 2 numbers");
+  return {(*value_)[0].get<double>(), (*value_)[1].get<double>()};
+}
+
+Eigen::Vector3d JsonReader::vec3() const {
+  if (!isFiniteNumberArray(*value_, 3, false)) fail("expected 3 numbers");
+  return {(*value_)[0].get<double>(), (*value_)[1].get<double>(), (*value_)[2].get<double>()};
+}
+
+Eigen::Vector3d JsonReader::positiveVec3() const {
+  if (!isFiniteNumberArray(*value_, 3, true)) fail("expected 3 positive numbers");
+  return {(*value_)[0].get<double>(), (*value_)[1].get<double>(), (*value_)[2].get<double>()};
+}
+
+void JsonReader::rejectUnknownKeys(std::initializer_list<const char*> allowed) const {
+  requireObject();
+  for (const auto& item : value_->items()) {
+    bool known = false;
+    for (const char* key : allowed) known = known || item.key() == key;
+    if (!known) {
+      throw InputError(source_, path_.empty() ? item.key() : path_ + "." + item.key(),
+                       "unknown field");
+    }
+  }
+}
+
+nlohmann::json readJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, "", "invalid JSON at byte " + std::to_string(e.byte));
+  }
+}
+
+void writeFileAtomic(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, "", "cannot write file");
+    out << contents;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path, "", "write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, "", "cannot replace file");
+  }
+}
+
+}  // namespace sonar::core

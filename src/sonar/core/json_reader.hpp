@@ -1,0 +1,58 @@
+#pragma once
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace sonar::core {
+
+/// Read-only view of one JSON value that knows where it sits ("objects[3].size") and
+/// in which file, so every validation failure throws an InputError naming both:
+/// "house.json: objects[3].size: expected 3 positive numbers".
+class JsonReader {
+ public:
+  JsonReader(const nlohmann::json& value, std::string source, std::string path = "");
+
+  /// Member of an object; throws "missing field" when absent.
+  JsonReader field(const std::string& key) const;
+  /// Member of an object when present.
+  std::optional<JsonReader> optionalField(const std::string& key) const;
+  /// Element of an array (caller checked the size).
+  JsonReader at(std::size_t i) const;
+  /// Size of an array with at least min_size elements.
+  std::size_t arraySize(std::size_t min_size = 0) const;
+
+  double number() const;
+  double positiveNumber() const;
+  double nonNegativeNumber() const;
+  int integer() const;
+  std::string string() const;
+  Eigen::Vector2d vec2() const;
+  Eigen::Vector3d vec3() const;
+  Eigen::Vector3d positiveVec3() const;
+
+  /// Rejects keys of an object that are not in `allowed`.
+  void rejectUnknownKeys(std::initializer_list<const char*> allowed) const;
+  void requireObject() const;
+
+  [[noreturn]] void fail(const std::string& what) const;
+  const std::string& path() const { return path_; }
+  const nlohmann::json& value() const { return *value_; }
+
+ private:
+  const nlohmann::json* value_;
+  std::string source_;
+  std::string path_;
+};
+
+/// Parses a JSON file; throws InputError naming the file on I/O or syntax errors.
+nlohmann::json readJsonFile(const std::string& path);
+
+/// Writes text to a file atomically (temporary file in the same folder, then rename), so an
+/// interrupted write never leaves a half-written file. Throws InputError on failure.
+void writeFileAtomic(const std::string& path, const std::string& contents);
+
+}  // namespace sonar::core

@@ -1,0 +1,23 @@
+# The default furniture priors are compiled in, so the binary needs no data files.
+file(READ ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml SONAR_PRIORS_YAML)
+configure_file(embedded_priors.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml)
+
+add_library(sonar_sim
+  floor_plan.cpp
+  furnisher.cpp
+  geodesic.cpp
+  house_generator.cpp
+  house_priors.cpp
+  navigability.cpp
+  scene.cpp
+  scene_check.cpp
+  scene_io.cpp
+  topdown.cpp
+  view_points.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp)
+add_library(sonar::sim ALIAS sonar_sim)
+target_link_libraries(sonar_sim
+  PUBLIC sonar::core opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp sonar_warnings)

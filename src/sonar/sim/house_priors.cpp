@@ -1,0 +1,180 @@
+#include "sonar/sim/house_priors.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+
+namespace sonar::sim {
+
+extern const char* const kEmbeddedRoomObjectsYaml;  // generated from data/priors at build time
+
+namespace {
+
+struct Reader {
+  const std::string& source;
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw core::InputError(source, path, what);
+  }
+  YAML::Node need(const YAML::Node& node, const std::string& key, const std::string& path) const {
+    if (!node.IsMap()) fail(path, "expected a mapping");
+    const YAML::Node child = node[key];
+    if (!child) fail(path.empty() ? key : path + "." + key, "missing field");
+    return child;
+  }
+  double number(const YAML::Node& node, const std::string& path) const {
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, "expected a number");
+    }
+  }
+  int integer(const YAML::Node& node, const std::string& path) const {
+    try {
+      return node.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(path, "expected an integer");
+    }
+  }
+  Range range(const YAML::Node& node, const std::string& path, double min_allowed = 0.0) const {
+    if (!node.IsSequence() || node.size() != 2) fail(path, "expected [min, max]");
+    Range r{number(node[0], path), number(node[1], path)};
+    if (r.lo > r.hi || r.lo < min_allowed) fail(path, "expected min <= max, both >= " + std::to_string(min_allowed));
+    return r;
+  }
+  RoomType roomType(const std::string& name, const std::string& path) const {
+    const auto type = roomTypeFromName(name);
+    if (!type) fail(path, "unknown room type '" + name + "'");
+    return *type;
+  }
+};
+
+PlaceMode parsePlace(const Reader& rd, const std::string& text, const std::string& path) {
+  static const std::map<std::string, PlaceMode> kModes = {
+      {"wall", PlaceMode::kWall},   {"corner", PlaceMode::kCorner}, {"free", PlaceMode::kFree},
+      {"hung", PlaceMode::kHung},   {"on", PlaceMode::kOn},         {"around", PlaceMode::kAround},
+      {"front", PlaceMode::kFront}, {"beside", PlaceMode::kBeside}};
+  const auto it = kModes.find(text);
+  if (it == kModes.end()) rd.fail(path, "unknown placement '" + text + "'");
+  return it->second;
+}
+
+}  // namespace
+
+HousePriors parseHousePriors(const std::string& yaml_text, const std::string& source) {
+  const Reader rd{source};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    rd.fail("", "invalid YAML at line " + std::to_string(e.mark.line + 1));
+  }
+  if (rd.integer(rd.need(root, "format_version", ""), "format_version") != 1) {
+    rd.fail("format_version", "unsupported version");
+  }
+  HousePriors priors;
+  const YAML::Node program = rd.need(root, "program", "");
+  auto& pg = priors.program;
+  const YAML::Node always = rd.need(program, "always", "program");
+  for (std::size_t i = 0; i < always.size(); ++i) {
+    pg.always.push_back(rd.roomType(always[i].as<std::string>(), "program.always"));
+  }
+  pg.hallway_from_rooms = rd.integer(rd.need(program, "hallway_from_rooms", "program"),
+                                     "program.hallway_from_rooms");
+  for (const auto& item : rd.need(program, "extra_weights", "program")) {
+    const std::string name = item.first.as<std::string>();
+    pg.extra_weights[rd.roomType(name, "program.extra_weights." + name)] =
+        rd.number(item.second, "program.extra_weights." + name);
+  }
+  for (const auto& item : rd.need(program, "extra_caps", "program")) {
+    const std::string name = item.first.as<std::string>();
+    pg.extra_caps[rd.roomType(name, "program.extra_caps." + name)] =
+        rd.integer(item.second, "program.extra_caps." + name);
+  }
+  pg.corridor_width_m = rd.range(rd.need(program, "corridor_width_m", "program"), "program.corridor_width_m", 0.9);
+  pg.band_depth_m = rd.range(rd.need(program, "band_depth_m", "program"), "program.band_depth_m", 1.0);
+  pg.wall_height_m = rd.range(rd.need(program, "wall_height_m", "program"), "program.wall_height_m", 2.2);
+  pg.exterior_wall_thickness_m = rd.number(rd.need(program, "exterior_wall_thickness_m", "program"), "program.exterior_wall_thickness_m");
+  pg.interior_wall_thickness_m = rd.number(rd.need(program, "interior_wall_thickness_m", "program"), "program.interior_wall_thickness_m");
+  pg.door_width_m = rd.range(rd.need(program, "door_width_m", "program"), "program.door_width_m", 0.5);
+  pg.door_height_m = rd.number(rd.need(program, "door_height_m", "program"), "program.door_height_m");
+  pg.floor_area_m2 = rd.range(rd.need(program, "floor_area_m2", "program"), "program.floor_area_m2", 1.0);
+
+  for (const auto& item : rd.need(root, "room_types", "")) {
+    const std::string name = item.first.as<std::string>();
+    const std::string path = "room_types." + name;
+    RoomTypePrior prior;
+    prior.area_m2 = rd.range(rd.need(item.second, "area_m2", path), path + ".area_m2");
+    prior.min_side_m = rd.number(rd.need(item.second, "min_side_m", path), path + ".min_side_m");
+    priors.room_types[rd.roomType(name, path)] = prior;
+  }
+  for (RoomType type : allRoomTypes()) {
+    if (!priors.room_types.count(type)) {
+      rd.fail("room_types." + std::string(roomTypeName(type)), "missing room type");
+    }
+  }
+
+  for (const auto& item : rd.need(root, "kinds", "")) {
+    FurnitureKind kind;
+    kind.name = item.first.as<std::string>();
+    const std::string path = "kinds." + kind.name;
+    const YAML::Node& k = item.second;
+    kind.category = rd.need(k, "category", path).as<std::string>();
+    if (!core::labelId(kind.category)) rd.fail(path + ".category", "unknown category '" + kind.category + "'");
+    kind.shape = rd.need(k, "shape", path).as<std::string>();
+    const YAML::Node size = rd.need(k, "size_m", path);
+    if (!size.IsSequence() || size.size() != 3) rd.fail(path + ".size_m", "expected 3 [min, max] ranges");
+    for (std::size_t a = 0; a < 3; ++a) {
+      kind.size_m[a] = rd.range(size[a], path + ".size_m[" + std::to_string(a) + "]", 0.005);
+    }
+    kind.place = parsePlace(rd, rd.need(k, "place", path).as<std::string>(), path + ".place");
+    if (k["parent"]) {
+      for (const auto& p : k["parent"]) kind.parents.push_back(p.as<std::string>());
+    }
+    const bool needs_parent = kind.place == PlaceMode::kOn || kind.place == PlaceMode::kAround ||
+                              kind.place == PlaceMode::kFront || kind.place == PlaceMode::kBeside;
+    if (needs_parent && kind.parents.empty()) rd.fail(path + ".parent", "placement needs a parent list");
+    if (kind.place == PlaceMode::kHung) kind.height_m = rd.range(rd.need(k, "height_m", path), path + ".height_m");
+    if (k["clearance_m"]) kind.clearance_m = rd.number(k["clearance_m"], path + ".clearance_m");
+    const YAML::Node color = rd.need(k, "color", path);
+    if (!color.IsSequence() || color.size() != 3) rd.fail(path + ".color", "expected [r, g, b]");
+    for (std::size_t c = 0; c < 3; ++c) kind.color[c] = rd.integer(color[c], path + ".color");
+    priors.kinds[kind.name] = kind;
+  }
+  for (const auto& [name, kind] : priors.kinds) {
+    for (const auto& parent : kind.parents) {
+      if (!priors.kinds.count(parent)) rd.fail("kinds." + name + ".parent", "unknown kind '" + parent + "'");
+    }
+  }
+
+  for (const auto& item : rd.need(root, "rooms", "")) {
+    const std::string room_name = item.first.as<std::string>();
+    const RoomType type = rd.roomType(room_name, "rooms." + room_name);
+    for (const auto& entry : item.second) {
+      RoomObjectPrior prior;
+      prior.kind = entry.first.as<std::string>();
+      const std::string path = "rooms." + room_name + "." + prior.kind;
+      if (!priors.kinds.count(prior.kind)) rd.fail(path, "unknown kind");
+      prior.p = rd.number(rd.need(entry.second, "p", path), path + ".p");
+      if (prior.p < 0.0 || prior.p > 1.0) rd.fail(path + ".p", "expected a probability in [0, 1]");
+      const Range count = rd.range(rd.need(entry.second, "count", path), path + ".count", 1.0);
+      prior.count_min = static_cast<int>(count.lo);
+      prior.count_max = static_cast<int>(count.hi);
+      priors.room_types[type].objects.push_back(prior);
+    }
+  }
+  return priors;
+}
+
+const std::string& defaultHousePriorsText() {
+  static const std::string kText = kEmbeddedRoomObjectsYaml;
+  return kText;
+}
+
+const HousePriors& defaultHousePriors() {
+  static const HousePriors kPriors =
+      parseHousePriors(defaultHousePriorsText(), "data/priors/room_objects.yaml (embedded)");
+  return kPriors;
+}
+
+}  // namespace sonar::sim

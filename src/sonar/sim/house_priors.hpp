@@ -1,0 +1,83 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sonar/sim/scene.hpp"
+
+namespace sonar::sim {
+
+/// Where a furniture kind goes in a room (data/priors/room_objects.yaml explains each).
+enum class PlaceMode { kWall, kCorner, kFree, kHung, kOn, kAround, kFront, kBeside };
+
+/// A closed range [lo, hi].
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+/// One kind of furniture: its goal or non-goal category, shape, size and placement.
+struct FurnitureKind {
+  std::string name;
+  std::string category;
+  std::string shape;                ///< Part template: box, table, chair, sofa, bed, ...
+  std::array<Range, 3> size_m;      ///< Depth (x), width (y), height (z) ranges [m].
+  PlaceMode place = PlaceMode::kWall;
+  std::vector<std::string> parents; ///< Kinds it goes on / around / in front of / beside.
+  Range height_m;                   ///< Centre height for hung kinds [m].
+  double clearance_m = 0.6;         ///< Free-standing clearance to walls and furniture [m].
+  std::array<int, 3> color = {128, 128, 128};
+};
+
+/// P(kind | room type) entry: the room gets `count` in [min, max] with probability p.
+struct RoomObjectPrior {
+  std::string kind;
+  double p = 0.0;
+  int count_min = 1;
+  int count_max = 1;
+};
+
+struct RoomTypePrior {
+  Range area_m2;
+  double min_side_m = 2.0;
+  std::vector<RoomObjectPrior> objects;  ///< In placement order.
+};
+
+/// Room programme and house-level numbers.
+struct ProgramPrior {
+  std::vector<RoomType> always;
+  int hallway_from_rooms = 6;
+  std::map<RoomType, double> extra_weights;
+  std::map<RoomType, int> extra_caps;
+  Range corridor_width_m{1.2, 1.6};
+  Range band_depth_m{3.0, 4.4};
+  Range wall_height_m{2.5, 3.0};
+  double exterior_wall_thickness_m = 0.2;
+  double interior_wall_thickness_m = 0.1;
+  Range door_width_m{0.8, 1.0};
+  double door_height_m = 2.05;
+  Range floor_area_m2{40.0, 300.0};
+};
+
+/// Everything the house generator draws from (data/priors/room_objects.yaml).
+struct HousePriors {
+  ProgramPrior program;
+  std::map<RoomType, RoomTypePrior> room_types;
+  std::map<std::string, FurnitureKind> kinds;
+
+  const FurnitureKind& kind(const std::string& name) const { return kinds.at(name); }
+};
+
+/// Parses priors from YAML text; throws core::InputError naming `source` and the field.
+HousePriors parseHousePriors(const std::string& yaml_text, const std::string& source);
+
+/// The priors compiled into the binary (data/priors/room_objects.yaml at build time).
+const HousePriors& defaultHousePriors();
+
+/// The embedded YAML text itself.
+const std::string& defaultHousePriorsText();
+
+}  // namespace sonar::sim

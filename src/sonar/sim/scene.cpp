@@ -1,0 +1,142 @@
+#include "sonar/sim/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sonar::sim {
+
+namespace {
+constexpr std::array<std::pair<RoomType, std::string_view>, kNumRoomTypes> kRoomNames = {{
+    {RoomType::kBedroom, "bedroom"},
+    {RoomType::kBathroom, "bathroom"},
+    {RoomType::kKitchen, "kitchen"},
+    {RoomType::kLivingRoom, "living_room"},
+    {RoomType::kDiningRoom, "dining_room"},
+    {RoomType::kOffice, "office"},
+    {RoomType::kHallway, "hallway"},
+    {RoomType::kLaundry, "laundry"},
+    {RoomType::kGym, "gym"},
+    {RoomType::kCloset, "closet"},
+}};
+}  // namespace
+
+std::string_view roomTypeName(RoomType type) {
+  for (const auto& [t, name] : kRoomNames) {
+    if (t == type) return name;
+  }
+  return "unknown";
+}
+
+std::optional<RoomType> roomTypeFromName(std::string_view name) {
+  for (const auto& [t, n] : kRoomNames) {
+    if (n == name) return t;
+  }
+  return std::nullopt;
+}
+
+const std::vector<RoomType>& allRoomTypes() {
+  static const std::vector<RoomType> kTypes = [] {
+    std::vector<RoomType> types;
+    for (const auto& entry : kRoomNames) types.push_back(entry.first);
+    return types;
+  }();
+  return kTypes;
+}
+
+core::OrientedBox SceneObject::envelope() const {
+  core::OrientedBox box;
+  box.center = position;
+  box.half_size = 0.5 * size;
+  box.yaw_rad = yaw_rad;
+  return box;
+}
+
+core::OrientedBox SceneObject::partBox(const ObjectPart& part) const {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  core::OrientedBox box;
+  box.center = position + Eigen::Vector3d(c * part.center.x() - s * part.center.y(),
+                                          s * part.center.x() + c * part.center.y(),
+                                          part.center.z());
+  box.half_size = 0.5 * part.size;
+  box.yaw_rad = yaw_rad;
+  return box;
+}
+
+const Room* Scene::findRoom(int id) const {
+  for (const auto& room : rooms) {
+    if (room.id == id) return &room;
+  }
+  return nullptr;
+}
+
+const SceneObject* Scene::findObject(int id) const {
+  for (const auto& object : objects) {
+    if (object.id == id) return &object;
+  }
+  return nullptr;
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> Scene::bounds() const {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (const auto& room : rooms) {
+    for (const auto& p : room.polygon) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  return {lo, hi};
+}
+
+double Scene::floorArea() const {
+  double area = 0.0;
+  for (const auto& room : rooms) area += std::abs(core::polygonArea(room.polygon));
+  return area;
+}
+
+std::vector<core::OrientedBox> wallPieces(const Wall& wall) {
+  const Eigen::Vector2d dir = (wall.end - wall.start).normalized();
+  const double yaw = std::atan2(dir.y(), dir.x());
+  const double half_t = 0.5 * wall.thickness;
+  // Pieces are described in wall coordinates: u along the wall from start (the wall
+  // spans [-t/2, length + t/2]), z up.
+  auto piece = [&](double u0, double u1, double z0, double z1) {
+    core::OrientedBox box;
+    const double uc = 0.5 * (u0 + u1);
+    box.center = Eigen::Vector3d(wall.start.x() + dir.x() * uc, wall.start.y() + dir.y() * uc,
+                                 0.5 * (z0 + z1));
+    box.half_size = Eigen::Vector3d(0.5 * (u1 - u0), half_t, 0.5 * (z1 - z0));
+    box.yaw_rad = yaw;
+    return box;
+  };
+  std::vector<Opening> openings = wall.openings;
+  std::sort(openings.begin(), openings.end(),
+            [](const Opening& a, const Opening& b) { return a.start < b.start; });
+  std::vector<core::OrientedBox> pieces;
+  double u = -half_t;
+  for (const auto& o : openings) {
+    if (o.start > u) pieces.push_back(piece(u, o.start, 0.0, wall.height));
+    if (o.bottom > 0.0) pieces.push_back(piece(o.start, o.end, 0.0, o.bottom));
+    if (o.top < wall.height) pieces.push_back(piece(o.start, o.end, o.top, wall.height));
+    u = std::max(u, o.end);
+  }
+  const double u_end = wall.length() + half_t;
+  if (u_end > u) pieces.push_back(piece(u, u_end, 0.0, wall.height));
+  return pieces;
+}
+
+std::vector<Solid> sceneSolids(const Scene& scene) {
+  std::vector<Solid> solids;
+  for (const auto& wall : scene.walls) {
+    for (const auto& box : wallPieces(wall)) solids.push_back({box, SolidKind::kWall, wall.id});
+  }
+  for (const auto& object : scene.objects) {
+    for (const auto& part : object.parts) {
+      solids.push_back({object.partBox(part), SolidKind::kObject, object.id});
+    }
+  }
+  return solids;
+}
+
+}  // namespace sonar::sim

@@ -1,0 +1,163 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sonar/core/geometry.hpp"
+
+namespace sonar::sim {
+
+/// Room types a house can have (string names at I/O only).
+enum class RoomType {
+  kBedroom,
+  kBathroom,
+  kKitchen,
+  kLivingRoom,
+  kDiningRoom,
+  kOffice,
+  kHallway,
+  kLaundry,
+  kGym,
+  kCloset,
+};
+inline constexpr int kNumRoomTypes = 10;
+
+std::string_view roomTypeName(RoomType type);
+std::optional<RoomType> roomTypeFromName(std::string_view name);
+const std::vector<RoomType>& allRoomTypes();
+
+/// A room: a simple polygon on the floor (z = 0), counter-clockwise, world frame [m].
+/// The polygon runs along wall centre lines, so neighbouring rooms share edges.
+struct Room {
+  int id = 0;
+  RoomType type = RoomType::kLivingRoom;
+  std::vector<Eigen::Vector2d> polygon;
+  bool operator==(const Room& o) const {
+    return id == o.id && type == o.type && polygon == o.polygon;
+  }
+};
+
+enum class OpeningType { kDoor, kWindow };
+
+/// A hole in a wall: [start, end] metres along the wall from its start point,
+/// [bottom, top] metres above the floor. Doors have bottom = 0.
+struct Opening {
+  OpeningType type = OpeningType::kDoor;
+  double start = 0.0;
+  double end = 0.0;
+  double bottom = 0.0;
+  double top = 0.0;
+  bool operator==(const Opening& o) const {
+    return type == o.type && start == o.start && end == o.end && bottom == o.bottom &&
+           top == o.top;
+  }
+};
+
+/// A straight wall: a box of `thickness` centred on the segment start→end, from the
+/// floor to `height`, extended by thickness/2 past both ends so corners close.
+/// `rooms` are the room ids on the left and right of start→end (-1: outside).
+struct Wall {
+  int id = 0;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  double thickness = 0.1;
+  double height = 2.7;
+  std::array<int, 2> rooms = {-1, -1};
+  std::vector<Opening> openings;
+
+  double length() const { return (end - start).norm(); }
+  bool operator==(const Wall& o) const {
+    return id == o.id && start == o.start && end == o.end && thickness == o.thickness &&
+           height == o.height && rooms == o.rooms && openings == o.openings;
+  }
+};
+
+/// One box of an object, in the object's frame (x forward, y left, z up; origin at the
+/// centre of the object's envelope box).
+struct ObjectPart {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();
+  bool operator==(const ObjectPart& o) const { return center == o.center && size == o.size; }
+};
+
+/// A piece of furniture or fixture. `position` is the world centre of its envelope box
+/// of `size` (local x, y, z extents), rotated by `yaw_rad` about +z. Its geometry is the
+/// union of `parts`, each inside the envelope. `support_id` is the object it rests on
+/// (-1: the floor or a wall).
+struct SceneObject {
+  int id = 0;
+  std::string category;
+  int room_id = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();
+  std::vector<ObjectPart> parts;
+  std::array<int, 3> color = {128, 128, 128};
+  int support_id = -1;
+
+  /// The envelope as a world-frame box.
+  core::OrientedBox envelope() const;
+  /// A part as a world-frame box.
+  core::OrientedBox partBox(const ObjectPart& part) const;
+  bool operator==(const SceneObject& o) const {
+    return id == o.id && category == o.category && room_id == o.room_id &&
+           position == o.position && yaw_rad == o.yaw_rad && size == o.size &&
+           parts == o.parts && color == o.color && support_id == o.support_id;
+  }
+};
+
+/// How a house was made (informational; echoed into files).
+struct GeneratorInfo {
+  std::uint64_t seed = 0;
+  int min_rooms = 0;
+  int max_rooms = 0;
+  std::string name = "manual";
+  bool operator==(const GeneratorInfo& o) const {
+    return seed == o.seed && min_rooms == o.min_rooms && max_rooms == o.max_rooms && name == o.name;
+  }
+};
+
+/// A single-floor house. World frame: z up, metres (docs/conventions.md).
+struct Scene {
+  static constexpr int kFormatVersion = 1;
+  std::string name;
+  GeneratorInfo generator;
+  std::vector<Room> rooms;
+  std::vector<Wall> walls;
+  std::vector<SceneObject> objects;
+
+  const Room* findRoom(int id) const;
+  const SceneObject* findObject(int id) const;
+  /// Axis-aligned bounds of all room polygons.
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> bounds() const;
+  /// Sum of room polygon areas [m^2].
+  double floorArea() const;
+  bool operator==(const Scene& o) const {
+    return name == o.name && generator == o.generator && rooms == o.rooms && walls == o.walls &&
+           objects == o.objects;
+  }
+};
+
+/// What a solid piece of the scene belongs to.
+enum class SolidKind { kWall, kObject };
+
+/// A solid box of the scene in the world frame, with its owner.
+struct Solid {
+  core::OrientedBox box;
+  SolidKind kind = SolidKind::kWall;
+  int owner_id = 0;  ///< Wall id or object id.
+};
+
+/// Every solid box of a scene: wall pieces around their openings, then object parts.
+std::vector<Solid> sceneSolids(const Scene& scene);
+
+/// The solid pieces of one wall (the wall box minus its openings).
+std::vector<core::OrientedBox> wallPieces(const Wall& wall);
+
+}  // namespace sonar::sim

@@ -1,0 +1,66 @@
+#include "sonar/sim/scene_check.hpp"
+
+#include <map>
+#include <set>
+
+namespace sonar::sim {
+
+std::vector<int> unreachableRooms(const Scene& scene, const NavGrid& grid) {
+  std::set<int> reached;
+  for (int r = 0; r < grid.geometry.rows(); ++r) {
+    for (int c = 0; c < grid.geometry.cols(); ++c) {
+      if (grid.inMainComponent({r, c})) reached.insert(grid.room(r, c));
+    }
+  }
+  std::vector<int> out;
+  for (const auto& room : scene.rooms) {
+    if (!reached.count(room.id)) out.push_back(room.id);
+  }
+  return out;
+}
+
+SceneCheckResult checkScene(const Scene& scene, const SceneCheckConfig& config) {
+  SceneCheckResult result;
+  const NavGrid grid = buildNavGrid(scene, config.navigability);
+  result.navigable_area_m2 = grid.mainArea();
+  for (int room : unreachableRooms(scene, grid)) {
+    result.problems.push_back("room " + std::to_string(room) + " (" +
+                              std::string(roomTypeName(scene.findRoom(room)->type)) +
+                              ") is not reachable from the rest of the house");
+  }
+  const auto view_points = computeViewPoints(scene, grid, config.view_points);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    result.view_point_counts.push_back(static_cast<int>(view_points[i].size()));
+    if (view_points[i].empty()) {
+      result.problems.push_back("object " + std::to_string(scene.objects[i].id) + " (" +
+                                scene.objects[i].category + ") has no view point");
+    }
+  }
+  result.valid = result.problems.empty();
+  return result;
+}
+
+nlohmann::json sceneInfo(const Scene& scene, const NavigabilityConfig& config) {
+  std::map<std::string, int> rooms, objects;
+  for (const auto& room : scene.rooms) ++rooms[std::string(roomTypeName(room.type))];
+  for (const auto& object : scene.objects) ++objects[object.category];
+  int doors = 0, windows = 0;
+  for (const auto& wall : scene.walls) {
+    for (const auto& o : wall.openings) ++(o.type == OpeningType::kDoor ? doors : windows);
+  }
+  const NavGrid grid = buildNavGrid(scene, config);
+  nlohmann::json info;
+  info["name"] = scene.name;
+  info["rooms"] = rooms;
+  info["objects"] = objects;
+  info["room_count"] = scene.rooms.size();
+  info["object_count"] = scene.objects.size();
+  info["wall_count"] = scene.walls.size();
+  info["door_openings"] = doors;
+  info["window_openings"] = windows;
+  info["floor_area_m2"] = scene.floorArea();
+  info["navigable_area_m2"] = grid.mainArea();
+  return info;
+}
+
+}  // namespace sonar::sim

@@ -1,0 +1,246 @@
+#include "sonar/sim/scene_io.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/core/geometry.hpp"
+#include "sonar/core/json_reader.hpp"
+
+namespace sonar::sim {
+
+using core::JsonReader;
+using nlohmann::json;
+
+namespace {
+
+json vec(const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); }
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+std::string_view openingTypeName(OpeningType type) {
+  return type == OpeningType::kDoor ? "door" : "window";
+}
+
+Room readRoom(const JsonReader& r) {
+  r.rejectUnknownKeys({"id", "type", "polygon"});
+  Room room;
+  room.id = r.field("id").integer();
+  if (room.id < 0) r.field("id").fail("expected a non-negative integer");
+  const auto type_reader = r.field("type");
+  const auto type = roomTypeFromName(type_reader.string());
+  if (!type) type_reader.fail("unknown room type '" + type_reader.string() + "'");
+  room.type = *type;
+  const auto poly = r.field("polygon");
+  const std::size_t n = poly.arraySize(3);
+  for (std::size_t i = 0; i < n; ++i) room.polygon.push_back(poly.at(i).vec2());
+  const double area = core::polygonArea(room.polygon);
+  if (!(area > 1e-4)) poly.fail("expected a counter-clockwise polygon with positive area");
+  return room;
+}
+
+Wall readWall(const JsonReader& r, const std::set<int>& room_ids) {
+  r.rejectUnknownKeys({"id", "start", "end", "thickness", "height", "rooms", "openings"});
+  Wall wall;
+  wall.id = r.field("id").integer();
+  wall.start = r.field("start").vec2();
+  wall.end = r.field("end").vec2();
+  if (!((wall.end - wall.start).norm() > 1e-6)) r.field("end").fail("expected end != start");
+  wall.thickness = r.field("thickness").positiveNumber();
+  wall.height = r.field("height").positiveNumber();
+  const auto rooms = r.field("rooms");
+  if (rooms.arraySize() != 2) rooms.fail("expected 2 room ids (-1 for outside)");
+  for (std::size_t k = 0; k < 2; ++k) {
+    const int id = rooms.at(k).integer();
+    if (id != -1 && room_ids.count(id) == 0) rooms.at(k).fail("unknown room id " + std::to_string(id));
+    wall.rooms[k] = id;
+  }
+  const auto openings = r.field("openings");
+  const std::size_t n = openings.arraySize();
+  const double length = wall.length();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto o = openings.at(i);
+    o.rejectUnknownKeys({"type", "start", "end", "bottom", "top"});
+    Opening opening;
+    const std::string type = o.field("type").string();
+    if (type == "door") {
+      opening.type = OpeningType::kDoor;
+    } else if (type == "window") {
+      opening.type = OpeningType::kWindow;
+    } else {
+      o.field("type").fail("expected \"door\" or \"window\"");
+    }
+    opening.start = o.field("start").number();
+    opening.end = o.field("end").number();
+    opening.bottom = o.field("bottom").nonNegativeNumber();
+    opening.top = o.field("top").number();
+    if (opening.start < 0.0 || opening.end > length + 1e-9 || !(opening.end > opening.start)) {
+      o.fail("expected 0 <= start < end <= wall length (" + std::to_string(length) + " m)");
+    }
+    if (!(opening.top > opening.bottom) || opening.top > wall.height + 1e-9) {
+      o.fail("expected bottom < top <= wall height");
+    }
+    wall.openings.push_back(opening);
+  }
+  return wall;
+}
+
+SceneObject readObject(const JsonReader& r, const std::set<int>& room_ids) {
+  r.rejectUnknownKeys(
+      {"id", "category", "room_id", "position", "yaw_rad", "size", "parts", "color", "support_id"});
+  SceneObject object;
+  object.id = r.field("id").integer();
+  if (object.id < 0) r.field("id").fail("expected a non-negative integer");
+  const auto category = r.field("category");
+  object.category = category.string();
+  if (!core::labelId(object.category)) category.fail("unknown category '" + object.category + "'");
+  const auto room = r.field("room_id");
+  object.room_id = room.integer();
+  if (room_ids.count(object.room_id) == 0) room.fail("unknown room id");
+  object.position = r.field("position").vec3();
+  object.yaw_rad = r.field("yaw_rad").number();
+  object.size = r.field("size").positiveVec3();
+  const auto parts = r.field("parts");
+  const std::size_t n = parts.arraySize(1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto p = parts.at(i);
+    p.rejectUnknownKeys({"center", "size"});
+    ObjectPart part;
+    part.center = p.field("center").vec3();
+    part.size = p.field("size").positiveVec3();
+    // Parts must lie inside the envelope (1 mm tolerance for rounding).
+    const Eigen::Vector3d lo = part.center - 0.5 * part.size;
+    const Eigen::Vector3d hi = part.center + 0.5 * part.size;
+    if ((lo.array() < -0.5 * object.size.array() - 1e-3).any() ||
+        (hi.array() > 0.5 * object.size.array() + 1e-3).any()) {
+      p.fail("part extends outside the object's size");
+    }
+    object.parts.push_back(part);
+  }
+  const auto color = r.field("color");
+  if (color.arraySize() != 3) color.fail("expected 3 integers in [0, 255]");
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto c = color.at(k);
+    if (!c.value().is_number_integer() || c.value().get<int>() < 0 || c.value().get<int>() > 255) {
+      color.fail("expected 3 integers in [0, 255]");
+    }
+    object.color[k] = c.value().get<int>();
+  }
+  object.support_id = r.field("support_id").integer();
+  return object;
+}
+
+}  // namespace
+
+Scene sceneFromJson(const json& j, const std::string& source) {
+  const JsonReader r(j, source);
+  r.rejectUnknownKeys({"format_version", "name", "generator", "rooms", "walls", "objects"});
+  const auto version = r.field("format_version");
+  if (version.integer() != Scene::kFormatVersion) {
+    version.fail("unsupported version (this build reads " + std::to_string(Scene::kFormatVersion) +
+                 ")");
+  }
+  Scene scene;
+  scene.name = r.field("name").string();
+  const auto gen = r.field("generator");
+  gen.rejectUnknownKeys({"name", "seed", "min_rooms", "max_rooms"});
+  scene.generator.name = gen.field("name").string();
+  const auto seed = gen.field("seed");
+  if (!seed.value().is_number_unsigned()) seed.fail("expected a non-negative integer");
+  scene.generator.seed = seed.value().get<std::uint64_t>();
+  scene.generator.min_rooms = gen.field("min_rooms").integer();
+  scene.generator.max_rooms = gen.field("max_rooms").integer();
+
+  const auto rooms = r.field("rooms");
+  std::set<int> room_ids;
+  for (std::size_t i = 0, n = rooms.arraySize(1); i < n; ++i) {
+    Room room = readRoom(rooms.at(i));
+    if (!room_ids.insert(room.id).second) rooms.at(i).field("id").fail("duplicate room id");
+    scene.rooms.push_back(std::move(room));
+  }
+  const auto walls = r.field("walls");
+  std::set<int> wall_ids;
+  for (std::size_t i = 0, n = walls.arraySize(); i < n; ++i) {
+    Wall wall = readWall(walls.at(i), room_ids);
+    if (!wall_ids.insert(wall.id).second) walls.at(i).field("id").fail("duplicate wall id");
+    scene.walls.push_back(std::move(wall));
+  }
+  const auto objects = r.field("objects");
+  std::set<int> object_ids;
+  for (std::size_t i = 0, n = objects.arraySize(); i < n; ++i) {
+    SceneObject object = readObject(objects.at(i), room_ids);
+    if (!object_ids.insert(object.id).second) objects.at(i).field("id").fail("duplicate object id");
+    scene.objects.push_back(std::move(object));
+  }
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const int support = scene.objects[i].support_id;
+    if (support != -1 && (object_ids.count(support) == 0 || support == scene.objects[i].id)) {
+      objects.at(i).field("support_id").fail("expected -1 or the id of another object");
+    }
+  }
+  return scene;
+}
+
+json sceneToJson(const Scene& scene) {
+  json j;
+  j["format_version"] = Scene::kFormatVersion;
+  j["name"] = scene.name;
+  j["generator"] = {{"name", scene.generator.name},
+                    {"seed", scene.generator.seed},
+                    {"min_rooms", scene.generator.min_rooms},
+                    {"max_rooms", scene.generator.max_rooms}};
+  json rooms = json::array();
+  for (const auto& room : scene.rooms) {
+    json polygon = json::array();
+    for (const auto& p : room.polygon) polygon.push_back(vec(p));
+    rooms.push_back({{"id", room.id}, {"type", roomTypeName(room.type)}, {"polygon", polygon}});
+  }
+  j["rooms"] = rooms;
+  json walls = json::array();
+  for (const auto& wall : scene.walls) {
+    json openings = json::array();
+    for (const auto& o : wall.openings) {
+      openings.push_back({{"type", openingTypeName(o.type)},
+                          {"start", o.start},
+                          {"end", o.end},
+                          {"bottom", o.bottom},
+                          {"top", o.top}});
+    }
+    walls.push_back({{"id", wall.id},
+                     {"start", vec(wall.start)},
+                     {"end", vec(wall.end)},
+                     {"thickness", wall.thickness},
+                     {"height", wall.height},
+                     {"rooms", json::array({wall.rooms[0], wall.rooms[1]})},
+                     {"openings", openings}});
+  }
+  j["walls"] = walls;
+  json objects = json::array();
+  for (const auto& object : scene.objects) {
+    json parts = json::array();
+    for (const auto& part : object.parts) {
+      parts.push_back({{"center", vec(part.center)}, {"size", vec(part.size)}});
+    }
+    objects.push_back({{"id", object.id},
+                       {"category", object.category},
+                       {"room_id", object.room_id},
+                       {"position", vec(object.position)},
+                       {"yaw_rad", object.yaw_rad},
+                       {"size", vec(object.size)},
+                       {"parts", parts},
+                       {"color", json::array({object.color[0], object.color[1], object.color[2]})},
+                       {"support_id", object.support_id}});
+  }
+  j["objects"] = objects;
+  return j;
+}
+
+Scene loadScene(const std::string& path) { return sceneFromJson(core::readJsonFile(path), path); }
+
+std::string sceneToText(const Scene& scene) { return sceneToJson(scene).dump(1) + "\n"; }
+
+void saveScene(const Scene& scene, const std::string& path) {
+  core::writeFileAtomic(path, sceneToText(scene));
+}
+
+}  // namespace sonar::sim

@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# One test binary per module; each test case becomes a ctest entry.
+function(sonar_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main sonar_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SONAR_BINARY="$<TARGET_FILE:sonar>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+sonar_test(core_test
+  SOURCES core/rng_test.cpp core/geometry_test.cpp core/grid_geometry_test.cpp
+          core/json_reader_test.cpp core/categories_test.cpp
+  LIBS sonar::core)
+
+sonar_test(sim_test
+  SOURCES sim/scene_io_test.cpp sim/geodesic_test.cpp sim/navigability_test.cpp
+          sim/house_generator_test.cpp sim/view_points_test.cpp sim/house_priors_test.cpp
+  LIBS sonar::sim)
+
+sonar_test(cli_test
+  SOURCES apps/cli_test.cpp
+  LIBS sonar::sim)
+add_dependencies(cli_test sonar)

@@ -1,0 +1,49 @@
+#include "sonar/core/json_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sonar/core/error.hpp"
+
+namespace sonar::core {
+namespace {
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JsonReader, ErrorsNameFileAndField) {
+  const auto j = nlohmann::json::parse(R"({"objects": [{}, {}, {}, {"size": [1, -2, 3]}]})");
+  const JsonReader r(j, "house.json");
+  EXPECT_EQ(errorOf([&] { r.field("objects").at(3).field("size").positiveVec3(); }),
+            "house.json: objects[3].size: expected 3 positive numbers");
+  EXPECT_EQ(errorOf([&] { r.field("rooms"); }), "house.json: rooms: missing field");
+  EXPECT_EQ(errorOf([&] { r.field("objects").at(0).field("id"); }),
+            "house.json: objects[0].id: missing field");
+  EXPECT_EQ(errorOf([&] { r.rejectUnknownKeys({"rooms"}); }), "house.json: objects: unknown field");
+}
+
+TEST(JsonReader, TypeChecks) {
+  const auto j = nlohmann::json::parse(R"({"a": "x", "b": 1.5, "c": [1, 2]})");
+  const JsonReader r(j, "f.json");
+  EXPECT_EQ(errorOf([&] { r.field("a").number(); }), "f.json: a: expected a number");
+  EXPECT_EQ(errorOf([&] { r.field("b").integer(); }), "f.json: b: expected an integer");
+  EXPECT_EQ(errorOf([&] { r.field("c").vec3(); }), "f.json: c: expected 3 numbers");
+  EXPECT_DOUBLE_EQ(r.field("b").positiveNumber(), 1.5);
+}
+
+TEST(JsonReader, ReadFileReportsSyntaxErrors) {
+  const std::string path = ::testing::TempDir() + "/bad.json";
+  writeFileAtomic(path, "{\"a\": [1, 2,,]}");
+  EXPECT_NE(errorOf([&] { readJsonFile(path); }).find("bad.json: invalid JSON at byte"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { readJsonFile(path + ".missing"); }).find("cannot open file"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sonar::core

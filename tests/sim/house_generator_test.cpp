@@ -1,0 +1,112 @@
+#include "sonar/sim/house_generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/sim/scene_check.hpp"
+#include "sonar/sim/scene_io.hpp"
+
+namespace sonar::sim {
+namespace {
+
+TEST(HouseGenerator, SameSeedGivesByteIdenticalJson) {
+  EXPECT_EQ(sceneToText(generateHouse(17, {})), sceneToText(generateHouse(17, {})));
+  EXPECT_NE(sceneToText(generateHouse(17, {})), sceneToText(generateHouse(18, {})));
+}
+
+TEST(HouseGenerator, HousesPassTheCheckAndRespectTheProgramme) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Scene house = generateHouse(seed, {});
+    const auto check = checkScene(house);
+    EXPECT_TRUE(check.valid) << (check.problems.empty() ? "" : check.problems.front());
+    EXPECT_GE(house.rooms.size(), 4u);
+    EXPECT_LE(house.rooms.size(), 14u);
+    EXPECT_GE(house.floorArea(), 40.0);
+    EXPECT_LE(house.floorArea(), 300.0);
+    std::set<RoomType> types;
+    for (const auto& r : house.rooms) types.insert(r.type);
+    if (house.rooms.size() >= 6) {
+      EXPECT_TRUE(types.count(RoomType::kHallway));
+    }
+    double height = house.walls.front().height;
+    EXPECT_GE(height, 2.5);
+    EXPECT_LE(height, 3.0);
+    for (const auto& w : house.walls) {
+      for (const auto& o : w.openings) {
+        if (o.type != OpeningType::kDoor) continue;
+        EXPECT_GE(o.end - o.start, 0.8 - 1e-9);
+        EXPECT_LE(o.end - o.start, 1.0 + 1e-9);
+      }
+    }
+  }
+}
+
+TEST(HouseGenerator, ObjectsNeverInterpenetrate) {
+  for (std::uint64_t seed : {4u, 9u, 23u}) {
+    const Scene house = generateHouse(seed, {});
+    const auto solids = sceneSolids(house);
+    for (std::size_t i = 0; i < solids.size(); ++i) {
+      if (solids[i].kind != SolidKind::kObject) continue;
+      for (std::size_t j = i + 1; j < solids.size(); ++j) {
+        if (solids[j].kind != SolidKind::kObject || solids[j].owner_id == solids[i].owner_id) continue;
+        ASSERT_FALSE(core::boxesOverlap(solids[i].box, solids[j].box, -1e-4))
+            << "seed " << seed << ": objects " << solids[i].owner_id << " and " << solids[j].owner_id;
+      }
+    }
+  }
+}
+
+TEST(HouseGenerator, RoomFlagsAreHonoured) {
+  HouseGeneratorConfig config;
+  config.min_rooms = 9;
+  config.max_rooms = 9;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Scene house = generateHouse(seed, config);
+    EXPECT_EQ(house.rooms.size(), 9u);
+  }
+  config.min_rooms = 10;
+  config.max_rooms = 5;
+  EXPECT_THROW(generateHouse(1, config), core::InputError);
+}
+
+TEST(HouseGenerator, FurnitureFollowsRoomTypes) {
+  // Over many houses, the strongly room-bound categories sit in their rooms.
+  std::map<std::string, std::map<RoomType, int>> where;
+  for (std::uint64_t seed = 1; seed <= 15; ++seed) {
+    const Scene house = generateHouse(seed, {});
+    for (const auto& o : house.objects) ++where[o.category][house.findRoom(o.room_id)->type];
+  }
+  for (const auto& [cat, room] : std::vector<std::pair<std::string, RoomType>>{
+           {"toilet", RoomType::kBathroom}, {"bed", RoomType::kBedroom},
+           {"shower", RoomType::kBathroom}, {"counter", RoomType::kKitchen}}) {
+    int total = 0;
+    for (const auto& [t, n] : where[cat]) total += n;
+    ASSERT_GT(total, 0) << cat;
+    EXPECT_GE(where[cat][room], 0.5 * total) << cat;
+  }
+}
+
+TEST(HouseGenerator, CategoryCoverageOverHundredSeeds) {
+  // Done-when of the houses issue: each goal category in >= 15 % of houses 1-100 and >= 10
+  // distinct goal categories per house on average.
+  std::map<std::string, int> houses_with;
+  int distinct = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    std::set<std::string> cats;
+    for (const auto& o : generateHouse(seed, {}).objects) {
+      if (core::isGoalCategory(*core::labelId(o.category))) cats.insert(o.category);
+    }
+    for (const auto& c : cats) ++houses_with[c];
+    distinct += static_cast<int>(cats.size());
+  }
+  for (const auto& c : core::goalCategories()) EXPECT_GE(houses_with[c], 15) << c;
+  EXPECT_GE(distinct / 100.0, 10.0);
+}
+
+}  // namespace
+}  // namespace sonar::sim
