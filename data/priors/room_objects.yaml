@@ -4,6 +4,7 @@
 # It states, explicitly, what a learner (the TPM) can pick up from our houses:
 #   P(kind | room type)  -> `rooms.<type>.objects.<kind>.p`  (probability the room gets it)
 #   how many             -> `count: [min, max]`, drawn uniformly
+#   exclusions           -> `unless: [kinds]`: skipped if the room already has one of them
 #   where in the room    -> the kind's `place` (see below)
 # docs/house-generator.md derives P(category | room type) from it.
 #
@@ -185,7 +186,7 @@ rooms:
     shower: {p: 0.55, count: [1, 1]}
     bathtub: {p: 0.5, count: [1, 1]}
     vanity: {p: 0.45, count: [1, 1]}
-    bathroom_sink: {p: 0.6, count: [1, 1]}
+    bathroom_sink: {p: 0.9, count: [1, 1], unless: [vanity]}
     vanity_sink: {p: 1.0, count: [1, 1]}
     bathroom_cabinet: {p: 0.45, count: [1, 1]}
     towel: {p: 0.85, count: [1, 2]}

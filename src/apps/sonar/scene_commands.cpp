@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -180,6 +181,8 @@ void addSceneCommands(CLI::App& app, Action& action) {
       config.max_rooms = sv->max_rooms;
       std::map<std::string, int> houses_with;
       std::map<std::string, int> room_types;
+      std::map<std::string, int> rooms_of_type;
+      std::map<std::string, std::map<std::string, int>> rooms_with;  // type -> category -> rooms
       std::vector<double> gen_ms, rooms, areas;
       int valid = 0, distinct_total = 0;
       nlohmann::json failures = nlohmann::json::array();
@@ -202,6 +205,17 @@ void addSceneCommands(CLI::App& app, Action& action) {
         std::set<std::string> types;
         for (const auto& r : house.rooms) types.insert(std::string(sim::roomTypeName(r.type)));
         for (const auto& t : types) ++room_types[t];
+        for (const auto& r : house.rooms) {
+          const std::string type(sim::roomTypeName(r.type));
+          ++rooms_of_type[type];
+          std::set<std::string> in_room;
+          for (const auto& o : house.objects) {
+            if (o.room_id == r.id && core::isGoalCategory(*core::labelId(o.category))) {
+              in_room.insert(o.category);
+            }
+          }
+          for (const auto& c : in_room) ++rooms_with[type][c];
+        }
         rooms.push_back(static_cast<double>(house.rooms.size()));
         areas.push_back(house.floorArea());
       }
@@ -224,6 +238,14 @@ void addSceneCommands(CLI::App& app, Action& action) {
       nlohmann::json type_fractions = nlohmann::json::object();
       for (const auto& [t, count] : room_types) type_fractions[t] = count / n;
       j["room_type_house_fraction"] = type_fractions;
+      // Measured P(category present | room type): what a learner can pick up from our houses.
+      nlohmann::json given = nlohmann::json::object();
+      for (const auto& [type, cats] : rooms_with) {
+        for (const auto& [cat, count] : cats) {
+          given[type][cat] = std::round(1000.0 * count / rooms_of_type[type]) / 1000.0;
+        }
+      }
+      j["category_given_room_type"] = given;
       j["rooms_mean"] = quantile(rooms, 0.5);
       j["floor_area_m2_min"] = *std::min_element(areas.begin(), areas.end());
       j["floor_area_m2_max"] = *std::max_element(areas.begin(), areas.end());

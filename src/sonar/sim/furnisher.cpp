@@ -206,12 +206,12 @@ RoomContext roomContext(const FloorPlan& plan, const ProgramPrior& program, int 
         if (u1 < 0.0 || u0 > side.length) continue;
         (o.type == OpeningType::kDoor ? side.doors : side.windows).emplace_back(u0, u1);
         if (o.type == OpeningType::kDoor && o.bottom < 0.5) {
-          // Keep the floor in front of a door clear: door width + 0.25 m each side, 1 m deep.
+          // Keep the floor in front of a door clear: door width + 0.2 m each side, 0.75 m deep.
           OrientedBox k;
           const double uc = 0.5 * (u0 + u1);
-          const Vector2d c = side.a + uc * side.dir + 0.5 * side.normal;
+          const Vector2d c = side.a + uc * side.dir + 0.375 * side.normal;
           k.center = {c.x(), c.y(), 1.0};
-          k.half_size = {0.5, 0.5 * (u1 - u0) + 0.25, 1.0};
+          k.half_size = {0.375, 0.5 * (u1 - u0) + 0.2, 1.0};
           k.yaw_rad = std::atan2(side.normal.y(), side.normal.x());
           ctx.keep_out.push_back(k);
         }
@@ -331,13 +331,14 @@ class RoomFurnisher {
       if (std::all_of(weights.begin(), weights.end(), [](double w) { return w <= 0.0; })) return;
       const Side& side = ctx_.sides[rng_.weightedIndex(weights)];
       // Leave a walkable strip in front of floor furniture.
-      if (!hung && side.depth - size.x() < 0.9) continue;
+      if (!hung && side.depth - size.x() < 0.7) continue;
       const double span = side.length - size.y();
       double u0 = corner ? (rng_.bernoulli(0.5) ? 0.0 : span) : rng_.uniform(0.0, span);
       u0 = round3(u0);
       const double u1 = u0 + size.y();
       if (spansOverlap(side.doors, u0, u1, hung ? 0.1 : 0.05)) continue;
-      if ((hung || size.z() > 0.85) && spansOverlap(side.windows, u0, u1, 0.05)) continue;
+      // Low furniture (beds, sofas, desks) may stand under a window; tall furniture may not.
+      if ((hung || size.z() > 1.2) && spansOverlap(side.windows, u0, u1, 0.05)) continue;
       double z = 0.5 * size.z();
       if (hung) {
         z = rng_.uniform(kind.height_m.lo, kind.height_m.hi);
@@ -357,13 +358,15 @@ class RoomFurnisher {
       const Vector3d size = drawSize(kind);
       const double yaw = 0.5 * M_PI * rng_.uniformInt(0, 3);
       const bool along_x = std::abs(std::cos(yaw)) > 0.5;
-      const double ex = 0.5 * (along_x ? size.x() : size.y()) + kind.clearance_m;
-      const double ey = 0.5 * (along_x ? size.y() : size.x()) + kind.clearance_m;
-      if (ctx_.lo.x() + ex > ctx_.hi.x() - ex || ctx_.lo.y() + ey > ctx_.hi.y() - ey) return;
+      // After half the attempts, settle for a narrower (still walkable) clearance.
+      const double clearance = attempt < 20 ? kind.clearance_m : std::min(kind.clearance_m, 0.55);
+      const double ex = 0.5 * (along_x ? size.x() : size.y()) + clearance;
+      const double ey = 0.5 * (along_x ? size.y() : size.x()) + clearance;
+      if (ctx_.lo.x() + ex > ctx_.hi.x() - ex || ctx_.lo.y() + ey > ctx_.hi.y() - ey) continue;
       const Vector2d c(rng_.uniform(ctx_.lo.x() + ex, ctx_.hi.x() - ex),
                        rng_.uniform(ctx_.lo.y() + ey, ctx_.hi.y() - ey));
       const SceneObject o = makeObject(kind, size, {c.x(), c.y(), 0.5 * size.z()}, yaw);
-      if (!fits(o, true, kind.clearance_m, -1)) continue;
+      if (!fits(o, true, clearance, -1)) continue;
       commit(o, kind, true, -1);
       return;
     }
@@ -431,7 +434,9 @@ class RoomFurnisher {
           yaw = po.yaw_rad - sign * 0.5 * M_PI;
         }
       } else if (kind.place == PlaceMode::kFront) {
-        lx = px + 0.5 * size.x() - 0.12;
+        // Chairs tuck under a desk or table top; stools stop short of a solid counter.
+        const double tuck = parent.kind->shape == "table" ? 0.12 : -0.03;
+        lx = px + 0.5 * size.x() - tuck;
         ly = rng_.uniform(-py + 0.5 * size.y(), std::max(-py + 0.5 * size.y(), py - 0.5 * size.y()));
         yaw = po.yaw_rad + M_PI;
       } else {  // beside: same wall, left or right of the parent, flush with its back
@@ -466,6 +471,11 @@ std::vector<PlacedObject> furnish(const FloorPlan& plan, Rng& rng, const HousePr
     RoomFurnisher furnisher(ctx, rng, placed, next_id);
     for (const auto& entry : priors.room_types.at(room.type).objects) {
       if (!rng.bernoulli(entry.p)) continue;
+      const bool excluded = std::any_of(placed.begin(), placed.end(), [&](const PlacedObject& p) {
+        return p.object.room_id == room.id &&
+               std::find(entry.unless.begin(), entry.unless.end(), p.kind->name) != entry.unless.end();
+      });
+      if (excluded) continue;
       const int count = rng.uniformInt(entry.count_min, entry.count_max);
       for (int k = 0; k < count; ++k) furnisher.place(priors.kind(entry.kind));
     }

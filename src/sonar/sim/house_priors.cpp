@@ -160,6 +160,13 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
       const Range count = rd.range(rd.need(entry.second, "count", path), path + ".count", 1.0);
       prior.count_min = static_cast<int>(count.lo);
       prior.count_max = static_cast<int>(count.hi);
+      if (const YAML::Node unless = entry.second["unless"]) {
+        for (const auto& k : unless) {
+          const std::string other = k.as<std::string>();
+          if (!priors.kinds.count(other)) rd.fail(path + ".unless", "unknown kind '" + other + "'");
+          prior.unless.push_back(other);
+        }
+      }
       priors.room_types[type].objects.push_back(prior);
     }
   }

@@ -38,6 +38,7 @@ struct RoomObjectPrior {
   double p = 0.0;
   int count_min = 1;
   int count_max = 1;
+  std::vector<std::string> unless;  ///< Skipped when the room already has one of these kinds.
 };
 
 struct RoomTypePrior {
