@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +10,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace {
 
@@ -92,7 +92,8 @@ TEST(Cli, MalformedSceneIsRejectedNamingFileAndField) {
   const std::string bad = dir + "/house.json";
   std::ofstream(bad) << j.dump();
   for (const char* cmd : {"scene info ", "scene check ", "scene topdown "}) {
-    const CliRun r = run(std::string(cmd) + bad + (std::string(cmd) == "scene topdown " ? " --out " + dir + "/t.png" : ""));
+    const CliRun r = run(std::string(cmd) + bad +
+                         (std::string(cmd) == "scene topdown " ? " --out " + dir + "/t.png" : ""));
     EXPECT_EQ(r.status, 2) << cmd;
     EXPECT_EQ(r.err, "sonar: " + bad + ": objects[3].size: expected 3 positive numbers\n") << cmd;
   }

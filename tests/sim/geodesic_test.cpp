@@ -44,7 +44,9 @@ TEST(Geodesic, AroundLShapedCornerMatchesAnalyticWithinThreePercent) {
   for (const auto& [a, b] : std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>{
            {{5.0, 1.0}, {1.0, 5.0}}, {{5.5, 0.6}, {0.8, 4.2}}, {{3.0, 1.5}, {1.2, 3.5}}}) {
     const double da = (a - q).norm(), db = (b - q).norm();
-    const auto angle = [&](const Eigen::Vector2d& p) { return std::atan2(p.y() - q.y(), p.x() - q.x()); };
+    const auto angle = [&](const Eigen::Vector2d& p) {
+      return std::atan2(p.y() - q.y(), p.x() - q.x());
+    };
     // Angle from QA to QB around the free side (through direction (-1, -1)).
     double sweep = angle(b) - angle(a);
     while (sweep < 0) sweep += 2 * M_PI;

@@ -53,9 +53,11 @@ TEST(HouseGenerator, ObjectsNeverInterpenetrate) {
     for (std::size_t i = 0; i < solids.size(); ++i) {
       if (solids[i].kind != SolidKind::kObject) continue;
       for (std::size_t j = i + 1; j < solids.size(); ++j) {
-        if (solids[j].kind != SolidKind::kObject || solids[j].owner_id == solids[i].owner_id) continue;
+        if (solids[j].kind != SolidKind::kObject || solids[j].owner_id == solids[i].owner_id)
+          continue;
         ASSERT_FALSE(core::boxesOverlap(solids[i].box, solids[j].box, -1e-4))
-            << "seed " << seed << ": objects " << solids[i].owner_id << " and " << solids[j].owner_id;
+            << "seed " << seed << ": objects " << solids[i].owner_id << " and "
+            << solids[j].owner_id;
       }
     }
   }
@@ -81,9 +83,11 @@ TEST(HouseGenerator, FurnitureFollowsRoomTypes) {
     const Scene house = generateHouse(seed, {});
     for (const auto& o : house.objects) ++where[o.category][house.findRoom(o.room_id)->type];
   }
-  for (const auto& [cat, room] : std::vector<std::pair<std::string, RoomType>>{
-           {"toilet", RoomType::kBathroom}, {"bed", RoomType::kBedroom},
-           {"shower", RoomType::kBathroom}, {"counter", RoomType::kKitchen}}) {
+  for (const auto& [cat, room] :
+       std::vector<std::pair<std::string, RoomType>>{{"toilet", RoomType::kBathroom},
+                                                     {"bed", RoomType::kBedroom},
+                                                     {"shower", RoomType::kBathroom},
+                                                     {"counter", RoomType::kKitchen}}) {
     int total = 0;
     for (const auto& [t, n] : where[cat]) total += n;
     ASSERT_GT(total, 0) << cat;

@@ -39,12 +39,15 @@ TEST(HousePriors, BadFieldsAreNamed) {
     EXPECT_NE(at, std::string::npos) << from;
     return t.replace(at, from.size(), to);
   };
-  EXPECT_EQ(errorOf([&] { parseHousePriors(replaced("toilet: {p: 0.97", "toilet: {p: 1.7"), "p.yaml"); }),
-            "p.yaml: rooms.bathroom.toilet.p: expected a probability in [0, 1]");
-  EXPECT_EQ(errorOf([&] { parseHousePriors(replaced("category: toilet", "category: loo"), "p.yaml"); }),
-            "p.yaml: kinds.toilet.category: unknown category 'loo'");
-  EXPECT_EQ(errorOf([&] { parseHousePriors("format_version: 1\nprogram: [", "p.yaml"); })
-                .rfind("p.yaml: invalid YAML", 0),
+  EXPECT_EQ(
+      errorOf([&] { parseHousePriors(replaced("toilet: {p: 0.97", "toilet: {p: 1.7"), "p.yaml"); }),
+      "p.yaml: rooms.bathroom.toilet.p: expected a probability in [0, 1]");
+  EXPECT_EQ(
+      errorOf([&] { parseHousePriors(replaced("category: toilet", "category: loo"), "p.yaml"); }),
+      "p.yaml: kinds.toilet.category: unknown category 'loo'");
+  EXPECT_EQ(errorOf([&] {
+              parseHousePriors("format_version: 1\nprogram: [", "p.yaml");
+            }).rfind("p.yaml: invalid YAML", 0),
             0u);
 }
 

@@ -16,7 +16,8 @@ TEST(Navigability, BoxRoomFreeExactlyBeyondRadiusFromWallFaces) {
   for (int r = 0; r < g.rows(); ++r) {
     for (int c = 0; c < g.cols(); ++c) {
       const Eigen::Vector2d p = g.position({r, c});
-      const double to_face = std::min({p.x() - 0.05, 5.0 - 0.05 - p.x(), p.y() - 0.05, 4.0 - 0.05 - p.y()});
+      const double to_face =
+          std::min({p.x() - 0.05, 5.0 - 0.05 - p.x(), p.y() - 0.05, 4.0 - 0.05 - p.y()});
       if (std::abs(to_face - 0.18) < 1e-6) continue;  // exactly on the boundary
       const bool expected = to_face > 0.18;
       ASSERT_EQ(grid.navigable(r, c) != 0, expected) << p.transpose();

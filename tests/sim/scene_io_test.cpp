@@ -43,9 +43,13 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
     edit(copy);
     return errorOf([&] { sceneFromJson(copy, "house.json"); });
   };
-  EXPECT_EQ(with([](auto& c) { c["objects"][3]["size"] = {0.5, -1.0, 0.3}; }),
+  EXPECT_EQ(with([](auto& c) {
+              c["objects"][3]["size"] = {0.5, -1.0, 0.3};
+            }),
             "house.json: objects[3].size: expected 3 positive numbers");
-  EXPECT_EQ(with([](auto& c) { c["objects"][3]["size"] = {0.5, 1.0}; }),
+  EXPECT_EQ(with([](auto& c) {
+              c["objects"][3]["size"] = {0.5, 1.0};
+            }),
             "house.json: objects[3].size: expected 3 positive numbers");
   EXPECT_EQ(with([](auto& c) { c["rooms"][0]["type"] = "ballroom"; }),
             "house.json: rooms[0].type: unknown room type 'ballroom'");
@@ -62,17 +66,23 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
             "house.json: objects[0].room_id: unknown room id");
   EXPECT_EQ(with([](auto& c) { c["rooms"][1]["id"] = c["rooms"][0]["id"]; }),
             "house.json: rooms[1].id: duplicate room id");
-  EXPECT_EQ(with([](auto& c) { c["rooms"][0]["polygon"] = {{0, 0}, {0, 1}, {1, 1}}; }),
-            "house.json: rooms[0].polygon: expected a counter-clockwise polygon with positive area");
-  EXPECT_EQ(with([](auto& c) { c["objects"][0]["parts"][0]["center"] = {5.0, 0.0, 0.0}; }),
+  EXPECT_EQ(
+      with([](auto& c) {
+        c["rooms"][0]["polygon"] = {{0, 0}, {0, 1}, {1, 1}};
+      }),
+      "house.json: rooms[0].polygon: expected a counter-clockwise polygon with positive area");
+  EXPECT_EQ(with([](auto& c) {
+              c["objects"][0]["parts"][0]["center"] = {5.0, 0.0, 0.0};
+            }),
             "house.json: objects[0].parts[0]: part extends outside the object's size");
 }
 
 TEST(SceneIo, RejectsOpeningOutsideWall) {
   Scene s = test::boxRoom(4.0, 3.0);
   s.walls[0].openings.push_back({OpeningType::kDoor, 3.5, 4.5, 0.0, 2.0});
-  EXPECT_NE(errorOf([&] { sceneFromJson(sceneToJson(s), "x.json"); })
-                .find("x.json: walls[0].openings[0]: expected 0 <= start < end <= wall length"),
+  EXPECT_NE(errorOf([&] {
+              sceneFromJson(sceneToJson(s), "x.json");
+            }).find("x.json: walls[0].openings[0]: expected 0 <= start < end <= wall length"),
             std::string::npos);
 }
 

@@ -1,6 +1,6 @@
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -57,7 +57,8 @@ void requireParentDir(const std::string& path, const std::string& flag) {
 }
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -86,7 +87,8 @@ std::pair<std::uint64_t, std::uint64_t> parseSeedRange(const std::string& text) 
 }  // namespace
 
 void addSceneCommands(CLI::App& app, Action& action) {
-  CLI::App* scene = app.add_subcommand("scene", "Procedural houses: generate, inspect, check, draw");
+  CLI::App* scene =
+      app.add_subcommand("scene", "Procedural houses: generate, inspect, check, draw");
   scene->require_subcommand(1);
 
   auto gen = std::make_shared<GenerateOptions>();
@@ -127,7 +129,8 @@ void addSceneCommands(CLI::App& app, Action& action) {
   });
 
   auto check_path = std::make_shared<std::string>();
-  CLI::App* check = scene->add_subcommand("check", "Exit 0 iff the house is valid (connected, every object seen)");
+  CLI::App* check = scene->add_subcommand(
+      "check", "Exit 0 iff the house is valid (connected, every object seen)");
   check->add_option("scene", *check_path, "Scene JSON")->required();
   check->callback([check_path, &action] {
     action = [check_path] {
@@ -258,7 +261,8 @@ void addSceneCommands(CLI::App& app, Action& action) {
   });
 
   auto demo_out = std::make_shared<std::string>("demo");
-  CLI::App* demo = app.add_subcommand("demo", "The main job on the embedded default (for now: a house and its picture)");
+  CLI::App* demo = app.add_subcommand(
+      "demo", "The main job on the embedded default (for now: a house and its picture)");
   demo->add_option("--out", *demo_out, "Output folder (default demo/)");
   demo->callback([demo_out, &action] {
     action = [demo_out] {

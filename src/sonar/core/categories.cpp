@@ -4,9 +4,12 @@ namespace sonar::core {
 
 const std::vector<std::string>& goalCategories() {
   static const std::vector<std::string> kGoals = {
-      "chair",  "table",     "picture", "cabinet", "cushion",        "sofa",    "bed",
-      "chest_of_drawers", "plant", "sink", "toilet", "stool", "towel", "tv_monitor",
-      "shower", "bathtub",   "counter", "fireplace", "gym_equipment", "seating", "clothes"};
+      "chair",   "table",      "picture",       "cabinet",
+      "cushion", "sofa",       "bed",           "chest_of_drawers",
+      "plant",   "sink",       "toilet",        "stool",
+      "towel",   "tv_monitor", "shower",        "bathtub",
+      "counter", "fireplace",  "gym_equipment", "seating",
+      "clothes"};
   return kGoals;
 }
 

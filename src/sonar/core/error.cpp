@@ -10,8 +10,7 @@ std::string compose(const std::string& source, const std::string& field, const s
 }
 }  // namespace
 
-InputError::InputError(const std::string& source, const std::string& field,
-                       const std::string& what)
+InputError::InputError(const std::string& source, const std::string& field, const std::string& what)
     : std::runtime_error(compose(source, field, what)) {}
 
 }  // namespace sonar::core

@@ -5,8 +5,7 @@
 
 namespace sonar::core {
 
-GridGeometry::GridGeometry(const Eigen::Vector2d& origin_m, double resolution_m, int rows,
-                           int cols)
+GridGeometry::GridGeometry(const Eigen::Vector2d& origin_m, double resolution_m, int rows, int cols)
     : origin_m_(origin_m), resolution_m_(resolution_m), rows_(rows), cols_(cols) {
   assert(resolution_m > 0.0 && rows >= 0 && cols >= 0);
 }

@@ -35,7 +35,9 @@ class GridGeometry {
   }
   /// Row-major linear index of a cell inside the grid.
   int linear(const CellIndex& cell) const { return cell.row * cols_ + cell.col; }
-  CellIndex fromLinear(int linear_index) const { return {linear_index / cols_, linear_index % cols_}; }
+  CellIndex fromLinear(int linear_index) const {
+    return {linear_index / cols_, linear_index % cols_};
+  }
   int size() const { return rows_ * cols_; }
 
   /// Smallest grid of the given resolution covering [min, max] plus a margin on every side.

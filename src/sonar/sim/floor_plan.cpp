@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -98,7 +98,9 @@ std::vector<PlanRoom> orderForTreemap(std::vector<PlanRoom> rooms, Rng& rng) {
     return out;
   };
   std::vector<PlanRoom> ordered;
-  auto append = [&](const std::vector<PlanRoom>& v) { ordered.insert(ordered.end(), v.begin(), v.end()); };
+  auto append = [&](const std::vector<PlanRoom>& v) {
+    ordered.insert(ordered.end(), v.begin(), v.end());
+  };
   const auto living = take(RoomType::kLivingRoom), dining = take(RoomType::kDiningRoom),
              kitchen = take(RoomType::kKitchen), bedrooms = take(RoomType::kBedroom),
              closets = take(RoomType::kCloset), baths = take(RoomType::kBathroom),
@@ -207,7 +209,8 @@ std::vector<PlanRoom> layoutCorridor(std::vector<PlanRoom> rooms, Rng& rng,
     int x = pub_width;
     for (std::size_t i = 0; i < row.size(); ++i) {
       // Stretch every room of a short row so both rows end together.
-      int w = static_cast<int>(std::lround(static_cast<double>(width_of(row[i])) * length / natural));
+      int w =
+          static_cast<int>(std::lround(static_cast<double>(width_of(row[i])) * length / natural));
       if (i + 1 == row.size()) w = pub_width + length - x;
       row[i].rect = {x, y0, x + w, y1};
       x += w;
@@ -313,7 +316,8 @@ std::vector<Wall> buildWalls(const std::vector<RectCm>& rects, const ProgramPrio
         wall.rooms = {cur_below, cur_above};
       }
       const bool exterior = cur_below < 0 || cur_above < 0;
-      wall.thickness = exterior ? program.exterior_wall_thickness_m : program.interior_wall_thickness_m;
+      wall.thickness =
+          exterior ? program.exterior_wall_thickness_m : program.interior_wall_thickness_m;
       wall.height = height_m;
       wall.id = static_cast<int>(walls.size());
       walls.push_back(wall);
@@ -366,12 +370,14 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   // Keep the total floor area inside the programme's range.
   double total = 0.0;
   for (const auto& r : rooms) total += r.target_area_m2;
-  const double scale = std::clamp(total, program.floor_area_m2.lo * 1.02, program.floor_area_m2.hi * 0.85) / total;
+  const double scale =
+      std::clamp(total, program.floor_area_m2.lo * 1.02, program.floor_area_m2.hi * 0.85) / total;
   for (auto& r : rooms) r.target_area_m2 *= scale;
 
   const bool has_hall = std::any_of(rooms.begin(), rooms.end(),
                                     [](const PlanRoom& r) { return r.type == RoomType::kHallway; });
-  rooms = has_hall ? layoutCorridor(std::move(rooms), rng, priors) : layoutTreemap(std::move(rooms), rng);
+  rooms = has_hall ? layoutCorridor(std::move(rooms), rng, priors)
+                   : layoutTreemap(std::move(rooms), rng);
   transformPlan(rooms, rng.uniformInt(0, 3), rng.bernoulli(0.5));
 
   FloorPlan plan;
@@ -382,13 +388,16 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     const double min_side = priors.room_types.at(rooms[i].type).min_side_m;
     if (std::min(r.width(), r.height()) < toCm(min_side) - 1) return std::nullopt;
     // Very elongated rooms (other than corridors) are implausible.
-    const double aspect = static_cast<double>(std::max(r.width(), r.height())) / std::min(r.width(), r.height());
+    const double aspect =
+        static_cast<double>(std::max(r.width(), r.height())) / std::min(r.width(), r.height());
     if (rooms[i].type != RoomType::kHallway && aspect > 3.2) return std::nullopt;
     Room room;
     room.id = static_cast<int>(i);
     room.type = rooms[i].type;
-    room.polygon = {{cmToM(r.x0), cmToM(r.y0)}, {cmToM(r.x1), cmToM(r.y0)},
-                    {cmToM(r.x1), cmToM(r.y1)}, {cmToM(r.x0), cmToM(r.y1)}};
+    room.polygon = {{cmToM(r.x0), cmToM(r.y0)},
+                    {cmToM(r.x1), cmToM(r.y0)},
+                    {cmToM(r.x1), cmToM(r.y1)},
+                    {cmToM(r.x0), cmToM(r.y1)}};
     plan.rooms.push_back(room);
     plan.rects.push_back(r);
     area += r.areaM2();
@@ -418,7 +427,9 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   const int n = static_cast<int>(plan.rooms.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  std::function<int(int)> find = [&](int x) {
+    return parent[x] == x ? x : parent[x] = find(parent[x]);
+  };
   std::vector<int> door_walls;
   std::set<std::pair<int, int>> connected_pairs;
   auto connect = [&](const Adjacency& e) {
@@ -467,7 +478,8 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     for (const auto& wall : plan.walls) {
       const int inside = wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1];
       const bool exterior = wall.rooms[0] < 0 || wall.rooms[1] < 0;
-      if (exterior && plan.rooms[inside].type == type && wall.length() >= 1.5) ids.push_back(wall.id);
+      if (exterior && plan.rooms[inside].type == type && wall.length() >= 1.5)
+        ids.push_back(wall.id);
     }
     return ids;
   };
@@ -487,14 +499,16 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     // Local x across the wall, y along it.
     fixture.yaw_rad = core::wrapAngle(std::atan2(dir.y(), dir.x()) + 0.5 * M_PI);
     const double depth = type == OpeningType::kDoor ? 0.05 : 0.03;
-    fixture.size = {depth, std::round((end - start) * 1e4) * 1e-4, std::round((top - bottom) * 1e4) * 1e-4};
+    fixture.size = {depth, std::round((end - start) * 1e4) * 1e-4,
+                    std::round((top - bottom) * 1e4) * 1e-4};
     fixture.parts = {{Eigen::Vector3d::Zero(), fixture.size}};
     fixture.color = type == OpeningType::kDoor ? std::array<int, 3>{120, 80, 50}
                                                : std::array<int, 3>{170, 210, 235};
     plan.fixtures.push_back(fixture);
   };
   {
-    Wall& wall = plan.walls[entry_walls[rng.uniformInt(0, static_cast<int>(entry_walls.size()) - 1)]];
+    Wall& wall =
+        plan.walls[entry_walls[rng.uniformInt(0, static_cast<int>(entry_walls.size()) - 1)]];
     const double width = 0.95;
     const double lo = door_margin, hi = wall.length() - door_margin - width;
     const double start = 0.01 * toCm(rng.uniform(lo, std::max(lo, hi)));
@@ -504,7 +518,8 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   for (auto& wall : plan.walls) {
     if ((wall.rooms[0] >= 0 && wall.rooms[1] >= 0) || !wall.openings.empty()) continue;
     const RoomType type = plan.rooms[wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1]].type;
-    if (type == RoomType::kCloset || type == RoomType::kHallway || type == RoomType::kLaundry) continue;
+    if (type == RoomType::kCloset || type == RoomType::kHallway || type == RoomType::kLaundry)
+      continue;
     const double len = wall.length();
     if (len < 1.8 || !rng.bernoulli(type == RoomType::kBathroom ? 0.5 : 0.85)) continue;
     const int count = len > 4.5 ? 2 : 1;

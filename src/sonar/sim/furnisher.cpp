@@ -23,7 +23,8 @@ double round3(double v) { return std::round(v * 1e3) * 1e-3; }
 ObjectPart box(const Vector3d& size, double x0, double x1, double y0, double y1, double z0,
                double z1) {
   ObjectPart part;
-  part.center = {round4(0.5 * (x0 + x1)), round4(0.5 * (y0 + y1)), round4(0.5 * (z0 + z1) - 0.5 * size.z())};
+  part.center = {round4(0.5 * (x0 + x1)), round4(0.5 * (y0 + y1)),
+                 round4(0.5 * (z0 + z1) - 0.5 * size.z())};
   part.size = {round4(x1 - x0), round4(y1 - y0), round4(z1 - z0)};
   return part;
 }
@@ -42,7 +43,8 @@ double seatHeight(const std::string& shape, const Vector3d& s) {
 
 std::optional<Surface> supportSurface(const std::string& shape, const Vector3d& s) {
   const double hx = 0.5 * s.x(), hy = 0.5 * s.y();
-  if (shape == "box" || shape == "table" || shape == "stool") return Surface{-hx, hx, -hy, hy, s.z()};
+  if (shape == "box" || shape == "table" || shape == "stool")
+    return Surface{-hx, hx, -hy, hy, s.z()};
   if (shape == "chair") return Surface{-hx + 0.05, hx, -hy, hy, seatHeight(shape, s)};
   if (shape == "sofa") {
     const double arm = std::min(0.18, 0.12 * s.y()), back = std::min(0.22, 0.25 * s.x());
@@ -162,7 +164,7 @@ namespace {
 struct Side {
   Vector2d a, dir, normal;  // start, unit direction, inward normal
   double length = 0.0;
-  double depth = 0.0;  // free distance to the opposite side [m]
+  double depth = 0.0;                                     // free distance to the opposite side [m]
   std::vector<std::pair<double, double>> doors, windows;  // spans along the side [m]
 };
 
@@ -271,7 +273,8 @@ class RoomFurnisher {
     o.yaw_rad = core::wrapAngle(yaw);
     o.size = size;
     o.parts = shapeParts(kind.shape, size);
-    for (int c = 0; c < 3; ++c) o.color[c] = std::clamp(kind.color[c] + rng_.uniformInt(-14, 14), 0, 255);
+    for (int c = 0; c < 3; ++c)
+      o.color[c] = std::clamp(kind.color[c] + rng_.uniformInt(-14, 14), 0, 255);
     return o;
   }
 
@@ -284,7 +287,8 @@ class RoomFurnisher {
   // Collision rules: parts never interpenetrate; floor objects keep out of door zones and keep
   // the clearance free-standing neighbours ask for; `ignore_clearance_of` is a parent whose
   // reserved space the object may use (chairs around their table).
-  bool fits(const SceneObject& o, bool on_floor, double clearance_m, int ignore_clearance_of) const {
+  bool fits(const SceneObject& o, bool on_floor, double clearance_m,
+            int ignore_clearance_of) const {
     if (!insideRoom(o)) return false;
     const OrientedBox env = o.envelope();
     if (on_floor) {
@@ -306,9 +310,8 @@ class RoomFurnisher {
       }
       if (on_floor && other.on_floor && other.object.room_id == o.room_id &&
           other.object.id != ignore_clearance_of) {
-        const double need = std::max(clearance_m, other.kind->place == PlaceMode::kFree
-                                                       ? other.kind->clearance_m
-                                                       : 0.02);
+        const double need = std::max(
+            clearance_m, other.kind->place == PlaceMode::kFree ? other.kind->clearance_m : 0.02);
         if (core::footprintsOverlap(env, oenv, need)) return false;
       }
     }
@@ -344,9 +347,10 @@ class RoomFurnisher {
         z = rng_.uniform(kind.height_m.lo, kind.height_m.hi);
         if (z + 0.5 * size.z() > 2.4) z = 2.4 - 0.5 * size.z();
       }
-      const Vector2d c = side.a + (0.5 * (u0 + u1)) * side.dir + (0.5 * size.x() + 0.005) * side.normal;
-      const SceneObject o = makeObject(kind, size, {c.x(), c.y(), z},
-                                       std::atan2(side.normal.y(), side.normal.x()));
+      const Vector2d c =
+          side.a + (0.5 * (u0 + u1)) * side.dir + (0.5 * size.x() + 0.005) * side.normal;
+      const SceneObject o =
+          makeObject(kind, size, {c.x(), c.y(), z}, std::atan2(side.normal.y(), side.normal.x()));
       if (!fits(o, !hung, 0.02, -1)) continue;
       commit(o, kind, !hung, -1);
       return;
@@ -387,7 +391,8 @@ class RoomFurnisher {
     const auto parents = parentsInRoom(kind);
     if (parents.empty()) return;
     for (int attempt = 0; attempt < 30; ++attempt) {
-      const PlacedObject& parent = *parents[rng_.uniformInt(0, static_cast<int>(parents.size()) - 1)];
+      const PlacedObject& parent =
+          *parents[rng_.uniformInt(0, static_cast<int>(parents.size()) - 1)];
       const auto surface = supportSurface(parent.kind->shape, parent.object.size);
       if (!surface) return;
       const Vector3d size = drawSize(kind);
@@ -413,7 +418,8 @@ class RoomFurnisher {
     const auto parents = parentsInRoom(kind);
     if (parents.empty()) return;
     for (int attempt = 0; attempt < 30; ++attempt) {
-      const PlacedObject& parent = *parents[rng_.uniformInt(0, static_cast<int>(parents.size()) - 1)];
+      const PlacedObject& parent =
+          *parents[rng_.uniformInt(0, static_cast<int>(parents.size()) - 1)];
       const auto& po = parent.object;
       const Vector3d size = drawSize(kind);
       double lx = 0.0, ly = 0.0, yaw = po.yaw_rad;
@@ -437,7 +443,8 @@ class RoomFurnisher {
         // Chairs tuck under a desk or table top; stools stop short of a solid counter.
         const double tuck = parent.kind->shape == "table" ? 0.12 : -0.03;
         lx = px + 0.5 * size.x() - tuck;
-        ly = rng_.uniform(-py + 0.5 * size.y(), std::max(-py + 0.5 * size.y(), py - 0.5 * size.y()));
+        ly =
+            rng_.uniform(-py + 0.5 * size.y(), std::max(-py + 0.5 * size.y(), py - 0.5 * size.y()));
         yaw = po.yaw_rad + M_PI;
       } else {  // beside: same wall, left or right of the parent, flush with its back
         const double sign = rng_.bernoulli(0.5) ? 1.0 : -1.0;
@@ -472,8 +479,8 @@ std::vector<PlacedObject> furnish(const FloorPlan& plan, Rng& rng, const HousePr
     for (const auto& entry : priors.room_types.at(room.type).objects) {
       if (!rng.bernoulli(entry.p)) continue;
       const bool excluded = std::any_of(placed.begin(), placed.end(), [&](const PlacedObject& p) {
-        return p.object.room_id == room.id &&
-               std::find(entry.unless.begin(), entry.unless.end(), p.kind->name) != entry.unless.end();
+        return p.object.room_id == room.id && std::find(entry.unless.begin(), entry.unless.end(),
+                                                        p.kind->name) != entry.unless.end();
       });
       if (excluded) continue;
       const int count = rng.uniformInt(entry.count_min, entry.count_max);

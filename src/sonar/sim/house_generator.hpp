@@ -11,9 +11,9 @@ namespace sonar::sim {
 
 /// Knobs of the procedural house generator (docs/house-generator.md).
 struct HouseGeneratorConfig {
-  int min_rooms = 4;     ///< Fewest rooms (hallway included).
-  int max_rooms = 14;    ///< Most rooms (hallway included).
-  int max_attempts = 40; ///< Floor plans tried before giving up (each attempt is seeded).
+  int min_rooms = 4;      ///< Fewest rooms (hallway included).
+  int max_rooms = 14;     ///< Most rooms (hallway included).
+  int max_attempts = 40;  ///< Floor plans tried before giving up (each attempt is seeded).
   NavigabilityConfig navigability;
   ViewPointConfig view_points = [] {
     ViewPointConfig c;

@@ -39,7 +39,8 @@ struct Reader {
   Range range(const YAML::Node& node, const std::string& path, double min_allowed = 0.0) const {
     if (!node.IsSequence() || node.size() != 2) fail(path, "expected [min, max]");
     Range r{number(node[0], path), number(node[1], path)};
-    if (r.lo > r.hi || r.lo < min_allowed) fail(path, "expected min <= max, both >= " + std::to_string(min_allowed));
+    if (r.lo > r.hi || r.lo < min_allowed)
+      fail(path, "expected min <= max, both >= " + std::to_string(min_allowed));
     return r;
   }
   RoomType roomType(const std::string& name, const std::string& path) const {
@@ -79,8 +80,8 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
   for (std::size_t i = 0; i < always.size(); ++i) {
     pg.always.push_back(rd.roomType(always[i].as<std::string>(), "program.always"));
   }
-  pg.hallway_from_rooms = rd.integer(rd.need(program, "hallway_from_rooms", "program"),
-                                     "program.hallway_from_rooms");
+  pg.hallway_from_rooms =
+      rd.integer(rd.need(program, "hallway_from_rooms", "program"), "program.hallway_from_rooms");
   for (const auto& item : rd.need(program, "extra_weights", "program")) {
     const std::string name = item.first.as<std::string>();
     pg.extra_weights[rd.roomType(name, "program.extra_weights." + name)] =
@@ -91,14 +92,22 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     pg.extra_caps[rd.roomType(name, "program.extra_caps." + name)] =
         rd.integer(item.second, "program.extra_caps." + name);
   }
-  pg.corridor_width_m = rd.range(rd.need(program, "corridor_width_m", "program"), "program.corridor_width_m", 0.9);
-  pg.band_depth_m = rd.range(rd.need(program, "band_depth_m", "program"), "program.band_depth_m", 1.0);
-  pg.wall_height_m = rd.range(rd.need(program, "wall_height_m", "program"), "program.wall_height_m", 2.2);
-  pg.exterior_wall_thickness_m = rd.number(rd.need(program, "exterior_wall_thickness_m", "program"), "program.exterior_wall_thickness_m");
-  pg.interior_wall_thickness_m = rd.number(rd.need(program, "interior_wall_thickness_m", "program"), "program.interior_wall_thickness_m");
-  pg.door_width_m = rd.range(rd.need(program, "door_width_m", "program"), "program.door_width_m", 0.5);
-  pg.door_height_m = rd.number(rd.need(program, "door_height_m", "program"), "program.door_height_m");
-  pg.floor_area_m2 = rd.range(rd.need(program, "floor_area_m2", "program"), "program.floor_area_m2", 1.0);
+  pg.corridor_width_m =
+      rd.range(rd.need(program, "corridor_width_m", "program"), "program.corridor_width_m", 0.9);
+  pg.band_depth_m =
+      rd.range(rd.need(program, "band_depth_m", "program"), "program.band_depth_m", 1.0);
+  pg.wall_height_m =
+      rd.range(rd.need(program, "wall_height_m", "program"), "program.wall_height_m", 2.2);
+  pg.exterior_wall_thickness_m = rd.number(rd.need(program, "exterior_wall_thickness_m", "program"),
+                                           "program.exterior_wall_thickness_m");
+  pg.interior_wall_thickness_m = rd.number(rd.need(program, "interior_wall_thickness_m", "program"),
+                                           "program.interior_wall_thickness_m");
+  pg.door_width_m =
+      rd.range(rd.need(program, "door_width_m", "program"), "program.door_width_m", 0.5);
+  pg.door_height_m =
+      rd.number(rd.need(program, "door_height_m", "program"), "program.door_height_m");
+  pg.floor_area_m2 =
+      rd.range(rd.need(program, "floor_area_m2", "program"), "program.floor_area_m2", 1.0);
 
   for (const auto& item : rd.need(root, "room_types", "")) {
     const std::string name = item.first.as<std::string>();
@@ -120,10 +129,12 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     const std::string path = "kinds." + kind.name;
     const YAML::Node& k = item.second;
     kind.category = rd.need(k, "category", path).as<std::string>();
-    if (!core::labelId(kind.category)) rd.fail(path + ".category", "unknown category '" + kind.category + "'");
+    if (!core::labelId(kind.category))
+      rd.fail(path + ".category", "unknown category '" + kind.category + "'");
     kind.shape = rd.need(k, "shape", path).as<std::string>();
     const YAML::Node size = rd.need(k, "size_m", path);
-    if (!size.IsSequence() || size.size() != 3) rd.fail(path + ".size_m", "expected 3 [min, max] ranges");
+    if (!size.IsSequence() || size.size() != 3)
+      rd.fail(path + ".size_m", "expected 3 [min, max] ranges");
     for (std::size_t a = 0; a < 3; ++a) {
       kind.size_m[a] = rd.range(size[a], path + ".size_m[" + std::to_string(a) + "]", 0.005);
     }
@@ -133,8 +144,10 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     }
     const bool needs_parent = kind.place == PlaceMode::kOn || kind.place == PlaceMode::kAround ||
                               kind.place == PlaceMode::kFront || kind.place == PlaceMode::kBeside;
-    if (needs_parent && kind.parents.empty()) rd.fail(path + ".parent", "placement needs a parent list");
-    if (kind.place == PlaceMode::kHung) kind.height_m = rd.range(rd.need(k, "height_m", path), path + ".height_m");
+    if (needs_parent && kind.parents.empty())
+      rd.fail(path + ".parent", "placement needs a parent list");
+    if (kind.place == PlaceMode::kHung)
+      kind.height_m = rd.range(rd.need(k, "height_m", path), path + ".height_m");
     if (k["clearance_m"]) kind.clearance_m = rd.number(k["clearance_m"], path + ".clearance_m");
     const YAML::Node color = rd.need(k, "color", path);
     if (!color.IsSequence() || color.size() != 3) rd.fail(path + ".color", "expected [r, g, b]");
@@ -143,7 +156,8 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
   }
   for (const auto& [name, kind] : priors.kinds) {
     for (const auto& parent : kind.parents) {
-      if (!priors.kinds.count(parent)) rd.fail("kinds." + name + ".parent", "unknown kind '" + parent + "'");
+      if (!priors.kinds.count(parent))
+        rd.fail("kinds." + name + ".parent", "unknown kind '" + parent + "'");
     }
   }
 

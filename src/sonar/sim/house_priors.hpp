@@ -23,12 +23,12 @@ struct Range {
 struct FurnitureKind {
   std::string name;
   std::string category;
-  std::string shape;                ///< Part template: box, table, chair, sofa, bed, ...
-  std::array<Range, 3> size_m;      ///< Depth (x), width (y), height (z) ranges [m].
+  std::string shape;            ///< Part template: box, table, chair, sofa, bed, ...
+  std::array<Range, 3> size_m;  ///< Depth (x), width (y), height (z) ranges [m].
   PlaceMode place = PlaceMode::kWall;
-  std::vector<std::string> parents; ///< Kinds it goes on / around / in front of / beside.
-  Range height_m;                   ///< Centre height for hung kinds [m].
-  double clearance_m = 0.6;         ///< Free-standing clearance to walls and furniture [m].
+  std::vector<std::string> parents;  ///< Kinds it goes on / around / in front of / beside.
+  Range height_m;                    ///< Centre height for hung kinds [m].
+  double clearance_m = 0.6;          ///< Free-standing clearance to walls and furniture [m].
   std::array<int, 3> color = {128, 128, 128};
 };
 

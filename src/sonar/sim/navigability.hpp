@@ -12,10 +12,10 @@ namespace sonar::sim {
 
 /// Agent body and grid used to decide where the agent can stand (DESIGN.md §2).
 struct NavigabilityConfig {
-  double cell_size_m = 0.05;         ///< Navigability grid cell [m].
-  double agent_radius_m = 0.18;      ///< Body cylinder radius [m].
-  double agent_height_m = 0.88;      ///< Body cylinder height [m].
-  double floor_clearance_m = 0.02;   ///< Solids entirely below this height (rugs) do not block [m].
+  double cell_size_m = 0.05;        ///< Navigability grid cell [m].
+  double agent_radius_m = 0.18;     ///< Body cylinder radius [m].
+  double agent_height_m = 0.88;     ///< Body cylinder height [m].
+  double floor_clearance_m = 0.02;  ///< Solids entirely below this height (rugs) do not block [m].
 };
 
 /// Continuous collision queries for the agent's body: the body fits at a position when its
@@ -52,9 +52,9 @@ struct NavGrid {
   using IntLayer = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   core::GridGeometry geometry;
-  ByteLayer navigable;   ///< 1 where the body fits at the cell centre, else 0.
-  IntLayer room;         ///< Room id under the cell centre, -1 outside every room.
-  IntLayer component;    ///< 4-connected component of navigable cells, -1 where not navigable.
+  ByteLayer navigable;  ///< 1 where the body fits at the cell centre, else 0.
+  IntLayer room;        ///< Room id under the cell centre, -1 outside every room.
+  IntLayer component;   ///< 4-connected component of navigable cells, -1 where not navigable.
   std::vector<int> component_sizes;  ///< Cells per component.
   int largest_component = -1;        ///< Index of the biggest component (-1 if none).
 

@@ -55,9 +55,9 @@ core::OrientedBox SceneObject::envelope() const {
 core::OrientedBox SceneObject::partBox(const ObjectPart& part) const {
   const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
   core::OrientedBox box;
-  box.center = position + Eigen::Vector3d(c * part.center.x() - s * part.center.y(),
-                                          s * part.center.x() + c * part.center.y(),
-                                          part.center.z());
+  box.center =
+      position + Eigen::Vector3d(c * part.center.x() - s * part.center.y(),
+                                 s * part.center.x() + c * part.center.y(), part.center.z());
   box.half_size = 0.5 * part.size;
   box.yaw_rad = yaw_rad;
   return box;

@@ -54,8 +54,7 @@ struct Opening {
   double bottom = 0.0;
   double top = 0.0;
   bool operator==(const Opening& o) const {
-    return type == o.type && start == o.start && end == o.end && bottom == o.bottom &&
-           top == o.top;
+    return type == o.type && start == o.start && end == o.end && bottom == o.bottom && top == o.top;
   }
 };
 
@@ -106,9 +105,9 @@ struct SceneObject {
   /// A part as a world-frame box.
   core::OrientedBox partBox(const ObjectPart& part) const;
   bool operator==(const SceneObject& o) const {
-    return id == o.id && category == o.category && room_id == o.room_id &&
-           position == o.position && yaw_rad == o.yaw_rad && size == o.size &&
-           parts == o.parts && color == o.color && support_id == o.support_id;
+    return id == o.id && category == o.category && room_id == o.room_id && position == o.position &&
+           yaw_rad == o.yaw_rad && size == o.size && parts == o.parts && color == o.color &&
+           support_id == o.support_id;
   }
 };
 

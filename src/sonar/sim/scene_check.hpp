@@ -20,9 +20,9 @@ struct SceneCheckConfig {
 /// navigable floor in one connected component) and every object has at least one view point.
 struct SceneCheckResult {
   bool valid = false;
-  std::vector<std::string> problems;      ///< One line per failed condition.
-  std::vector<int> view_point_counts;     ///< Per object, in scene.objects order.
-  double navigable_area_m2 = 0.0;         ///< Area of the main connected component.
+  std::vector<std::string> problems;   ///< One line per failed condition.
+  std::vector<int> view_point_counts;  ///< Per object, in scene.objects order.
+  double navigable_area_m2 = 0.0;      ///< Area of the main connected component.
 };
 
 SceneCheckResult checkScene(const Scene& scene, const SceneCheckConfig& config = {});

@@ -52,7 +52,8 @@ Wall readWall(const JsonReader& r, const std::set<int>& room_ids) {
   if (rooms.arraySize() != 2) rooms.fail("expected 2 room ids (-1 for outside)");
   for (std::size_t k = 0; k < 2; ++k) {
     const int id = rooms.at(k).integer();
-    if (id != -1 && room_ids.count(id) == 0) rooms.at(k).fail("unknown room id " + std::to_string(id));
+    if (id != -1 && room_ids.count(id) == 0)
+      rooms.at(k).fail("unknown room id " + std::to_string(id));
     wall.rooms[k] = id;
   }
   const auto openings = r.field("openings");

@@ -13,16 +13,26 @@ namespace sonar::sim {
 
 cv::Scalar roomTypeColor(RoomType type) {
   switch (type) {  // BGR pastels
-    case RoomType::kBedroom: return {230, 200, 190};
-    case RoomType::kBathroom: return {235, 225, 160};
-    case RoomType::kKitchen: return {170, 220, 245};
-    case RoomType::kLivingRoom: return {180, 230, 190};
-    case RoomType::kDiningRoom: return {160, 200, 235};
-    case RoomType::kOffice: return {215, 195, 225};
-    case RoomType::kHallway: return {215, 215, 215};
-    case RoomType::kLaundry: return {225, 235, 200};
-    case RoomType::kGym: return {190, 190, 240};
-    case RoomType::kCloset: return {200, 215, 225};
+    case RoomType::kBedroom:
+      return {230, 200, 190};
+    case RoomType::kBathroom:
+      return {235, 225, 160};
+    case RoomType::kKitchen:
+      return {170, 220, 245};
+    case RoomType::kLivingRoom:
+      return {180, 230, 190};
+    case RoomType::kDiningRoom:
+      return {160, 200, 235};
+    case RoomType::kOffice:
+      return {215, 195, 225};
+    case RoomType::kHallway:
+      return {215, 215, 215};
+    case RoomType::kLaundry:
+      return {225, 235, 200};
+    case RoomType::kGym:
+      return {190, 190, 240};
+    case RoomType::kCloset:
+      return {200, 215, 225};
   }
   return {255, 255, 255};
 }
@@ -49,7 +59,8 @@ void fillBox(cv::Mat& img, const Canvas& cv_, const core::OrientedBox& box, cons
 void centeredText(cv::Mat& img, const std::string& text, cv::Point at, double scale,
                   const cv::Scalar& color, int thickness) {
   int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
+  const cv::Size size =
+      cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
   const cv::Point origin(at.x - size.width / 2, at.y + size.height / 2);
   cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, thickness + 2,
               cv::LINE_AA);
@@ -70,7 +81,8 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
   for (const auto& room : scene.rooms) {
     std::vector<cv::Point> pts;
     for (const auto& p : room.polygon) pts.push_back(canvas.px(p));
-    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, roomTypeColor(room.type), cv::LINE_AA);
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, roomTypeColor(room.type),
+                 cv::LINE_AA);
   }
   // Floor the body cannot stand on, shaded darker: what is left bright is navigable.
   const auto& g = grid.geometry;
@@ -115,7 +127,8 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
         top_left.x() = std::min(top_left.x(), p.x());
         top_left.y() = std::max(top_left.y(), p.y());
       }
-      const std::string label = std::string(roomTypeName(room.type)) + " #" + std::to_string(room.id);
+      const std::string label =
+          std::string(roomTypeName(room.type)) + " #" + std::to_string(room.id);
       const cv::Point at = canvas.px(top_left) + cv::Point(10, 22);
       cv::putText(img, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 3, cv::LINE_AA);
       cv::putText(img, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 120}, 1, cv::LINE_AA);

@@ -74,9 +74,8 @@ std::vector<Eigen::Vector2d> objectViewPoints(const SceneObject& object, const N
   // Look at the largest parts (most of what a camera sees of an object).
   std::vector<core::OrientedBox> parts;
   for (const auto& part : object.parts) parts.push_back(object.partBox(part));
-  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) {
-    return a.half_size.prod() > b.half_size.prod();
-  });
+  std::sort(parts.begin(), parts.end(),
+            [](const auto& a, const auto& b) { return a.half_size.prod() > b.half_size.prod(); });
   if (parts.size() > 3) parts.resize(3);
   std::vector<std::pair<Eigen::Vector3d, const core::OrientedBox*>> targets;
   for (const auto& part : parts) {

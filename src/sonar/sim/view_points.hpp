@@ -13,11 +13,11 @@ namespace sonar::sim {
 /// `max_distance_m` of the object's footprint from which part of the object is visible at
 /// camera height, inside the camera's vertical field of view (the agent may turn to any yaw).
 struct ViewPointConfig {
-  double max_distance_m = 1.0;   ///< From the object's footprint [m].
-  double camera_height_m = 0.88; ///< Eye height above the floor [m].
-  double hfov_deg = 79.0;        ///< Horizontal field of view [deg].
-  double aspect = 640.0 / 480.0; ///< Image width / height; gives the vertical FOV.
-  int stride_cells = 1;          ///< Test every n-th cell in x and y (1: all cells).
+  double max_distance_m = 1.0;      ///< From the object's footprint [m].
+  double camera_height_m = 0.88;    ///< Eye height above the floor [m].
+  double hfov_deg = 79.0;           ///< Horizontal field of view [deg].
+  double aspect = 640.0 / 480.0;    ///< Image width / height; gives the vertical FOV.
+  int stride_cells = 1;             ///< Test every n-th cell in x and y (1: all cells).
   bool main_component_only = true;  ///< Keep only cells reachable in the main component.
 };
 
