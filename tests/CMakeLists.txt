@@ -5,6 +5,7 @@ function(sonar_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main sonar_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SONAR_BINARY="$<TARGET_FILE:sonar>")

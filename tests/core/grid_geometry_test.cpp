@@ -5,14 +5,12 @@
 #include <cstdlib>
 
 #include "sonar/core/rng.hpp"
+#include "test_util.hpp"
 
 namespace sonar::core {
 namespace {
 
-std::uint64_t testSeed() {
-  const char* env = std::getenv("SONAR_TEST_SEED");
-  return env ? std::strtoull(env, nullptr, 10) : 12345;
-}
+using sonar::test::testSeed;
 
 TEST(GridGeometry, IndexOfPositionIsIdentity) {
   const auto seed = testSeed();

@@ -3,18 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "sonar/core/error.hpp"
+#include "test_util.hpp"
 
 namespace sonar::core {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using sonar::test::errorOf;
 
 TEST(JsonReader, ErrorsNameFileAndField) {
   const auto j = nlohmann::json::parse(R"({"objects": [{}, {}, {}, {"size": [1, -2, 3]}]})");

@@ -7,18 +7,12 @@
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
+#include "test_util.hpp"
 
 namespace sonar::sim {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using sonar::test::errorOf;
 
 TEST(HousePriors, EmbeddedTableCoversEveryGoalCategoryAndRoomType) {
   const HousePriors& p = defaultHousePriors();

@@ -6,19 +6,13 @@
 
 #include "sonar/core/error.hpp"
 #include "sonar/sim/house_generator.hpp"
+#include "test_util.hpp"
 #include "test_worlds.hpp"
 
 namespace sonar::sim {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using sonar::test::errorOf;
 
 const Scene& house() {
   static const Scene kHouse = generateHouse(3, {});

@@ -7,13 +7,11 @@
 #include <vector>
 
 #include "sonar/sim/scene.hpp"
+#include "test_util.hpp"
 
 namespace sonar::sim::test {
 
-inline std::uint64_t testSeed(std::uint64_t fallback = 2024) {
-  const char* env = std::getenv("SONAR_TEST_SEED");
-  return env ? std::strtoull(env, nullptr, 10) : fallback;
-}
+using sonar::test::testSeed;
 
 /// Walls along every edge of a counter-clockwise polygon (room on the left of each wall).
 inline std::vector<Wall> wallsAround(const std::vector<Eigen::Vector2d>& poly, int room_id,

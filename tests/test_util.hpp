@@ -1,0 +1,30 @@
+#pragma once
+
+// Helpers shared by the test binaries.
+
+#include <cstdint>
+#include <cstdlib>
+#include <functional>
+#include <string>
+
+#include "sonar/core/error.hpp"
+
+namespace sonar::test {
+
+/// Message of the core::InputError `f` throws, or "(no error)".
+inline std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// Seed for property tests: SONAR_TEST_SEED when set, else `fallback`. Print it on failure.
+inline std::uint64_t testSeed(std::uint64_t fallback = 2024) {
+  const char* env = std::getenv("SONAR_TEST_SEED");
+  return env ? std::strtoull(env, nullptr, 10) : fallback;
+}
+
+}  // namespace sonar::test
