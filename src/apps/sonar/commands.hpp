@@ -14,6 +14,9 @@ using Action = std::function<int()>;
 /// Registers `sonar scene ...` and `sonar demo`; the chosen command stores its action.
 void addSceneCommands(CLI::App& app, Action& action);
 
+/// Registers `sonar render` and `sonar bench render`.
+void addRenderCommands(CLI::App& app, Action& action);
+
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
 

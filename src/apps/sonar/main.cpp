@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   sonar::apps::Action action;
   sonar::apps::addSceneCommands(app, action);
+  sonar::apps::addRenderCommands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,20 +4,27 @@ configure_file(embedded_priors.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_prior
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml)
 
+find_package(embree 3 REQUIRED)
+
 add_library(sonar_sim
+  agent_body.cpp
   floor_plan.cpp
+  frame_io.cpp
   furnisher.cpp
   geodesic.cpp
   house_generator.cpp
   house_priors.cpp
   navigability.cpp
+  renderer.cpp
   scene.cpp
   scene_check.cpp
   scene_io.cpp
+  scene_mesh.cpp
+  simulator.cpp
   topdown.cpp
   view_points.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp)
 add_library(sonar::sim ALIAS sonar_sim)
 target_link_libraries(sonar_sim
   PUBLIC sonar::core opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp sonar_warnings)
+  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp embree Threads::Threads sonar_warnings)

@@ -381,7 +381,7 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   transformPlan(rooms, rng.uniformInt(0, 3), rng.bernoulli(0.5));
 
   FloorPlan plan;
-  plan.wall_height_m = 0.01 * toCm(rng.uniform(program.wall_height_m.lo, program.wall_height_m.hi));
+  plan.wall_height_m = toCm(rng.uniform(program.wall_height_m.lo, program.wall_height_m.hi)) / 100.0;
   double area = 0.0;
   for (std::size_t i = 0; i < rooms.size(); ++i) {
     const auto& r = rooms[i].rect;
@@ -466,9 +466,9 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   for (int wall_id : door_walls) {
     Wall& wall = plan.walls[wall_id];
     if (!wall.openings.empty()) continue;
-    const double width = 0.01 * toCm(rng.uniform(program.door_width_m.lo, program.door_width_m.hi));
+    const double width = toCm(rng.uniform(program.door_width_m.lo, program.door_width_m.hi)) / 100.0;
     const double lo = door_margin, hi = wall.length() - door_margin - width;
-    const double start = 0.01 * toCm(rng.uniform(lo, std::max(lo, hi)));
+    const double start = toCm(rng.uniform(lo, std::max(lo, hi))) / 100.0;
     wall.openings.push_back({OpeningType::kDoor, start, start + width, 0.0, program.door_height_m});
   }
 
@@ -511,7 +511,7 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
         plan.walls[entry_walls[rng.uniformInt(0, static_cast<int>(entry_walls.size()) - 1)]];
     const double width = 0.95;
     const double lo = door_margin, hi = wall.length() - door_margin - width;
-    const double start = 0.01 * toCm(rng.uniform(lo, std::max(lo, hi)));
+    const double start = toCm(rng.uniform(lo, std::max(lo, hi))) / 100.0;
     add_fixture(wall, OpeningType::kDoor, start, start + width, 0.0, program.door_height_m);
   }
   // Windows on exterior walls of rooms that have them.
@@ -524,10 +524,10 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     if (len < 1.8 || !rng.bernoulli(type == RoomType::kBathroom ? 0.5 : 0.85)) continue;
     const int count = len > 4.5 ? 2 : 1;
     const double slot = len / count;
-    const double width = 0.01 * toCm(rng.uniform(0.8, std::min(1.6, slot - 0.8)));
+    const double width = toCm(rng.uniform(0.8, std::min(1.6, slot - 0.8))) / 100.0;
     const double sill = type == RoomType::kBathroom ? 1.3 : 0.9;
     for (int k = 0; k < count; ++k) {
-      const double start = 0.01 * toCm(k * slot + 0.5 * (slot - width));
+      const double start = toCm(k * slot + 0.5 * (slot - width)) / 100.0;
       add_fixture(wall, OpeningType::kWindow, start, start + width, sill, 2.1);
     }
   }

@@ -35,6 +35,6 @@ struct FloorPlan {
 std::optional<FloorPlan> makeFloorPlan(int n_rooms, core::Rng& rng, const HousePriors& priors);
 
 /// Centimetres to metres.
-inline double cmToM(int cm) { return 0.01 * cm; }
+inline double cmToM(int cm) { return cm / 100.0; }
 
 }  // namespace sonar::sim::detail

@@ -1,0 +1,237 @@
+// The only file that calls Embree (rtc*).
+
+#include "sonar/sim/renderer.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sonar/sim/scene_mesh.hpp"
+
+namespace sonar::sim {
+
+namespace {
+
+constexpr int kPacket = 8;  // rays per packet: 8 consecutive pixels of a row
+
+// Procedural pattern brightness at a world point: tiles with grout, planks with seams and
+// alternating tone, a dark skirting band at the foot of walls.
+float patternShade(SurfacePattern pattern, SurfaceKind kind, const Eigen::Vector3f& p) {
+  switch (pattern) {
+    case SurfacePattern::kPlain:
+      return 1.0f;
+    case SurfacePattern::kTiles: {
+      const float tile = kind == SurfaceKind::kFloor ? 0.30f : 0.20f;
+      const float u = kind == SurfaceKind::kFloor ? p.x() : p.x() + p.y();
+      const float v = kind == SurfaceKind::kFloor ? p.y() : p.z();
+      const float fu = u / tile - std::floor(u / tile), fv = v / tile - std::floor(v / tile);
+      const bool grout = fu < 0.05f || fv < 0.05f;
+      const bool alt = (static_cast<int>(std::floor(u / tile)) + static_cast<int>(std::floor(v / tile))) & 1;
+      return grout ? 0.70f : (alt ? 0.95f : 1.05f);
+    }
+    case SurfacePattern::kPlanks: {
+      const float width = 0.16f;
+      const float v = p.y() / width;
+      const int row = static_cast<int>(std::floor(v));
+      const float fv = v - std::floor(v);
+      const float offset = 0.37f * static_cast<float>(row & 3);
+      const float u = (p.x() + offset) / 1.2f;
+      const float fu = u - std::floor(u);
+      if (fv < 0.06f || fu < 0.01f) return 0.72f;
+      return 0.92f + 0.05f * static_cast<float>((row * 7) % 3);
+    }
+    case SurfacePattern::kSkirting:
+      return p.z() < 0.09f ? 0.55f : 1.0f;
+  }
+  return 1.0f;
+}
+
+// Linear light to display (gamma 2.2) through a table: pow() per channel costs more than the ray.
+constexpr int kGammaSteps = 4096;
+const std::array<std::uint8_t, kGammaSteps + 1>& gammaTable() {
+  static const auto kTable = [] {
+    std::array<std::uint8_t, kGammaSteps + 1> t{};
+    for (int i = 0; i <= kGammaSteps; ++i) {
+      t[i] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(i / double(kGammaSteps), 1.0 / 2.2)));
+    }
+    return t;
+  }();
+  return kTable;
+}
+
+std::uint8_t toByte(float v) {
+  return gammaTable()[static_cast<int>(std::clamp(v, 0.0f, 1.0f) * kGammaSteps + 0.5f)];
+}
+
+float toLinear(float srgb) { return std::pow(srgb, 2.2f); }
+
+}  // namespace
+
+struct Renderer::Impl {
+  RendererConfig config;
+  core::CameraIntrinsics k;
+  SceneMesh mesh;
+  std::vector<Eigen::Vector3f> linear_albedo;  // per surface
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<float> ray_x, ray_y;  // optical-frame ray offsets per column / row
+  Eigen::Vector3f light;
+
+  void renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin, int row_step) const;
+};
+
+Renderer::Renderer(const Scene& scene, const RendererConfig& config) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.config = config;
+  m.k = core::CameraIntrinsics::fromConfig(config.camera);
+  if (m.k.width % kPacket != 0) {
+    throw std::invalid_argument("renderer: image width must be a multiple of " + std::to_string(kPacket));
+  }
+  m.mesh = buildSceneMesh(scene);
+  for (const auto& s : m.mesh.surfaces) {
+    m.linear_albedo.emplace_back(toLinear(s.albedo.x()), toLinear(s.albedo.y()), toLinear(s.albedo.z()));
+  }
+  m.light = config.light_direction.normalized().cast<float>();
+  m.device = rtcNewDevice("threads=1");
+  if (!m.device) throw std::runtime_error("renderer: Embree device creation failed");
+  m.scene = rtcNewScene(m.device);
+  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.mesh.vertices.size()));
+  for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i) {
+    vertices[3 * i + 0] = m.mesh.vertices[i].x();
+    vertices[3 * i + 1] = m.mesh.vertices[i].y();
+    vertices[3 * i + 2] = m.mesh.vertices[i].z();
+  }
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.mesh.triangles.size()));
+  for (std::size_t i = 0; i < m.mesh.triangles.size(); ++i) {
+    for (int c = 0; c < 3; ++c) indices[3 * i + c] = m.mesh.triangles[i][c];
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(m.scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(m.scene);
+
+  for (int c = 0; c < m.k.width; ++c) m.ray_x.push_back(static_cast<float>((c + 0.5 - m.k.cx) / m.k.fx));
+  for (int r = 0; r < m.k.height; ++r) m.ray_y.push_back(static_cast<float>((r + 0.5 - m.k.cy) / m.k.fy));
+}
+
+Renderer::~Renderer() {
+  if (impl_) {
+    if (impl_->scene) rtcReleaseScene(impl_->scene);
+    if (impl_->device) rtcReleaseDevice(impl_->device);
+  }
+}
+
+const core::CameraIntrinsics& Renderer::intrinsics() const { return impl_->k; }
+const RendererConfig& Renderer::config() const { return impl_->config; }
+std::size_t Renderer::triangleCount() const { return impl_->mesh.triangles.size(); }
+
+void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin,
+                                int row_step) const {
+  const float cy = static_cast<float>(std::cos(pose.yaw_rad)), sy = static_cast<float>(std::sin(pose.yaw_rad));
+  // Camera axes in the world: forward along the heading, right, and down.
+  const Eigen::Vector3f forward(cy, sy, 0.0f), right(sy, -cy, 0.0f);
+  const Eigen::Vector3f origin(static_cast<float>(pose.position_m.x()),
+                               static_cast<float>(pose.position_m.y()),
+                               static_cast<float>(config.camera.height_m));
+  const float min_d = static_cast<float>(config.camera.min_depth_m);
+  const float max_d = static_cast<float>(config.camera.max_depth_m);
+  const float ambient = static_cast<float>(config.ambient);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(32) int valid[kPacket];
+  std::fill(valid, valid + kPacket, -1);
+  alignas(32) RTCRayHit8 rh;
+  const int width = k.width;
+  for (int row = row_begin; row < k.height; row += row_step) {
+    const float yd = ray_y[row];
+    for (int col0 = 0; col0 < width; col0 += kPacket) {
+      for (int i = 0; i < kPacket; ++i) {
+        // Forward component 1, so the hit distance t is the planar depth.
+        const Eigen::Vector3f d = forward + ray_x[col0 + i] * right - yd * Eigen::Vector3f::UnitZ();
+        rh.ray.org_x[i] = origin.x();
+        rh.ray.org_y[i] = origin.y();
+        rh.ray.org_z[i] = origin.z();
+        rh.ray.dir_x[i] = d.x();
+        rh.ray.dir_y[i] = d.y();
+        rh.ray.dir_z[i] = d.z();
+        rh.ray.tnear[i] = 0.0f;
+        rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+        rh.ray.time[i] = 0.0f;
+        rh.ray.mask[i] = 0xFFFFFFFFu;
+        rh.ray.id[i] = 0;
+        rh.ray.flags[i] = 0;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect8(valid, scene, &context, &rh);
+      for (int i = 0; i < kPacket; ++i) {
+        const int col = col0 + i;
+        const std::size_t px = static_cast<std::size_t>(row) * width + col;
+        if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+          f.depth.data[px] = max_d;
+          f.ground_truth.object_id.data[px] = -1;
+          f.ground_truth.room_id.data[px] = -1;
+          for (int c = 0; c < 3; ++c) f.rgb.data[3 * px + c] = 0;
+          continue;
+        }
+        const float t = rh.ray.tfar[i];
+        f.depth.data[px] = std::clamp(t, min_d, max_d);
+        const Surface& s = mesh.surfaces[mesh.triangle_surface[rh.hit.primID[i]]];
+        const bool is_object = s.kind == SurfaceKind::kObject;
+        f.ground_truth.object_id.data[px] = is_object ? s.object_id : -1;
+        f.ground_truth.room_id.data[px] = is_object ? -1 : s.room_id;
+        const Eigen::Vector3f dir(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
+        Eigen::Vector3f n(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
+        n.normalize();
+        if (n.dot(dir) > 0.0f) n = -n;  // shade the side facing the camera
+        const float lambert = ambient + (1.0f - ambient) * std::max(0.0f, n.dot(light));
+        const Eigen::Vector3f p = origin + t * dir;
+        const float shade = lambert * patternShade(s.pattern, s.kind, p);
+        const Eigen::Vector3f& a = linear_albedo[mesh.triangle_surface[rh.hit.primID[i]]];
+        f.rgb.data[3 * px + 0] = toByte(a.x() * shade);
+        f.rgb.data[3 * px + 1] = toByte(a.y() * shade);
+        f.rgb.data[3 * px + 2] = toByte(a.z() * shade);
+      }
+    }
+  }
+}
+
+void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads) const {
+  const Impl& m = *impl_;
+  const int w = m.k.width, h = m.k.height;
+  if (frame.rgb.width != w || frame.rgb.height != h) {
+    frame.rgb = core::ImageRgb8(w, h, 3);
+    frame.depth = core::ImageF32(w, h, 1);
+    frame.ground_truth.object_id = core::ImageI32(w, h, 1);
+    frame.ground_truth.room_id = core::ImageI32(w, h, 1);
+  }
+  const int n = std::max(1, threads > 0 ? threads : m.config.threads);
+  if (n == 1) {
+    m.renderRows(pose, frame, 0, 1);
+    return;
+  }
+  // Interleaved rows balance the load (floors are cheaper than cluttered rows).
+  std::vector<std::thread> workers;
+  for (int t = 1; t < n; ++t) workers.emplace_back([&, t] { m.renderRows(pose, frame, t, n); });
+  m.renderRows(pose, frame, 0, n);
+  for (auto& worker : workers) worker.join();
+}
+
+RenderedFrame Renderer::render(const core::Pose2& pose) const {
+  RenderedFrame frame;
+  render(pose, frame);
+  return frame;
+}
+
+}  // namespace sonar::sim

@@ -1,0 +1,188 @@
+#include "sonar/sim/scene_mesh.hpp"
+
+#include <cmath>
+
+namespace sonar::sim {
+
+namespace {
+
+Eigen::Vector3f rgb(int r, int g, int b) { return {r / 255.0f, g / 255.0f, b / 255.0f}; }
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+class MeshBuilder {
+ public:
+  explicit MeshBuilder(SceneMesh& mesh) : mesh_(mesh) {}
+
+  std::uint32_t addSurface(const Surface& s) {
+    mesh_.surfaces.push_back(s);
+    return static_cast<std::uint32_t>(mesh_.surfaces.size() - 1);
+  }
+
+  void addTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   std::uint32_t surface) {
+    const auto base = static_cast<std::uint32_t>(mesh_.vertices.size());
+    mesh_.vertices.push_back(a.cast<float>());
+    mesh_.vertices.push_back(b.cast<float>());
+    mesh_.vertices.push_back(c.cast<float>());
+    mesh_.triangles.push_back({base, base + 1, base + 2});
+    mesh_.triangle_surface.push_back(surface);
+  }
+
+  void addQuad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+               const Eigen::Vector3d& d, std::uint32_t surface) {
+    addTriangle(a, b, c, surface);
+    addTriangle(a, c, d, surface);
+  }
+
+  /// Box faces; `face_surface(k)` picks the surface of face k: 0 -x, 1 +x, 2 -y, 3 +y, 4 -z, 5 +z
+  /// (local axes of the box).
+  template <typename FaceSurface>
+  void addBox(const core::OrientedBox& box, FaceSurface face_surface) {
+    const double c = std::cos(box.yaw_rad), s = std::sin(box.yaw_rad);
+    const Eigen::Vector3d h = box.half_size;
+    auto corner = [&](double sx, double sy, double sz) {
+      const double lx = sx * h.x(), ly = sy * h.y();
+      return Eigen::Vector3d(box.center.x() + c * lx - s * ly, box.center.y() + s * lx + c * ly,
+                             box.center.z() + sz * h.z());
+    };
+    const auto p000 = corner(-1, -1, -1), p100 = corner(1, -1, -1), p110 = corner(1, 1, -1),
+               p010 = corner(-1, 1, -1), p001 = corner(-1, -1, 1), p101 = corner(1, -1, 1),
+               p111 = corner(1, 1, 1), p011 = corner(-1, 1, 1);
+    addQuad(p000, p010, p011, p001, face_surface(0));
+    addQuad(p100, p101, p111, p110, face_surface(1));
+    addQuad(p000, p001, p101, p100, face_surface(2));
+    addQuad(p010, p110, p111, p011, face_surface(3));
+    addQuad(p000, p100, p110, p010, face_surface(4));
+    addQuad(p001, p011, p111, p101, face_surface(5));
+  }
+
+ private:
+  SceneMesh& mesh_;
+};
+
+}  // namespace
+
+std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Eigen::Vector2d>& polygon) {
+  std::vector<int> idx(polygon.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  std::vector<std::array<int, 3>> tris;
+  std::size_t guard = 0;
+  while (idx.size() > 3 && guard++ < 10 * polygon.size() * polygon.size()) {
+    bool clipped = false;
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
+      if (cross(polygon[a], polygon[b], polygon[c]) <= 1e-12) continue;  // reflex or flat
+      bool contains = false;
+      for (int k : idx) {
+        if (k == a || k == b || k == c) continue;
+        const auto& p = polygon[k];
+        if (cross(polygon[a], polygon[b], p) >= 0 && cross(polygon[b], polygon[c], p) >= 0 &&
+            cross(polygon[c], polygon[a], p) >= 0) {
+          contains = true;
+          break;
+        }
+      }
+      if (contains) continue;
+      tris.push_back({a, b, c});
+      idx.erase(idx.begin() + static_cast<long>(i));
+      clipped = true;
+      break;
+    }
+    if (!clipped) break;  // degenerate input: keep what was clipped
+  }
+  if (idx.size() == 3) tris.push_back({idx[0], idx[1], idx[2]});
+  return tris;
+}
+
+Surface floorSurface(RoomType type, int room_id) {
+  Surface s;
+  s.kind = SurfaceKind::kFloor;
+  s.room_id = room_id;
+  switch (type) {
+    case RoomType::kBathroom: s.albedo = rgb(225, 230, 235); s.pattern = SurfacePattern::kTiles; break;
+    case RoomType::kKitchen: s.albedo = rgb(200, 185, 160); s.pattern = SurfacePattern::kTiles; break;
+    case RoomType::kLaundry: s.albedo = rgb(190, 195, 190); s.pattern = SurfacePattern::kTiles; break;
+    case RoomType::kBedroom: s.albedo = rgb(165, 120, 85); s.pattern = SurfacePattern::kPlanks; break;
+    case RoomType::kLivingRoom: s.albedo = rgb(150, 105, 70); s.pattern = SurfacePattern::kPlanks; break;
+    case RoomType::kDiningRoom: s.albedo = rgb(135, 95, 65); s.pattern = SurfacePattern::kPlanks; break;
+    case RoomType::kOffice: s.albedo = rgb(110, 110, 120); break;  // carpet
+    case RoomType::kHallway: s.albedo = rgb(175, 140, 105); s.pattern = SurfacePattern::kPlanks; break;
+    case RoomType::kGym: s.albedo = rgb(70, 75, 80); break;  // rubber floor
+    case RoomType::kCloset: s.albedo = rgb(150, 140, 130); break;
+  }
+  return s;
+}
+
+Surface wallSurface(RoomType type, int room_id) {
+  Surface s;
+  s.kind = SurfaceKind::kWall;
+  s.room_id = room_id;
+  s.pattern = SurfacePattern::kSkirting;
+  switch (type) {
+    case RoomType::kBathroom: s.albedo = rgb(180, 215, 225); s.pattern = SurfacePattern::kTiles; break;
+    case RoomType::kKitchen: s.albedo = rgb(240, 225, 170); break;
+    case RoomType::kLaundry: s.albedo = rgb(210, 225, 205); break;
+    case RoomType::kBedroom: s.albedo = rgb(200, 205, 235); break;
+    case RoomType::kLivingRoom: s.albedo = rgb(235, 225, 205); break;
+    case RoomType::kDiningRoom: s.albedo = rgb(230, 200, 175); break;
+    case RoomType::kOffice: s.albedo = rgb(215, 225, 215); break;
+    case RoomType::kHallway: s.albedo = rgb(225, 225, 220); break;
+    case RoomType::kGym: s.albedo = rgb(235, 190, 185); break;
+    case RoomType::kCloset: s.albedo = rgb(215, 210, 200); break;
+  }
+  return s;
+}
+
+SceneMesh buildSceneMesh(const Scene& scene) {
+  SceneMesh mesh;
+  MeshBuilder builder(mesh);
+  double ceiling = 0.0;
+  for (const auto& wall : scene.walls) ceiling = std::max(ceiling, wall.height);
+  if (ceiling <= 0.0) ceiling = 2.7;
+  for (const auto& room : scene.rooms) {
+    const auto floor = builder.addSurface(floorSurface(room.type, room.id));
+    Surface ceil;
+    ceil.kind = SurfaceKind::kCeiling;
+    ceil.room_id = room.id;
+    ceil.albedo = rgb(245, 245, 242);
+    const auto ceiling_surface = builder.addSurface(ceil);
+    for (const auto& t : triangulatePolygon(room.polygon)) {
+      auto at = [&](int i, double z) {
+        return Eigen::Vector3d(room.polygon[i].x(), room.polygon[i].y(), z);
+      };
+      builder.addTriangle(at(t[0], 0.0), at(t[1], 0.0), at(t[2], 0.0), floor);
+      builder.addTriangle(at(t[0], ceiling), at(t[2], ceiling), at(t[1], ceiling), ceiling_surface);
+    }
+  }
+  auto room_type = [&](int id) {
+    const Room* r = scene.findRoom(id);
+    return r ? r->type : RoomType::kHallway;
+  };
+  for (const auto& wall : scene.walls) {
+    // Local +y of a wall piece points to the wall's left side (rooms[0]).
+    const int left = wall.rooms[0], right = wall.rooms[1];
+    const int any = left >= 0 ? left : right;
+    const auto left_s = builder.addSurface(wallSurface(room_type(left >= 0 ? left : any), left >= 0 ? left : any));
+    const auto right_s = builder.addSurface(wallSurface(room_type(right >= 0 ? right : any), right >= 0 ? right : any));
+    for (const auto& piece : wallPieces(wall)) {
+      builder.addBox(piece, [&](int face) { return face == 2 ? right_s : (face == 3 ? left_s : left_s); });
+    }
+  }
+  for (const auto& object : scene.objects) {
+    Surface s;
+    s.kind = SurfaceKind::kObject;
+    s.object_id = object.id;
+    s.room_id = object.room_id;
+    s.albedo = rgb(object.color[0], object.color[1], object.color[2]);
+    const auto surface = builder.addSurface(s);
+    for (const auto& part : object.parts) {
+      builder.addBox(object.partBox(part), [&](int) { return surface; });
+    }
+  }
+  return mesh;
+}
+
+}  // namespace sonar::sim

@@ -1,0 +1,64 @@
+#include "sonar/sim/simulator.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "sonar/core/error.hpp"
+
+namespace sonar::sim {
+
+Simulator::Simulator(const SimulatorConfig& config) : config_(config) {}
+
+const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
+                                          const core::Pose2& start) {
+  if (scene != scene_) {
+    scene_ = std::move(scene);
+    world_ = std::make_unique<CollisionWorld>(*scene_, config_.body);
+    renderer_ = config_.render ? std::make_unique<Renderer>(*scene_, config_.renderer) : nullptr;
+    body_ = std::make_unique<AgentBody>(*world_, config_.agent);
+  }
+  if (!body_->reset(start)) {
+    throw core::InputError(scene_->name, "start",
+                           "the agent's body does not fit at (" + std::to_string(start.position_m.x()) +
+                               ", " + std::to_string(start.position_m.y()) + ")");
+  }
+  stopped_ = false;
+  path_length_m_ = 0.0;
+  collisions_ = 0;
+  observation_ = core::Observation{};
+  observe();
+  return observation_;
+}
+
+const core::Observation& Simulator::step(Action action) {
+  if (stopped_) return observation_;
+  const Eigen::Vector2d before = body_->pose().position_m;
+  const bool collided = body_->apply(action);
+  path_length_m_ += (body_->pose().position_m - before).norm();
+  collisions_ += collided ? 1 : 0;
+  stopped_ = action == Action::kStop;
+  const int step = observation_.step + 1;
+  observe();
+  observation_.step = step;
+  observation_.collided = collided;
+  return observation_;
+}
+
+void Simulator::observe() {
+  const core::Pose2 pose = body_->pose();
+  const core::Pose2& start = body_->start();
+  // Habitat GPS + compass: displacement and heading in the episode start's frame.
+  const Eigen::Vector2d d = pose.position_m - start.position_m;
+  const double c = std::cos(start.yaw_rad), s = std::sin(start.yaw_rad);
+  observation_.gps_m = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+  observation_.compass_rad = body_->relativeYaw();
+  if (renderer_) {
+    // Render into the spare buffers, then swap them in: no per-step allocation or copy.
+    renderer_->render(pose, frame_);
+    std::swap(observation_.rgb, frame_.rgb);
+    std::swap(observation_.depth, frame_.depth);
+    std::swap(observation_.ground_truth, frame_.ground_truth);
+  }
+}
+
+}  // namespace sonar::sim
