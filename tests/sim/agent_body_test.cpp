@@ -79,13 +79,15 @@ TEST(AgentBody, RandomActionsNeverPutTheBodyInsideAnything) {
   int collisions = 0;
   for (int episode = 0; episode < 30; ++episode) {
     core::Pose2 start;
-    start.position_m = grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
+    start.position_m =
+        grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
     start.yaw_rad = rng.uniform(-M_PI, M_PI);
     ASSERT_TRUE(body.reset(start));
     for (int step = 0; step < 200; ++step) {
       const auto before = body.pose();
       const double u = rng.uniform01();
-      const Action a = u < 0.6 ? Action::kMoveForward : (u < 0.8 ? Action::kTurnLeft : Action::kTurnRight);
+      const Action a =
+          u < 0.6 ? Action::kMoveForward : (u < 0.8 ? Action::kTurnLeft : Action::kTurnRight);
       const bool collided = body.apply(a);
       const auto after = body.pose();
       ASSERT_TRUE(world.bodyFits(after.position_m));

@@ -6,7 +6,9 @@
 #include <limits>
 
 #include "sonar/core/geometry.hpp"
+#include "sonar/core/rng.hpp"
 #include "sonar/sim/house_generator.hpp"
+#include "sonar/sim/navigability.hpp"
 #include "test_worlds.hpp"
 
 namespace sonar::sim {
@@ -14,7 +16,8 @@ namespace {
 
 // Analytic planar depth to the inside of the box room [0, w] x [0, h] (walls of thickness t,
 // ceiling at the wall height 2.5 m) along the ray d (forward component 1).
-double analyticDepth(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double w, double h, double t) {
+double analyticDepth(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double w, double h,
+                     double t) {
   double best = std::numeric_limits<double>::infinity();
   auto plane = [&](double coord, double origin, double dir) {
     if (std::abs(dir) < 1e-12) return;
@@ -29,7 +32,8 @@ double analyticDepth(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
 
 Eigen::Vector3d worldRay(const core::CameraIntrinsics& k, int row, int col, double yaw) {
   const Eigen::Vector3d r = k.ray(row, col);
-  const Eigen::Vector3d forward(std::cos(yaw), std::sin(yaw), 0), right(std::sin(yaw), -std::cos(yaw), 0);
+  const Eigen::Vector3d forward(std::cos(yaw), std::sin(yaw), 0),
+      right(std::sin(yaw), -std::cos(yaw), 0);
   return forward + r.x() * right - r.y() * Eigen::Vector3d::UnitZ();
 }
 
@@ -55,7 +59,8 @@ TEST(Renderer, BoxRoomDepthIsExactToAMillimetre) {
     double worst = 0.0;
     for (int r = 0; r < k.height; ++r) {
       for (int c = 0; c < k.width; ++c) {
-        const double expected = std::clamp(analyticDepth(o, worldRay(k, r, c, yaw), w, h, t), 0.5, 5.0);
+        const double expected =
+            std::clamp(analyticDepth(o, worldRay(k, r, c, yaw), w, h, t), 0.5, 5.0);
         worst = std::max(worst, std::abs(f.depth.at(r, c) - expected));
         ASSERT_EQ(f.ground_truth.object_id.at(r, c), -1);
         ASSERT_EQ(f.ground_truth.room_id.at(r, c), 0);
@@ -80,7 +85,8 @@ TEST(Renderer, BoxObjectAppearsAtPredictedPixels) {
   for (int r = 0; r < k.height; ++r) {
     for (int c = 0; c < k.width; ++c) {
       // Analytic projection: the pixel's ray meets the box (nothing else stands in front).
-      const bool predicted = box.segmentEntry(o, o + 20.0 * worldRay(k, r, c, pose.yaw_rad)).has_value();
+      const bool predicted =
+          box.segmentEntry(o, o + 20.0 * worldRay(k, r, c, pose.yaw_rad)).has_value();
       const bool rendered = f.ground_truth.object_id.at(r, c) == 7;
       inter += predicted && rendered;
       uni += predicted || rendered;
@@ -131,6 +137,38 @@ TEST(Renderer, RoomTypesLookDifferent) {
   const Eigen::Vector3d bed = mean_floor(RoomType::kBedroom, &planks_spread);
   EXPECT_GT((bath - bed).norm(), 40.0);
   EXPECT_GT(tiles_spread, 15.0);
+}
+
+}  // namespace
+}  // namespace sonar::sim
+
+namespace sonar::sim {
+namespace {
+
+TEST(Renderer, GeneratedHousesAreClosedNoRayEscapes) {
+  // Every exterior opening holds a window pane or the front door, so from anywhere inside
+  // every pixel sees a surface with an id (a miss would read max depth and no ids).
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Scene house = generateHouse(seed, {});
+    const Renderer renderer(house, {});
+    const NavGrid grid = buildNavGrid(house, {});
+    core::Rng rng(test::testSeed() + seed);
+    int frames = 0;
+    while (frames < 15) {
+      const core::CellIndex cell{rng.uniformInt(0, grid.geometry.rows() - 1),
+                                 rng.uniformInt(0, grid.geometry.cols() - 1)};
+      if (!grid.inMainComponent(cell)) continue;
+      core::Pose2 pose;
+      pose.position_m = grid.geometry.position(cell);
+      pose.yaw_rad = rng.uniform(-M_PI, M_PI);
+      const RenderedFrame f = renderer.render(pose);
+      for (std::size_t i = 0; i < f.depth.data.size(); ++i) {
+        ASSERT_TRUE(f.ground_truth.object_id.data[i] >= 0 || f.ground_truth.room_id.data[i] >= 0)
+            << "seed " << seed << " pixel " << i;
+      }
+      ++frames;
+    }
+  }
 }
 
 }  // namespace

@@ -46,7 +46,8 @@ std::vector<core::Pose2> randomWalk(const sim::Scene& scene, int frames, std::ui
   core::Rng rng(seed);
   sim::AgentBody body(world, {});
   core::Pose2 start;
-  start.position_m = grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
+  start.position_m =
+      grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
   start.yaw_rad = rng.uniform(-M_PI, M_PI);
   body.reset(start);
   std::vector<core::Pose2> poses;
@@ -68,7 +69,8 @@ void addRenderCommands(CLI::App& app, Action& action) {
     int threads = 2;
   };
   auto ro = std::make_shared<RenderOptions>();
-  CLI::App* render = app.add_subcommand("render", "Render RGB, depth and semantic images at a pose");
+  CLI::App* render =
+      app.add_subcommand("render", "Render RGB, depth and semantic images at a pose");
   render->add_option("--scene", ro->scene, "Scene JSON")->required();
   render->add_option("--x", ro->x, "Camera x [m], world frame")->required();
   render->add_option("--y", ro->y, "Camera y [m], world frame")->required();

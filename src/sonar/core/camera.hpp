@@ -10,9 +10,9 @@ namespace sonar::core {
 struct CameraConfig {
   int width_px = 640;
   int height_px = 480;
-  double hfov_deg = 79.0;     ///< Horizontal field of view [deg].
-  double height_m = 0.88;     ///< Optical centre above the floor [m].
-  double min_depth_m = 0.5;   ///< Depth is clipped to [min, max] like Habitat's depth sensor [m].
+  double hfov_deg = 79.0;    ///< Horizontal field of view [deg].
+  double height_m = 0.88;    ///< Optical centre above the floor [m].
+  double min_depth_m = 0.5;  ///< Depth is clipped to [min, max] like Habitat's depth sensor [m].
   double max_depth_m = 5.0;
 };
 

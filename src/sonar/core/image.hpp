@@ -31,7 +31,7 @@ struct Image {
 };
 
 using ImageRgb8 = Image<std::uint8_t>;  ///< 3 channels, R G B.
-using ImageF32 = Image<float>;           ///< 1 channel.
-using ImageI32 = Image<std::int32_t>;    ///< 1 channel.
+using ImageF32 = Image<float>;          ///< 1 channel.
+using ImageI32 = Image<std::int32_t>;   ///< 1 channel.
 
 }  // namespace sonar::core

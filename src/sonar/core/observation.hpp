@@ -17,16 +17,16 @@ struct GroundTruthFrame {
 
 /// One observation, as Habitat's ObjectNav gives it to the agent.
 struct Observation {
-  ImageRgb8 rgb;    ///< H x W x 3, row 0 at the top.
-  ImageF32 depth;   ///< Planar depth along the optical axis [m], clipped to [min, max].
+  ImageRgb8 rgb;   ///< H x W x 3, row 0 at the top.
+  ImageF32 depth;  ///< Planar depth along the optical axis [m], clipped to [min, max].
   /// Habitat GPS: position relative to the episode start, in the start's frame
   /// (x forward along the start heading, y to its left) [m].
   Eigen::Vector2d gps_m = Eigen::Vector2d::Zero();
   /// Habitat compass: heading relative to the start heading, wrapped to (-pi, pi] [rad].
   double compass_rad = 0.0;
-  bool collided = false;  ///< The last MOVE_FORWARD was blocked (the agent did not move).
-  int step = 0;           ///< Actions taken so far in the episode.
-  int goal_category = -1; ///< Goal category id (0..20), set by the episode runner.
+  bool collided = false;   ///< The last MOVE_FORWARD was blocked (the agent did not move).
+  int step = 0;            ///< Actions taken so far in the episode.
+  int goal_category = -1;  ///< Goal category id (0..20), set by the episode runner.
   /// Ground truth for simulated perception only; empty when rendering is off.
   GroundTruthFrame ground_truth;
 };

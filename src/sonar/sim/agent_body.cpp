@@ -8,10 +8,14 @@ namespace sonar::sim {
 
 std::string_view actionName(Action action) {
   switch (action) {
-    case Action::kStop: return "STOP";
-    case Action::kMoveForward: return "MOVE_FORWARD";
-    case Action::kTurnLeft: return "TURN_LEFT";
-    case Action::kTurnRight: return "TURN_RIGHT";
+    case Action::kStop:
+      return "STOP";
+    case Action::kMoveForward:
+      return "MOVE_FORWARD";
+    case Action::kTurnLeft:
+      return "TURN_LEFT";
+    case Action::kTurnRight:
+      return "TURN_RIGHT";
   }
   return "UNKNOWN";
 }
@@ -58,7 +62,8 @@ bool AgentBody::apply(Action action) {
     case Action::kTurnLeft:
     case Action::kTurnRight: {
       turns_ += action == Action::kTurnLeft ? 1 : -1;
-      if (turns_per_circle_ > 0) turns_ = ((turns_ % turns_per_circle_) + turns_per_circle_) % turns_per_circle_;
+      if (turns_per_circle_ > 0)
+        turns_ = ((turns_ % turns_per_circle_) + turns_per_circle_) % turns_per_circle_;
       if (turns_per_circle_ > 0 && turns_ > turns_per_circle_ / 2) turns_ -= turns_per_circle_;
       return false;
     }

@@ -42,8 +42,8 @@ class AgentBody {
   AgentConfig config_;
   core::Pose2 start_;
   Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
-  int turns_ = 0;            ///< Net left turns since the start, modulo turns_per_circle_.
-  int turns_per_circle_ = 0; ///< 360 / turn angle when that is an integer, else 0.
+  int turns_ = 0;             ///< Net left turns since the start, modulo turns_per_circle_.
+  int turns_per_circle_ = 0;  ///< 360 / turn angle when that is an integer, else 0.
 };
 
 }  // namespace sonar::sim

@@ -381,7 +381,8 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   transformPlan(rooms, rng.uniformInt(0, 3), rng.bernoulli(0.5));
 
   FloorPlan plan;
-  plan.wall_height_m = toCm(rng.uniform(program.wall_height_m.lo, program.wall_height_m.hi)) / 100.0;
+  plan.wall_height_m =
+      toCm(rng.uniform(program.wall_height_m.lo, program.wall_height_m.hi)) / 100.0;
   double area = 0.0;
   for (std::size_t i = 0; i < rooms.size(); ++i) {
     const auto& r = rooms[i].rect;
@@ -466,7 +467,8 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   for (int wall_id : door_walls) {
     Wall& wall = plan.walls[wall_id];
     if (!wall.openings.empty()) continue;
-    const double width = toCm(rng.uniform(program.door_width_m.lo, program.door_width_m.hi)) / 100.0;
+    const double width =
+        toCm(rng.uniform(program.door_width_m.lo, program.door_width_m.hi)) / 100.0;
     const double lo = door_margin, hi = wall.length() - door_margin - width;
     const double start = toCm(rng.uniform(lo, std::max(lo, hi))) / 100.0;
     wall.openings.push_back({OpeningType::kDoor, start, start + width, 0.0, program.door_height_m});

@@ -107,6 +107,21 @@ Scene generateHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       if (view_points[i].empty()) unseen.insert(scene.objects[i].id);
     }
+    // A window pane or front door that goes must take its opening along: no holes to nowhere.
+    for (const auto& o : scene.objects) {
+      if (!unseen.count(o.id) || (o.category != "window" && o.category != "door")) continue;
+      for (auto& wall : scene.walls) {
+        const Eigen::Vector2d dir = (wall.end - wall.start).normalized();
+        auto& openings = wall.openings;
+        openings.erase(std::remove_if(openings.begin(), openings.end(),
+                                      [&](const Opening& op) {
+                                        const Eigen::Vector2d mid =
+                                            wall.start + 0.5 * (op.start + op.end) * dir;
+                                        return (mid - o.position.head<2>()).norm() < 0.01;
+                                      }),
+                       openings.end());
+      }
+    }
     removeObjects(scene, unseen);
     return scene;
   }

@@ -32,7 +32,8 @@ float patternShade(SurfacePattern pattern, SurfaceKind kind, const Eigen::Vector
       const float v = kind == SurfaceKind::kFloor ? p.y() : p.z();
       const float fu = u / tile - std::floor(u / tile), fv = v / tile - std::floor(v / tile);
       const bool grout = fu < 0.05f || fv < 0.05f;
-      const bool alt = (static_cast<int>(std::floor(u / tile)) + static_cast<int>(std::floor(v / tile))) & 1;
+      const bool alt =
+          (static_cast<int>(std::floor(u / tile)) + static_cast<int>(std::floor(v / tile))) & 1;
       return grout ? 0.70f : (alt ? 0.95f : 1.05f);
     }
     case SurfacePattern::kPlanks: {
@@ -58,7 +59,8 @@ const std::array<std::uint8_t, kGammaSteps + 1>& gammaTable() {
   static const auto kTable = [] {
     std::array<std::uint8_t, kGammaSteps + 1> t{};
     for (int i = 0; i <= kGammaSteps; ++i) {
-      t[i] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(i / double(kGammaSteps), 1.0 / 2.2)));
+      t[i] = static_cast<std::uint8_t>(
+          std::lround(255.0 * std::pow(i / double(kGammaSteps), 1.0 / 2.2)));
     }
     return t;
   }();
@@ -86,16 +88,19 @@ struct Renderer::Impl {
   void renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin, int row_step) const;
 };
 
-Renderer::Renderer(const Scene& scene, const RendererConfig& config) : impl_(std::make_unique<Impl>()) {
+Renderer::Renderer(const Scene& scene, const RendererConfig& config)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.config = config;
   m.k = core::CameraIntrinsics::fromConfig(config.camera);
   if (m.k.width % kPacket != 0) {
-    throw std::invalid_argument("renderer: image width must be a multiple of " + std::to_string(kPacket));
+    throw std::invalid_argument("renderer: image width must be a multiple of " +
+                                std::to_string(kPacket));
   }
   m.mesh = buildSceneMesh(scene);
   for (const auto& s : m.mesh.surfaces) {
-    m.linear_albedo.emplace_back(toLinear(s.albedo.x()), toLinear(s.albedo.y()), toLinear(s.albedo.z()));
+    m.linear_albedo.emplace_back(toLinear(s.albedo.x()), toLinear(s.albedo.y()),
+                                 toLinear(s.albedo.z()));
   }
   m.light = config.light_direction.normalized().cast<float>();
   m.device = rtcNewDevice("threads=1");
@@ -103,15 +108,17 @@ Renderer::Renderer(const Scene& scene, const RendererConfig& config) : impl_(std
   m.scene = rtcNewScene(m.device);
   rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.mesh.vertices.size()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               m.mesh.vertices.size()));
   for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i) {
     vertices[3 * i + 0] = m.mesh.vertices[i].x();
     vertices[3 * i + 1] = m.mesh.vertices[i].y();
     vertices[3 * i + 2] = m.mesh.vertices[i].z();
   }
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.mesh.triangles.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), m.mesh.triangles.size()));
   for (std::size_t i = 0; i < m.mesh.triangles.size(); ++i) {
     for (int c = 0; c < 3; ++c) indices[3 * i + c] = m.mesh.triangles[i][c];
   }
@@ -120,8 +127,10 @@ Renderer::Renderer(const Scene& scene, const RendererConfig& config) : impl_(std
   rtcReleaseGeometry(geom);
   rtcCommitScene(m.scene);
 
-  for (int c = 0; c < m.k.width; ++c) m.ray_x.push_back(static_cast<float>((c + 0.5 - m.k.cx) / m.k.fx));
-  for (int r = 0; r < m.k.height; ++r) m.ray_y.push_back(static_cast<float>((r + 0.5 - m.k.cy) / m.k.fy));
+  for (int c = 0; c < m.k.width; ++c)
+    m.ray_x.push_back(static_cast<float>((c + 0.5 - m.k.cx) / m.k.fx));
+  for (int r = 0; r < m.k.height; ++r)
+    m.ray_y.push_back(static_cast<float>((r + 0.5 - m.k.cy) / m.k.fy));
 }
 
 Renderer::~Renderer() {
@@ -137,7 +146,8 @@ std::size_t Renderer::triangleCount() const { return impl_->mesh.triangles.size(
 
 void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin,
                                 int row_step) const {
-  const float cy = static_cast<float>(std::cos(pose.yaw_rad)), sy = static_cast<float>(std::sin(pose.yaw_rad));
+  const float cy = static_cast<float>(std::cos(pose.yaw_rad)),
+              sy = static_cast<float>(std::sin(pose.yaw_rad));
   // Camera axes in the world: forward along the heading, right, and down.
   const Eigen::Vector3f forward(cy, sy, 0.0f), right(sy, -cy, 0.0f);
   const Eigen::Vector3f origin(static_cast<float>(pose.position_m.x()),

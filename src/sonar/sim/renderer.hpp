@@ -11,8 +11,8 @@ namespace sonar::sim {
 
 struct RendererConfig {
   core::CameraConfig camera;
-  int threads = 2;                 ///< Worker threads per frame (1 or more).
-  double ambient = 0.42;           ///< Ambient share of the Lambertian shading, [0, 1].
+  int threads = 2;        ///< Worker threads per frame (1 or more).
+  double ambient = 0.42;  ///< Ambient share of the Lambertian shading, [0, 1].
   /// Direction towards the fixed light (world frame; normalised by the renderer).
   Eigen::Vector3d light_direction = Eigen::Vector3d(0.35, 0.55, 0.76);
 };
@@ -20,7 +20,7 @@ struct RendererConfig {
 /// One rendered frame.
 struct RenderedFrame {
   core::ImageRgb8 rgb;
-  core::ImageF32 depth;            ///< Planar depth [m], clipped to [min_depth_m, max_depth_m].
+  core::ImageF32 depth;  ///< Planar depth [m], clipped to [min_depth_m, max_depth_m].
   core::GroundTruthFrame ground_truth;
 };
 

@@ -73,7 +73,8 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Eigen::Vect
   while (idx.size() > 3 && guard++ < 10 * polygon.size() * polygon.size()) {
     bool clipped = false;
     for (std::size_t i = 0; i < idx.size(); ++i) {
-      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
+      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i],
+                c = idx[(i + 1) % idx.size()];
       if (cross(polygon[a], polygon[b], polygon[c]) <= 1e-12) continue;  // reflex or flat
       bool contains = false;
       for (int k : idx) {
@@ -102,16 +103,43 @@ Surface floorSurface(RoomType type, int room_id) {
   s.kind = SurfaceKind::kFloor;
   s.room_id = room_id;
   switch (type) {
-    case RoomType::kBathroom: s.albedo = rgb(225, 230, 235); s.pattern = SurfacePattern::kTiles; break;
-    case RoomType::kKitchen: s.albedo = rgb(200, 185, 160); s.pattern = SurfacePattern::kTiles; break;
-    case RoomType::kLaundry: s.albedo = rgb(190, 195, 190); s.pattern = SurfacePattern::kTiles; break;
-    case RoomType::kBedroom: s.albedo = rgb(165, 120, 85); s.pattern = SurfacePattern::kPlanks; break;
-    case RoomType::kLivingRoom: s.albedo = rgb(150, 105, 70); s.pattern = SurfacePattern::kPlanks; break;
-    case RoomType::kDiningRoom: s.albedo = rgb(135, 95, 65); s.pattern = SurfacePattern::kPlanks; break;
-    case RoomType::kOffice: s.albedo = rgb(110, 110, 120); break;  // carpet
-    case RoomType::kHallway: s.albedo = rgb(175, 140, 105); s.pattern = SurfacePattern::kPlanks; break;
-    case RoomType::kGym: s.albedo = rgb(70, 75, 80); break;  // rubber floor
-    case RoomType::kCloset: s.albedo = rgb(150, 140, 130); break;
+    case RoomType::kBathroom:
+      s.albedo = rgb(225, 230, 235);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kKitchen:
+      s.albedo = rgb(200, 185, 160);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kLaundry:
+      s.albedo = rgb(190, 195, 190);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kBedroom:
+      s.albedo = rgb(165, 120, 85);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
+    case RoomType::kLivingRoom:
+      s.albedo = rgb(150, 105, 70);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
+    case RoomType::kDiningRoom:
+      s.albedo = rgb(135, 95, 65);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
+    case RoomType::kOffice:
+      s.albedo = rgb(110, 110, 120);
+      break;  // carpet
+    case RoomType::kHallway:
+      s.albedo = rgb(175, 140, 105);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
+    case RoomType::kGym:
+      s.albedo = rgb(70, 75, 80);
+      break;  // rubber floor
+    case RoomType::kCloset:
+      s.albedo = rgb(150, 140, 130);
+      break;
   }
   return s;
 }
@@ -122,16 +150,37 @@ Surface wallSurface(RoomType type, int room_id) {
   s.room_id = room_id;
   s.pattern = SurfacePattern::kSkirting;
   switch (type) {
-    case RoomType::kBathroom: s.albedo = rgb(180, 215, 225); s.pattern = SurfacePattern::kTiles; break;
-    case RoomType::kKitchen: s.albedo = rgb(240, 225, 170); break;
-    case RoomType::kLaundry: s.albedo = rgb(210, 225, 205); break;
-    case RoomType::kBedroom: s.albedo = rgb(200, 205, 235); break;
-    case RoomType::kLivingRoom: s.albedo = rgb(235, 225, 205); break;
-    case RoomType::kDiningRoom: s.albedo = rgb(230, 200, 175); break;
-    case RoomType::kOffice: s.albedo = rgb(215, 225, 215); break;
-    case RoomType::kHallway: s.albedo = rgb(225, 225, 220); break;
-    case RoomType::kGym: s.albedo = rgb(235, 190, 185); break;
-    case RoomType::kCloset: s.albedo = rgb(215, 210, 200); break;
+    case RoomType::kBathroom:
+      s.albedo = rgb(180, 215, 225);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kKitchen:
+      s.albedo = rgb(240, 225, 170);
+      break;
+    case RoomType::kLaundry:
+      s.albedo = rgb(210, 225, 205);
+      break;
+    case RoomType::kBedroom:
+      s.albedo = rgb(200, 205, 235);
+      break;
+    case RoomType::kLivingRoom:
+      s.albedo = rgb(235, 225, 205);
+      break;
+    case RoomType::kDiningRoom:
+      s.albedo = rgb(230, 200, 175);
+      break;
+    case RoomType::kOffice:
+      s.albedo = rgb(215, 225, 215);
+      break;
+    case RoomType::kHallway:
+      s.albedo = rgb(225, 225, 220);
+      break;
+    case RoomType::kGym:
+      s.albedo = rgb(235, 190, 185);
+      break;
+    case RoomType::kCloset:
+      s.albedo = rgb(215, 210, 200);
+      break;
   }
   return s;
 }
@@ -165,10 +214,13 @@ SceneMesh buildSceneMesh(const Scene& scene) {
     // Local +y of a wall piece points to the wall's left side (rooms[0]).
     const int left = wall.rooms[0], right = wall.rooms[1];
     const int any = left >= 0 ? left : right;
-    const auto left_s = builder.addSurface(wallSurface(room_type(left >= 0 ? left : any), left >= 0 ? left : any));
-    const auto right_s = builder.addSurface(wallSurface(room_type(right >= 0 ? right : any), right >= 0 ? right : any));
+    const auto left_s =
+        builder.addSurface(wallSurface(room_type(left >= 0 ? left : any), left >= 0 ? left : any));
+    const auto right_s = builder.addSurface(
+        wallSurface(room_type(right >= 0 ? right : any), right >= 0 ? right : any));
     for (const auto& piece : wallPieces(wall)) {
-      builder.addBox(piece, [&](int face) { return face == 2 ? right_s : (face == 3 ? left_s : left_s); });
+      builder.addBox(piece,
+                     [&](int face) { return face == 2 ? right_s : (face == 3 ? left_s : left_s); });
     }
   }
   for (const auto& object : scene.objects) {

@@ -19,8 +19,9 @@ const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
   }
   if (!body_->reset(start)) {
     throw core::InputError(scene_->name, "start",
-                           "the agent's body does not fit at (" + std::to_string(start.position_m.x()) +
-                               ", " + std::to_string(start.position_m.y()) + ")");
+                           "the agent's body does not fit at (" +
+                               std::to_string(start.position_m.x()) + ", " +
+                               std::to_string(start.position_m.y()) + ")");
   }
   stopped_ = false;
   path_length_m_ = 0.0;

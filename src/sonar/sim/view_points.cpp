@@ -8,11 +8,13 @@ namespace sonar::sim {
 namespace {
 constexpr double kBucketSizeM = 1.0;
 
-// Points of a part worth looking at: its centre, and its top face (centre and inset corners),
-// nudged 1 cm inside so they count as the part's surface.
+// Points of a part worth looking at: its centre, its bottom centre, and its top face (centre
+// and inset corners), nudged 1 cm inside so they count as the part's surface.
 std::vector<Eigen::Vector3d> samplePoints(const core::OrientedBox& part) {
   std::vector<Eigen::Vector3d> points;
   points.push_back(part.center);
+  points.emplace_back(part.center.x(), part.center.y(),
+                      part.zMin() + std::min(0.01, part.half_size.z()));
   const double c = std::cos(part.yaw_rad), s = std::sin(part.yaw_rad);
   const double top = part.zMax() - std::min(0.01, part.half_size.z());
   const double fx = 0.6 * part.half_size.x(), fy = 0.6 * part.half_size.y();
