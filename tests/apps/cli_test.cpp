@@ -122,3 +122,37 @@ TEST(Cli, CheckFailsForSealedRoom) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RenderWritesTheThreeImagesAndTiming) {
+  const std::string dir = ::testing::TempDir() + "/cli_render";
+  fs::create_directories(dir);
+  const std::string scene = dir + "/house.json";
+  ASSERT_EQ(run("scene generate --seed 1 --out " + scene).status, 0);
+  const CliRun r =
+      run("render --scene " + scene + " --x 18.0 --y 2.0 --yaw 60 --out " + dir + "/view");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(" ms "), std::string::npos);
+  for (const char* f : {"rgb.png", "depth.png", "semantic.png"}) {
+    EXPECT_GT(fs::file_size(dir + "/view/" + f), 1000u) << f;
+  }
+  const CliRun bad = run("render --scene " + scene +
+                         " --x 18.0 --y 2.0 --yaw 60 --threads 0 --out " + dir + "/v2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(lines(bad.err), 1);
+  EXPECT_FALSE(fs::exists(dir + "/v2/rgb.png"));
+}
+
+TEST(Cli, BenchRenderReportsFramesPerSecond) {
+  const CliRun r = run("bench render --frames 5 --houses 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"width", "height", "frames", "fps_1_thread", "fps_2_threads"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["frames"].get<int>(), 5);
+  EXPECT_GT(j["fps_2_threads"].get<double>(), 1.0);
+}
+
+}  // namespace
