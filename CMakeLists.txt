@@ -19,6 +19,7 @@ find_package(CLI11 REQUIRED)
 set(SONAR_OPENCV_MODULES core imgproc imgcodecs)
 include(${PROJECT_SOURCE_DIR}/cmake/SonarOpenCV.cmake)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Warnings are attached per target through this interface library, never globally.
 add_library(sonar_warnings INTERFACE)
@@ -27,6 +28,8 @@ target_compile_options(sonar_warnings INTERFACE
 
 add_subdirectory(src/sonar/core)
 add_subdirectory(src/sonar/sim)
+add_subdirectory(src/sonar/policy)
+add_subdirectory(src/sonar/eval)
 add_subdirectory(src/apps/sonar)
 
 if(SONAR_BUILD_TESTS)

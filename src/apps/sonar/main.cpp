@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   sonar::apps::Action action;
   sonar::apps::addSceneCommands(app, action);
   sonar::apps::addRenderCommands(app, action);
+  sonar::apps::addEvalCommands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

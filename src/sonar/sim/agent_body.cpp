@@ -6,27 +6,6 @@
 
 namespace sonar::sim {
 
-std::string_view actionName(Action action) {
-  switch (action) {
-    case Action::kStop:
-      return "STOP";
-    case Action::kMoveForward:
-      return "MOVE_FORWARD";
-    case Action::kTurnLeft:
-      return "TURN_LEFT";
-    case Action::kTurnRight:
-      return "TURN_RIGHT";
-  }
-  return "UNKNOWN";
-}
-
-std::optional<Action> actionFromName(std::string_view name) {
-  for (Action a : {Action::kStop, Action::kMoveForward, Action::kTurnLeft, Action::kTurnRight}) {
-    if (actionName(a) == name) return a;
-  }
-  return std::nullopt;
-}
-
 AgentBody::AgentBody(const CollisionWorld& world, const AgentConfig& config)
     : world_(&world), config_(config) {
   const double per_circle = 360.0 / config.turn_angle_deg;

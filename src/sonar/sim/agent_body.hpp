@@ -3,16 +3,15 @@
 #include <optional>
 #include <string_view>
 
+#include "sonar/core/action.hpp"
 #include "sonar/core/camera.hpp"
 #include "sonar/sim/navigability.hpp"
 
 namespace sonar::sim {
 
-/// Habitat ObjectNav's discrete actions.
-enum class Action { kStop = 0, kMoveForward = 1, kTurnLeft = 2, kTurnRight = 3 };
-
-std::string_view actionName(Action action);
-std::optional<Action> actionFromName(std::string_view name);
+using core::Action;
+using core::actionFromName;
+using core::actionName;
 
 struct AgentConfig {
   double forward_step_m = 0.25;  ///< MOVE_FORWARD distance [m].

@@ -10,7 +10,7 @@ namespace sonar::sim {
 Simulator::Simulator(const SimulatorConfig& config) : config_(config) {}
 
 const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
-                                          const core::Pose2& start) {
+                                          const core::Pose2& start, int goal_category) {
   if (scene != scene_) {
     scene_ = std::move(scene);
     world_ = std::make_unique<CollisionWorld>(*scene_, config_.body);
@@ -24,6 +24,7 @@ const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
                                std::to_string(start.position_m.y()) + ")");
   }
   stopped_ = false;
+  goal_category_ = goal_category;
   path_length_m_ = 0.0;
   collisions_ = 0;
   observation_ = core::Observation{};
@@ -53,6 +54,7 @@ void Simulator::observe() {
   const double c = std::cos(start.yaw_rad), s = std::sin(start.yaw_rad);
   observation_.gps_m = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
   observation_.compass_rad = body_->relativeYaw();
+  observation_.goal_category = goal_category_;
   if (renderer_) {
     // Render into the spare buffers, then swap them in: no per-step allocation or copy.
     renderer_->render(pose, frame_);

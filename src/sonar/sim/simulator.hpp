@@ -31,7 +31,8 @@ class Simulator {
   /// Starts an episode in `scene` at `start` (world frame). Reuses the renderer when the
   /// scene is the one of the previous episode. Throws core::InputError when the body does
   /// not fit at the start.
-  const core::Observation& reset(std::shared_ptr<const Scene> scene, const core::Pose2& start);
+  const core::Observation& reset(std::shared_ptr<const Scene> scene, const core::Pose2& start,
+                                 int goal_category = -1);
   /// Applies an action. After STOP the episode is over and further steps are ignored.
   const core::Observation& step(Action action);
 
@@ -56,6 +57,7 @@ class Simulator {
   RenderedFrame frame_;
   core::Observation observation_;
   bool stopped_ = false;
+  int goal_category_ = -1;
   double path_length_m_ = 0.0;
   int collisions_ = 0;
 };

@@ -1,0 +1,129 @@
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "apps/sonar/commands.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/eval/dataset.hpp"
+#include "sonar/eval/dataset_maker.hpp"
+#include "sonar/eval/oracle_agent.hpp"
+#include "sonar/eval/runner.hpp"
+#include "sonar/policy/random_agent.hpp"
+
+namespace sonar::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+extern "C" void onInterrupt(int) { eval::requestStop(); }
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+eval::AgentFactory agentFactory(const std::string& name, const std::vector<std::string>& disabled) {
+  if (!disabled.empty() && name != "sonar") {
+    throw core::InputError("--disable", "", "only the sonar agent has components to disable");
+  }
+  if (name == "random") {
+    return [](const eval::Privileged&) { return std::make_unique<policy::RandomAgent>(); };
+  }
+  if (name == "oracle") {
+    return [](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); };
+  }
+  if (name == "sonar" || name == "frontier") {
+    throw core::InputError("--agent", "", "agent '" + name + "' is not built yet (see the agent issue)");
+  }
+  throw core::InputError("--agent", "", "expected sonar, oracle, random or frontier, got '" + name + "'");
+}
+
+}  // namespace
+
+void addEvalCommands(CLI::App& app, Action& action) {
+  CLI::App* dataset = app.add_subcommand("dataset", "ObjectNav episode datasets (Habitat v1 layout)");
+  dataset->require_subcommand(1);
+  struct MakeOptions {
+    std::string split, out;
+  };
+  auto mo = std::make_shared<MakeOptions>();
+  CLI::App* make = dataset->add_subcommand("make", "Generate a split: DIR/scenes/*.json and DIR/<split>.json.gz");
+  make->add_option("--split", mo->split, "train, dev, val or val_mini")->required();
+  make->add_option("--out", mo->out, "Output folder")->required();
+  make->callback([mo, &action] {
+    action = [mo] {
+      const eval::SplitSpec spec = eval::splitSpec(mo->split);
+      fs::create_directories(mo->out);
+      const auto ds = eval::makeSplit(spec, mo->out, {}, [](int i, int n) {
+        std::cerr << "\rdataset: house " << i << "/" << n << std::flush;
+      });
+      std::cerr << "\n";
+      const std::string path = (fs::path(mo->out) / (mo->split + ".json.gz")).string();
+      eval::saveDataset(ds, path);
+      std::size_t goals = 0;
+      for (const auto& [key, list] : ds.goals_by_category) goals += list.size();
+      std::cout << "wrote " << path << ": " << ds.episodes.size() << " episodes in "
+                << spec.house_seeds.size() << " houses, " << goals << " goal objects\n";
+      return 0;
+    };
+  });
+
+  struct EvalOptions {
+    std::string dataset, agent = "sonar", disable, out;
+    int episodes = 0, jobs = 1, max_steps = 500;
+    std::uint64_t seed = 0;
+    bool resume = false, no_progress = false;
+  };
+  auto eo = std::make_shared<EvalOptions>();
+  CLI::App* ev = app.add_subcommand("eval", "Run an agent on episodes: episodes.jsonl, summary.json, summary.md");
+  ev->add_option("--dataset", eo->dataset, "Episodes (.json.gz)")->required();
+  ev->add_option("--agent", eo->agent, "sonar, oracle, random or frontier");
+  ev->add_option("--disable", eo->disable, "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
+  ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
+  ev->add_option("--jobs", eo->jobs, "Worker threads (results are identical for any value)");
+  ev->add_option("--seed", eo->seed, "Run seed");
+  ev->add_option("--max-steps", eo->max_steps, "Step limit (default 500)");
+  ev->add_flag("--resume", eo->resume, "Continue a run in --out, skipping finished episodes");
+  ev->add_flag("--no-progress", eo->no_progress, "No progress line");
+  ev->add_option("--out", eo->out, "Output folder")->required();
+  ev->callback([eo, &action] {
+    action = [eo] {
+      eval::RunnerConfig config;
+      config.out_dir = eo->out;
+      config.agent_name = eo->agent;
+      config.disabled = splitList(eo->disable);
+      config.jobs = eo->jobs;
+      config.max_episodes = eo->episodes;
+      config.max_steps = eo->max_steps;
+      config.seed = eo->seed;
+      config.resume = eo->resume;
+      config.progress = !eo->no_progress;
+      if (eo->episodes < 0) throw core::InputError("--episodes", "", "expected a non-negative integer");
+      const auto factory = agentFactory(eo->agent, config.disabled);
+      const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
+      std::signal(SIGINT, onInterrupt);
+      std::signal(SIGTERM, onInterrupt);
+      const auto outcome = eval::runEvaluation(ds, factory, config);
+      const auto& s = outcome.summary;
+      std::cout << eo->agent << ": " << s["episodes"].get<int>() << " episodes, SR "
+                << s["success"].get<double>() << ", SPL " << s["spl"].get<double>() << ", SoftSPL "
+                << s["soft_spl"].get<double>() << ", DTS " << s["dts"].get<double>() << " m; wrote "
+                << eo->out << "/{episodes.jsonl,summary.json,summary.md}\n";
+      if (outcome.interrupted) {
+        std::cerr << "interrupted: finished episodes are kept; rerun with --resume to continue\n";
+        return 130;
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace sonar::apps

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <string>
+
+namespace sonar::core {
+
+/// Gzip-compresses bytes deterministically (no file name, mtime 0): the same input always
+/// gives the same output.
+std::string gzipCompress(const std::string& data);
+
+/// Decompresses a gzip stream; throws InputError naming `source` when the data is not gzip or
+/// is truncated or corrupt.
+std::string gzipDecompress(const std::string& data, const std::string& source);
+
+/// Reads a whole file; a name ending in ".gz" is decompressed. Throws InputError.
+std::string readMaybeGzipFile(const std::string& path);
+
+}  // namespace sonar::core

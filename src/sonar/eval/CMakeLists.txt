@@ -1,0 +1,10 @@
+add_library(sonar_eval
+  dataset.cpp
+  dataset_maker.cpp
+  metrics.cpp
+  oracle_agent.cpp
+  runner.cpp)
+add_library(sonar::eval ALIAS sonar_eval)
+target_link_libraries(sonar_eval
+  PUBLIC sonar::core sonar::sim sonar::policy
+  PRIVATE Threads::Threads sonar_warnings)

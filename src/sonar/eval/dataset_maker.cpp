@@ -1,0 +1,151 @@
+#include "sonar/eval/dataset_maker.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/core/rng.hpp"
+#include "sonar/sim/geodesic.hpp"
+#include "sonar/sim/house_generator.hpp"
+#include "sonar/sim/scene_io.hpp"
+
+namespace sonar::eval {
+
+namespace fs = std::filesystem;
+
+SplitSpec splitSpec(const std::string& name) {
+  SplitSpec s;
+  s.name = name;
+  auto seeds = [](std::uint64_t first, std::uint64_t last) {
+    std::vector<std::uint64_t> v;
+    for (std::uint64_t x = first; x <= last; ++x) v.push_back(x);
+    return v;
+  };
+  if (name == "val" || name == "val_mini") {
+    s.house_seeds = seeds(1001, 1011);
+    s.episodes_per_house = 200;
+    s.episode_stream = 7001;
+    s.keep_first = name == "val_mini" ? 20 : 0;
+  } else if (name == "train") {
+    s.house_seeds = seeds(1, 100);
+    s.episodes_per_house = 20;
+    s.episode_stream = 7002;
+  } else if (name == "dev") {
+    s.house_seeds = seeds(1, 11);
+    s.episodes_per_house = 20;
+    s.episode_stream = 7003;
+  } else {
+    throw core::InputError("--split", "", "expected train, dev, val or val_mini, got '" + name + "'");
+  }
+  return s;
+}
+
+void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int count,
+                       std::uint64_t seed, const DatasetMakerConfig& config, EpisodeDataset& out) {
+  const sim::NavGrid grid = sim::buildNavGrid(scene, config.navigability);
+  const auto view_points = sim::computeViewPoints(scene, grid, config.view_points);
+  std::map<int, std::vector<std::size_t>> objects_of;  // goal category id -> object indices
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto label = core::labelId(scene.objects[i].category);
+    if (label && core::isGoalCategory(*label) && !view_points[i].empty()) objects_of[*label].push_back(i);
+  }
+  std::vector<core::CellIndex> starts;
+  for (int r = 0; r < grid.geometry.rows(); ++r) {
+    for (int c = 0; c < grid.geometry.cols(); ++c) {
+      if (grid.inMainComponent({r, c})) starts.push_back({r, c});
+    }
+  }
+  std::map<int, sim::GeodesicField> fields;
+  for (const auto& [category, indices] : objects_of) {
+    std::vector<Eigen::Vector2d> sources;
+    std::vector<GoalObject> goals;
+    for (std::size_t i : indices) {
+      sources.insert(sources.end(), view_points[i].begin(), view_points[i].end());
+      const auto& o = scene.objects[i];
+      goals.push_back({o.id, o.category, o.position, view_points[i]});
+    }
+    fields.emplace(category, sim::GeodesicField(grid, sources));
+    out.goals_by_category[goalsKey(scene_id, core::goalCategories()[category])] = std::move(goals);
+  }
+
+  core::Rng rng(seed);
+  std::vector<int> categories;
+  for (const auto& entry : objects_of) categories.push_back(entry.first);
+  std::vector<int> deck;
+  std::size_t dealt = 0;
+  int made = 0;
+  while (made < count && !categories.empty()) {
+    if (dealt == deck.size()) {
+      deck = categories;
+      for (std::size_t i = deck.size(); i > 1; --i) {  // Fisher-Yates with our own RNG
+        std::swap(deck[i - 1], deck[rng.uniformInt(0, static_cast<int>(i) - 1)]);
+      }
+      dealt = 0;
+    }
+    const int category = deck[dealt++];
+    const auto& field = fields.at(category);
+    bool found = false;
+    for (int attempt = 0; attempt < config.start_attempts && !found; ++attempt) {
+      const auto& cell = starts[rng.uniformInt(0, static_cast<int>(starts.size()) - 1)];
+      const Eigen::Vector2d p = grid.geometry.position(cell);
+      const auto d = field.at(p);
+      if (!d || *d < config.min_geodesic_m || *d > config.max_geodesic_m) continue;
+      Episode e;
+      e.episode_id = fs::path(scene_id).stem().string() + "_" + std::to_string(made);
+      e.scene_id = scene_id;
+      e.object_category = core::goalCategories()[category];
+      e.start_position = p;
+      e.start_yaw_rad = rng.uniform(-M_PI, M_PI);
+      e.geodesic_distance_m = *d;
+      double best = 1e18;
+      for (const auto& g : out.goals_by_category.at(goalsKey(scene_id, e.object_category))) {
+        best = std::min(best, (g.position.head<2>() - p).norm());
+      }
+      e.euclidean_distance_m = best;
+      out.episodes.push_back(e);
+      ++made;
+      found = true;
+    }
+    if (!found) {
+      // No start in [min, max] for this category here: drop it and deal on.
+      categories.erase(std::remove(categories.begin(), categories.end(), category), categories.end());
+      deck.erase(std::remove(deck.begin() + static_cast<long>(dealt), deck.end(), category), deck.end());
+    }
+  }
+}
+
+EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
+                         const DatasetMakerConfig& config,
+                         const std::function<void(int, int)>& progress) {
+  EpisodeDataset ds;
+  fs::create_directories(fs::path(out_dir) / "scenes");
+  std::vector<std::uint64_t> seeds_json(split.house_seeds.begin(), split.house_seeds.end());
+  ds.info = {{"split", split.name},
+             {"house_seeds", seeds_json},
+             {"episodes_per_house", split.keep_first > 0 ? split.keep_first : split.episodes_per_house},
+             {"generator", "sonar-house-generator-v1"},
+             {"min_geodesic_m", config.min_geodesic_m},
+             {"max_geodesic_m", config.max_geodesic_m},
+             {"view_point_lattice_m", config.view_points.stride_cells * config.navigability.cell_size_m}};
+  int index = 0;
+  for (std::uint64_t seed : split.house_seeds) {
+    const sim::Scene house = sim::generateHouse(seed, {});
+    const std::string scene_id = "scenes/" + house.name + ".json";
+    sim::saveScene(house, (fs::path(out_dir) / scene_id).string());
+    EpisodeDataset part;
+    makeSceneEpisodes(house, scene_id, split.episodes_per_house,
+                      core::mixSeed(split.episode_stream, seed), config, part);
+    if (split.keep_first > 0 && static_cast<int>(part.episodes.size()) > split.keep_first) {
+      part.episodes.resize(split.keep_first);
+    }
+    ds.episodes.insert(ds.episodes.end(), part.episodes.begin(), part.episodes.end());
+    ds.goals_by_category.insert(part.goals_by_category.begin(), part.goals_by_category.end());
+    if (progress) progress(++index, static_cast<int>(split.house_seeds.size()));
+  }
+  return ds;
+}
+
+}  // namespace sonar::eval

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sonar/eval/dataset.hpp"
+#include "sonar/sim/navigability.hpp"
+#include "sonar/sim/scene.hpp"
+#include "sonar/sim/view_points.hpp"
+
+namespace sonar::eval {
+
+/// Which houses a split uses and how many episodes each gets.
+struct SplitSpec {
+  std::string name;
+  std::vector<std::uint64_t> house_seeds;
+  int episodes_per_house = 20;
+  std::uint64_t episode_stream = 0;  ///< Seeds the episode draw (dev differs from train).
+  int keep_first = 0;                ///< > 0: keep only the first K episodes of each house.
+};
+
+/// The fixed splits: val (houses 1001-1011, 200 episodes each), val_mini (the first 20 of
+/// each val house), train (houses 1-100, 20 each, for the TPM), dev (houses 1-11 of train,
+/// 20 other episodes each). Throws core::InputError for another name.
+SplitSpec splitSpec(const std::string& name);
+
+struct DatasetMakerConfig {
+  double min_geodesic_m = 1.0;   ///< Start to nearest view point, at least [m].
+  double max_geodesic_m = 30.0;  ///< ... and at most [m].
+  int start_attempts = 400;      ///< Start draws per episode before a category is given up.
+  sim::NavigabilityConfig navigability;
+  sim::ViewPointConfig view_points = [] {
+    sim::ViewPointConfig c;
+    // A 10 cm lattice: any point of a view-point region is within 7 cm of a stored point,
+    // so "within 0.1 m of a view point" keeps its meaning at a tenth of the file size.
+    c.stride_cells = 2;
+    return c;
+  }();
+};
+
+/// Goal objects (goal categories with at least one view point) and episodes for one house.
+/// Categories are dealt from a reshuffled deck, so in any prefix of the episodes no category
+/// has more than one episode over any other. Deterministic in `seed`.
+void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int count,
+                       std::uint64_t seed, const DatasetMakerConfig& config, EpisodeDataset& out);
+
+/// Generates the split's houses into `out_dir`/scenes and returns the dataset (scene ids
+/// relative to out_dir). Calls `progress(house_index, house_count)` after each house.
+EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
+                         const DatasetMakerConfig& config,
+                         const std::function<void(int, int)>& progress = {});
+
+}  // namespace sonar::eval

@@ -1,0 +1,154 @@
+#include "sonar/eval/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace sonar::eval {
+
+EpisodeScores scoreEpisode(double d0_m, double path_length_m, double final_distance_m,
+                           bool stop_called, double success_distance_m) {
+  EpisodeScores s;
+  s.dts = final_distance_m;
+  s.success = stop_called && final_distance_m <= success_distance_m;
+  const double efficiency = d0_m / std::max(d0_m, path_length_m);
+  s.spl = s.success ? efficiency : 0.0;
+  s.soft_spl = std::max(0.0, 1.0 - final_distance_m / d0_m) * efficiency;
+  return s;
+}
+
+std::string failureReason(bool success, bool stop_called, bool stuck, bool target_seen) {
+  if (success) return "success";
+  if (stop_called) return "stopped_too_far";
+  if (stuck) return "stuck";
+  return target_seen ? "timeout_target_seen" : "timeout_target_never_seen";
+}
+
+nlohmann::json resultToJson(const EpisodeResult& r) {
+  return {{"episode_id", r.episode_id},
+          {"scene_id", r.scene_id},
+          {"object_category", r.object_category},
+          {"success", r.scores.success},
+          {"spl", r.scores.spl},
+          {"soft_spl", r.scores.soft_spl},
+          {"dts", r.scores.dts},
+          {"steps", r.steps},
+          {"path_length_m", r.path_length_m},
+          {"geodesic_start_m", r.geodesic_start_m},
+          {"collisions", r.collisions},
+          {"stop_called", r.stop_called},
+          {"target_seen", r.target_seen},
+          {"failure_reason", r.failure_reason}};
+}
+
+EpisodeResult resultFromJson(const nlohmann::json& j) {
+  EpisodeResult r;
+  r.episode_id = j.at("episode_id").get<std::string>();
+  r.scene_id = j.at("scene_id").get<std::string>();
+  r.object_category = j.at("object_category").get<std::string>();
+  r.scores.success = j.at("success").get<bool>();
+  r.scores.spl = j.at("spl").get<double>();
+  r.scores.soft_spl = j.at("soft_spl").get<double>();
+  r.scores.dts = j.at("dts").get<double>();
+  r.steps = j.at("steps").get<int>();
+  r.path_length_m = j.at("path_length_m").get<double>();
+  r.geodesic_start_m = j.at("geodesic_start_m").get<double>();
+  r.collisions = j.at("collisions").get<int>();
+  r.stop_called = j.at("stop_called").get<bool>();
+  r.target_seen = j.value("target_seen", false);
+  r.failure_reason = j.at("failure_reason").get<std::string>();
+  return r;
+}
+
+std::pair<double, double> wilsonInterval(int successes, int n) {
+  if (n <= 0) return {0.0, 0.0};
+  const double z = 1.959963984540054, p = static_cast<double>(successes) / n;
+  const double denom = 1.0 + z * z / n;
+  const double centre = (p + z * z / (2.0 * n)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::pair<double, double> meanInterval(const std::vector<double>& v) {
+  if (v.empty()) return {0.0, 0.0};
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= v.size();
+  double var = 0.0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  var = v.size() > 1 ? var / (v.size() - 1) : 0.0;
+  const double half = 1.959963984540054 * std::sqrt(var / v.size());
+  return {mean - half, mean + half};
+}
+
+nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& agent,
+                         const std::vector<std::string>& disabled) {
+  std::sort(results.begin(), results.end(),
+            [](const EpisodeResult& a, const EpisodeResult& b) { return a.episode_id < b.episode_id; });
+  const int n = static_cast<int>(results.size());
+  double success = 0, spl = 0, soft = 0, dts = 0, steps = 0;
+  std::vector<double> spls;
+  std::map<std::string, std::array<double, 3>> per_cat;  // episodes, successes, spl sum
+  std::map<std::string, int> reasons;
+  for (const auto& r : results) {
+    success += r.scores.success;
+    spl += r.scores.spl;
+    soft += r.scores.soft_spl;
+    dts += r.scores.dts;
+    steps += r.steps;
+    spls.push_back(r.scores.spl);
+    auto& c = per_cat[r.object_category];
+    c[0] += 1;
+    c[1] += r.scores.success;
+    c[2] += r.scores.spl;
+    ++reasons[r.failure_reason];
+  }
+  const double denom = std::max(1, n);
+  nlohmann::json j;
+  j["agent"] = agent;
+  j["disabled"] = disabled;
+  j["episodes"] = n;
+  j["success"] = success / denom;
+  j["spl"] = spl / denom;
+  j["soft_spl"] = soft / denom;
+  j["dts"] = dts / denom;
+  j["steps_mean"] = steps / denom;
+  const auto sci = wilsonInterval(static_cast<int>(success), n);
+  const auto spl_ci = meanInterval(spls);
+  j["success_ci"] = {sci.first, sci.second};
+  j["spl_ci"] = {spl_ci.first, spl_ci.second};
+  nlohmann::json cats = nlohmann::json::object();
+  for (const auto& [cat, c] : per_cat) {
+    cats[cat] = {{"episodes", static_cast<int>(c[0])}, {"success", c[1] / c[0]}, {"spl", c[2] / c[0]}};
+  }
+  j["per_category"] = cats;
+  j["failure_reasons"] = reasons;
+  return j;
+}
+
+std::string summaryMarkdown(const nlohmann::json& s) {
+  std::ostringstream md;
+  md.setf(std::ios::fixed);
+  md.precision(3);
+  md << "# Evaluation summary: " << s["agent"].get<std::string>() << "\n\n";
+  md << "| episodes | SR | SPL | SoftSPL | DTS (m) | steps | SR 95 % CI | SPL 95 % CI |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
+  md << "| " << s["episodes"].get<int>() << " | " << s["success"].get<double>() << " | "
+     << s["spl"].get<double>() << " | " << s["soft_spl"].get<double>() << " | " << s["dts"].get<double>()
+     << " | " << s["steps_mean"].get<double>() << " | [" << s["success_ci"][0].get<double>() << ", "
+     << s["success_ci"][1].get<double>() << "] | [" << s["spl_ci"][0].get<double>() << ", "
+     << s["spl_ci"][1].get<double>() << "] |\n\n";
+  md << "## Per category\n\n| category | episodes | SR | SPL |\n|---|---|---|---|\n";
+  for (const auto& [cat, c] : s["per_category"].items()) {
+    md << "| " << cat << " | " << c["episodes"].get<int>() << " | " << c["success"].get<double>() << " | "
+       << c["spl"].get<double>() << " |\n";
+  }
+  md << "\n## Outcomes\n\n| outcome | episodes |\n|---|---|\n";
+  for (const auto& [reason, count] : s["failure_reasons"].items()) {
+    md << "| " << reason << " | " << count.get<int>() << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace sonar::eval

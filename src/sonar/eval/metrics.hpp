@@ -1,0 +1,60 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sonar::eval {
+
+/// Habitat ObjectNav success radius: STOP within this geodesic distance of a view point [m].
+inline constexpr double kSuccessDistanceM = 0.1;
+
+/// Scores of one episode, as Habitat defines them (DESIGN.md §2).
+struct EpisodeScores {
+  bool success = false;  ///< STOP called with d_T <= 0.1 m.
+  double spl = 0.0;      ///< success · d0 / max(d0, L).
+  double soft_spl = 0.0; ///< max(0, 1 − d_T / d0) · d0 / max(d0, L).
+  double dts = 0.0;      ///< d_T: geodesic distance to the nearest view point at the end [m].
+};
+
+/// d0: geodesic start → nearest view point; path_length_m: sum of step displacements L;
+/// final_distance_m: d_T.
+EpisodeScores scoreEpisode(double d0_m, double path_length_m, double final_distance_m,
+                           bool stop_called, double success_distance_m = kSuccessDistanceM);
+
+/// Why an episode did not succeed: "success", "stopped_too_far", "stuck",
+/// "timeout_target_seen" or "timeout_target_never_seen".
+std::string failureReason(bool success, bool stop_called, bool stuck, bool target_seen);
+
+/// One line of episodes.jsonl.
+struct EpisodeResult {
+  std::string episode_id;
+  std::string scene_id;
+  std::string object_category;
+  EpisodeScores scores;
+  int steps = 0;
+  double path_length_m = 0.0;
+  double geodesic_start_m = 0.0;
+  int collisions = 0;
+  bool stop_called = false;
+  bool target_seen = false;
+  std::string failure_reason;
+};
+
+nlohmann::json resultToJson(const EpisodeResult& result);
+/// Parses a line written by resultToJson (throws nlohmann::json exceptions on bad input).
+EpisodeResult resultFromJson(const nlohmann::json& json);
+
+/// 95 % interval of a mean: Wilson's for a rate in [0, 1] of 0/1 outcomes.
+std::pair<double, double> wilsonInterval(int successes, int n);
+/// 95 % normal-approximation interval of a sample mean.
+std::pair<double, double> meanInterval(const std::vector<double>& values);
+
+/// summary.json (DESIGN.md §5) from finished episodes (order-independent: sorted by id).
+nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& agent,
+                         const std::vector<std::string>& disabled);
+/// summary.md: the same as tables.
+std::string summaryMarkdown(const nlohmann::json& summary);
+
+}  // namespace sonar::eval

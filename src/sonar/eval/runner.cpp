@@ -1,0 +1,289 @@
+#include "sonar/eval/runner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/core/json_reader.hpp"
+#include "sonar/core/rng.hpp"
+#include "sonar/sim/scene_io.hpp"
+
+namespace sonar::eval {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+/// A scene, its navigability grid and the goal distance fields its episodes need, shared by
+/// the workers (fields are built on first use).
+struct SceneAssets {
+  std::shared_ptr<const sim::Scene> scene;
+  std::unique_ptr<sim::NavGrid> grid;
+  std::map<int, int> label_of_object;  // object id -> label id
+  std::mutex mutex;
+  std::map<std::string, std::unique_ptr<sim::GeodesicField>> fields;  // by category
+};
+
+class SceneCache {
+ public:
+  SceneCache(const EpisodeDataset& dataset, const sim::NavigabilityConfig& nav)
+      : dataset_(dataset), nav_(nav) {}
+
+  SceneAssets& get(const Episode& episode) {
+    const std::string path = dataset_.scenePath(episode);
+    std::unique_lock<std::mutex> lock(mutex_);
+    auto& slot = assets_[path];
+    if (!slot) {
+      slot = std::make_unique<SceneAssets>();
+      auto scene = std::make_shared<const sim::Scene>(sim::loadScene(path));
+      slot->grid = std::make_unique<sim::NavGrid>(sim::buildNavGrid(*scene, nav_));
+      for (const auto& o : scene->objects) slot->label_of_object[o.id] = core::labelId(o.category).value_or(-1);
+      slot->scene = std::move(scene);
+    }
+    return *slot;
+  }
+
+  const sim::GeodesicField& field(SceneAssets& assets, const Episode& episode) {
+    std::unique_lock<std::mutex> lock(assets.mutex);
+    auto& f = assets.fields[episode.object_category];
+    if (!f) {
+      std::vector<Eigen::Vector2d> sources;
+      for (const auto& goal : dataset_.goals(episode)) {
+        sources.insert(sources.end(), goal.view_points.begin(), goal.view_points.end());
+      }
+      f = std::make_unique<sim::GeodesicField>(*assets.grid, sources);
+    }
+    return *f;
+  }
+
+ private:
+  const EpisodeDataset& dataset_;
+  sim::NavigabilityConfig nav_;
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<SceneAssets>> assets_;
+};
+
+// Reads finished episodes; a torn last line (killed mid-write) is cut off the file.
+std::vector<EpisodeResult> readFinished(const std::string& path) {
+  std::vector<EpisodeResult> results;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return results;
+  std::string line, kept;
+  bool torn = false;
+  while (std::getline(in, line)) {
+    if (in.eof()) {  // no newline after it: written only in part
+      torn = true;
+      break;
+    }
+    try {
+      results.push_back(resultFromJson(nlohmann::json::parse(line)));
+      kept += line + "\n";
+    } catch (const std::exception&) {
+      throw core::InputError(path, "line " + std::to_string(results.size() + 1),
+                             "not an episode result; remove the file or run without --resume");
+    }
+  }
+  if (torn || (!line.empty() && !in.eof())) core::writeFileAtomic(path, kept);
+  return results;
+}
+
+std::string formatDuration(double seconds) {
+  const int s = static_cast<int>(seconds + 0.5);
+  std::ostringstream os;
+  if (s >= 3600) os << s / 3600 << "h";
+  if (s >= 60) os << (s / 60) % 60 << "m";
+  os << s % 60 << "s";
+  return os.str();
+}
+
+}  // namespace
+
+void requestStop() { g_stop_requested.store(true); }
+void clearStopRequest() { g_stop_requested.store(false); }
+
+std::uint64_t episodeSeed(std::uint64_t run_seed, const std::string& episode_id) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char c : episode_id) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return core::mixSeed(run_seed, h);
+}
+
+RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
+                         const RunnerConfig& config) {
+  if (config.jobs < 1) throw core::InputError("--jobs", "", "expected a positive integer");
+  if (config.max_steps < 1) throw core::InputError("--max-steps", "", "expected a positive integer");
+  fs::create_directories(config.out_dir);
+  const std::string results_path = (fs::path(config.out_dir) / "episodes.jsonl").string();
+
+  std::vector<EpisodeResult> results;
+  if (config.resume) {
+    results = readFinished(results_path);
+  } else {
+    core::writeFileAtomic(results_path, "");
+  }
+  std::set<std::string> done;
+  for (const auto& r : results) done.insert(r.episode_id);
+
+  std::vector<const Episode*> pending;
+  const std::size_t limit = config.max_episodes > 0
+                                ? std::min<std::size_t>(config.max_episodes, dataset.episodes.size())
+                                : dataset.episodes.size();
+  std::set<std::string> selected;
+  for (std::size_t i = 0; i < limit; ++i) {
+    selected.insert(dataset.episodes[i].episode_id);
+    if (!done.count(dataset.episodes[i].episode_id)) pending.push_back(&dataset.episodes[i]);
+  }
+  // Episodes of one scene run together so workers reuse their renderer.
+  std::stable_sort(pending.begin(), pending.end(),
+                   [](const Episode* a, const Episode* b) { return a->scene_id < b->scene_id; });
+
+  SceneCache cache(dataset, config.simulator.body);
+  std::ofstream out(results_path, std::ios::app | std::ios::binary);
+  if (!out) throw core::InputError(results_path, "", "cannot append");
+  std::mutex out_mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> finished{0};
+  std::exception_ptr failure;
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool show_progress = config.progress && ::isatty(STDERR_FILENO);
+  double sum_success = 0, sum_spl = 0;
+
+  auto worker = [&]() {
+    try {
+      sim::SimulatorConfig sim_config = config.simulator;
+      sim_config.renderer.threads = std::max(1, sim_config.renderer.threads / config.jobs);
+      sim::Simulator sim(sim_config);
+      Privileged privileged;
+      privileged.simulator = &sim;
+      auto agent = factory(privileged);
+      while (!g_stop_requested.load()) {
+        const std::size_t index = next.fetch_add(1);
+        if (index >= pending.size()) break;
+        const Episode& ep = *pending[index];
+        SceneAssets& assets = cache.get(ep);
+        const sim::GeodesicField& field = cache.field(assets, ep);
+        privileged.goal_distance = &field;
+        const int goal = *core::labelId(ep.object_category);
+        core::Pose2 start;
+        start.position_m = ep.start_position;
+        start.yaw_rad = ep.start_yaw_rad;
+        const core::Observation* obs = &sim.reset(assets.scene, start, goal);
+        agent->reset(goal, episodeSeed(config.seed, ep.episode_id));
+
+        auto shows_goal = [&](const core::Observation& o) {
+          int pixels = 0;
+          for (std::int32_t id : o.ground_truth.object_id.data) {
+            if (id < 0) continue;
+            const auto it = assets.label_of_object.find(id);
+            if (it != assets.label_of_object.end() && it->second == goal &&
+                ++pixels >= config.target_seen_min_pixels) {
+              return true;
+            }
+          }
+          return false;
+        };
+        bool seen = shows_goal(*obs), stopped = false, interrupted = false;
+        std::vector<Eigen::Vector2d> trail{start.position_m};
+        for (int step = 0; step < config.max_steps; ++step) {
+          if (g_stop_requested.load()) {
+            interrupted = true;
+            break;
+          }
+          const core::Action action = agent->act(*obs);
+          obs = &sim.step(action);
+          trail.push_back(sim.pose().position_m);
+          seen = seen || shows_goal(*obs);
+          if (action == core::Action::kStop) {
+            stopped = true;
+            break;
+          }
+        }
+        if (interrupted) break;  // an unfinished episode is not recorded
+
+        EpisodeResult r;
+        r.episode_id = ep.episode_id;
+        r.scene_id = ep.scene_id;
+        r.object_category = ep.object_category;
+        const auto d_final = field.at(sim.pose().position_m);
+        const auto d_start = field.at(start.position_m);
+        r.geodesic_start_m = d_start.value_or(ep.geodesic_distance_m);
+        r.path_length_m = sim.pathLength();
+        r.scores = scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped);
+        r.steps = sim.steps();
+        r.collisions = sim.collisions();
+        r.stop_called = stopped;
+        r.target_seen = seen;
+        bool stuck = false;
+        if (!stopped && static_cast<int>(trail.size()) > config.stuck_window_steps) {
+          double spread = 0.0;
+          for (std::size_t i = trail.size() - config.stuck_window_steps; i < trail.size(); ++i) {
+            spread = std::max(spread, (trail[i] - trail.back()).norm());
+          }
+          stuck = spread < config.stuck_radius_m;
+        }
+        r.failure_reason = failureReason(r.scores.success, stopped, stuck, seen);
+
+        std::lock_guard<std::mutex> lock(out_mutex);
+        out << resultToJson(r).dump() << "\n";
+        out.flush();
+        results.push_back(r);
+        const int n = ++finished;
+        sum_success += r.scores.success;
+        sum_spl += r.scores.spl;
+        if (show_progress) {
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double eta = elapsed / n * (static_cast<double>(pending.size()) - n);
+          std::fprintf(stderr, "\r%s: %zu/%zu episodes  SR %.3f  SPL %.3f  ETA %s   ",
+                       config.agent_name.c_str(), done.size() + n, selected.size(),
+                       sum_success / n, sum_spl / n, formatDuration(eta).c_str());
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(out_mutex);
+      if (!failure) failure = std::current_exception();
+      requestStop();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < config.jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (show_progress) std::fprintf(stderr, "\n");
+  if (failure) std::rethrow_exception(failure);
+
+  RunOutcome outcome;
+  outcome.episodes_run = finished.load();
+  outcome.interrupted = g_stop_requested.load();
+  std::vector<EpisodeResult> chosen;
+  for (const auto& r : results) {
+    if (selected.count(r.episode_id)) chosen.push_back(r);
+  }
+  outcome.summary = summarize(chosen, config.agent_name, config.disabled);
+  outcome.summary["complete"] = !outcome.interrupted && chosen.size() == selected.size();
+  outcome.summary["seed"] = config.seed;
+  outcome.summary["max_steps"] = config.max_steps;
+  outcome.summary["dataset_info"] = dataset.info;
+  core::writeFileAtomic((fs::path(config.out_dir) / "summary.json").string(), outcome.summary.dump(2) + "\n");
+  core::writeFileAtomic((fs::path(config.out_dir) / "summary.md").string(), summaryMarkdown(outcome.summary));
+  return outcome;
+}
+
+}  // namespace sonar::eval

@@ -1,0 +1,64 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sonar/eval/dataset.hpp"
+#include "sonar/eval/metrics.hpp"
+#include "sonar/policy/agent.hpp"
+#include "sonar/sim/geodesic.hpp"
+#include "sonar/sim/simulator.hpp"
+
+namespace sonar::eval {
+
+/// Ground truth an evaluation may hand to the oracle agent, and to no other.
+struct Privileged {
+  const sim::Simulator* simulator = nullptr;         ///< The worker's simulator (world pose).
+  const sim::GeodesicField* goal_distance = nullptr; ///< Distance to the episode's view points.
+};
+
+/// Makes one agent per worker. `privileged` stays valid for the worker's life and is updated
+/// before every episode; only the oracle may keep it.
+using AgentFactory = std::function<std::unique_ptr<policy::Agent>(const Privileged& privileged)>;
+
+struct RunnerConfig {
+  std::string out_dir;                ///< episodes.jsonl, summary.json, summary.md go here.
+  std::string agent_name = "random";
+  std::vector<std::string> disabled;  ///< Ablation switches, echoed into the summary.
+  int jobs = 1;                       ///< Worker threads; results do not depend on it.
+  int max_steps = 500;                ///< Habitat ObjectNav step limit.
+  int max_episodes = 0;               ///< 0: all; else the first N episodes of the dataset.
+  std::uint64_t seed = 0;             ///< Mixed with each episode id into the agent's seed.
+  bool resume = false;                ///< Keep finished episodes of out_dir/episodes.jsonl.
+  bool progress = true;               ///< Progress line on stderr when it is a terminal.
+  sim::SimulatorConfig simulator;
+  int target_seen_min_pixels = 200;   ///< A goal object "seen" when it covers this many pixels.
+  int stuck_window_steps = 100;       ///< Timed-out episodes that moved less than
+  double stuck_radius_m = 0.5;        ///< this far over the last window count as "stuck".
+};
+
+struct RunOutcome {
+  nlohmann::json summary;
+  int episodes_run = 0;  ///< Finished in this run (not counting resumed ones).
+  bool interrupted = false;
+};
+
+/// Runs the episodes, appending one line per finished episode to episodes.jsonl (flushed),
+/// and writes summary.json and summary.md over everything finished. Per-episode seeds make
+/// results identical for any number of jobs. Throws core::InputError for unreadable scenes.
+RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
+                         const RunnerConfig& config);
+
+/// Asks running evaluations to stop after their current step (async-signal-safe).
+void requestStop();
+/// Clears a previous stop request.
+void clearStopRequest();
+
+/// Seed of an episode's agent: the run seed mixed with a hash of the episode id.
+std::uint64_t episodeSeed(std::uint64_t run_seed, const std::string& episode_id);
+
+}  // namespace sonar::eval

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "sonar/core/action.hpp"
+#include "sonar/core/observation.hpp"
+
+namespace sonar::policy {
+
+/// An ObjectNav agent: told a goal category, it turns observations into actions.
+/// One instance serves one episode at a time; the runner gives each worker its own.
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  /// Starts an episode. `goal_category` is a goal id (0..20); `seed` seeds any randomness so
+  /// results do not depend on which worker ran the episode.
+  virtual void reset(int goal_category, std::uint64_t seed) = 0;
+  /// The next action for this observation (Observation::step counts actions so far).
+  virtual core::Action act(const core::Observation& observation) = 0;
+  /// Name used in results ("random", "sonar", ...).
+  virtual std::string name() const = 0;
+};
+
+}  // namespace sonar::policy
