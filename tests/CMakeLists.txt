@@ -27,3 +27,7 @@ sonar_test(cli_test
   SOURCES apps/cli_test.cpp
   LIBS sonar::sim)
 add_dependencies(cli_test sonar)
+
+sonar_test(eval_test
+  SOURCES eval/metrics_test.cpp eval/dataset_test.cpp eval/runner_test.cpp
+  LIBS sonar::eval)

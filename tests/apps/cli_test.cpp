@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -153,6 +155,86 @@ TEST(Cli, BenchRenderReportsFramesPerSecond) {
   }
   EXPECT_EQ(j["frames"].get<int>(), 5);
   EXPECT_GT(j["fps_2_threads"].get<double>(), 1.0);
+}
+
+}  // namespace
+
+namespace {
+
+std::size_t countLines(const std::string& path) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+TEST(Cli, DatasetMakeValAndValMini) {
+  const std::string dir = ::testing::TempDir() + "/cli_datasets";
+  const CliRun mini = run("dataset make --split val_mini --out " + dir + "/mini");
+  ASSERT_EQ(mini.status, 0) << mini.err;
+  EXPECT_NE(mini.out.find(": 220 episodes in 11 houses"), std::string::npos) << mini.out;
+  const CliRun val = run("dataset make --split val --out " + dir + "/val");
+  ASSERT_EQ(val.status, 0) << val.err;
+  EXPECT_NE(val.out.find(": 2200 episodes in 11 houses"), std::string::npos) << val.out;
+  const CliRun again = run("dataset make --split val_mini --out " + dir + "/mini2");
+  ASSERT_EQ(again.status, 0);
+  std::ifstream a(dir + "/mini/val_mini.json.gz", std::ios::binary),
+      b(dir + "/mini2/val_mini.json.gz", std::ios::binary);
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+  const CliRun bad = run("dataset make --split test --out " + dir + "/x");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "sonar: --split: expected train, dev, val or val_mini, got 'test'\n");
+}
+
+TEST(Cli, EvalKilledMidwayThenResumedGivesTheSameSummary) {
+  const std::string dir = ::testing::TempDir() + "/cli_kill";
+  ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
+  const std::string ds = dir + "/val_mini.json.gz";
+  const std::string common = "eval --dataset " + ds +
+                             " --agent random --episodes 8 --max-steps 120 --seed 3 --no-progress";
+  ASSERT_EQ(run(common + " --out " + dir + "/full").status, 0);
+  // Start the same run in the background and kill it hard once two episodes are written.
+  const std::string out = dir + "/killed";
+  fs::remove_all(out);  // a previous run of this test must not count
+  fs::create_directories(out);
+  const std::string bg = std::string(SONAR_BINARY) + " " + common + " --jobs 2 --out " + out +
+                         " >/dev/null 2>&1 & echo $!";
+  FILE* p = popen(bg.c_str(), "r");
+  int pid = 0;
+  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  for (int i = 0; i < 600 && countLines(out + "/episodes.jsonl") < 2; ++i) usleep(50000);
+  ::kill(pid, SIGKILL);
+  usleep(100000);
+  const std::size_t before = countLines(out + "/episodes.jsonl");
+  EXPECT_GE(before, 2u);
+  EXPECT_LT(before, 8u);
+  const CliRun resumed = run(common + " --jobs 2 --resume --out " + out);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  std::ifstream fa(dir + "/full/summary.json"), fb(out + "/summary.json");
+  auto ja = nlohmann::json::parse(fa), jb = nlohmann::json::parse(fb);
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_EQ(countLines(out + "/episodes.jsonl"), 8u);
+}
+
+TEST(Cli, EvalRejectsBadInputWithOneLine) {
+  const std::string dir = ::testing::TempDir() + "/cli_eval_bad";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/broken.json.gz") << "not gzip at all";
+  const CliRun a =
+      run("eval --dataset " + dir + "/broken.json.gz --agent random --out " + dir + "/o");
+  EXPECT_EQ(a.status, 2);
+  EXPECT_EQ(a.err, "sonar: " + dir + "/broken.json.gz: not a valid gzip stream\n");
+  const CliRun b =
+      run("eval --dataset " + dir + "/broken.json.gz --agent teleporter --out " + dir + "/o");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_EQ(lines(b.err), 1);
+  EXPECT_NE(b.err.find("--agent"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/o/summary.json"));
 }
 
 }  // namespace

@@ -41,21 +41,25 @@ eval::AgentFactory agentFactory(const std::string& name, const std::vector<std::
     return [](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); };
   }
   if (name == "sonar" || name == "frontier") {
-    throw core::InputError("--agent", "", "agent '" + name + "' is not built yet (see the agent issue)");
+    throw core::InputError("--agent", "",
+                           "agent '" + name + "' is not built yet (see the agent issue)");
   }
-  throw core::InputError("--agent", "", "expected sonar, oracle, random or frontier, got '" + name + "'");
+  throw core::InputError("--agent", "",
+                         "expected sonar, oracle, random or frontier, got '" + name + "'");
 }
 
 }  // namespace
 
 void addEvalCommands(CLI::App& app, Action& action) {
-  CLI::App* dataset = app.add_subcommand("dataset", "ObjectNav episode datasets (Habitat v1 layout)");
+  CLI::App* dataset =
+      app.add_subcommand("dataset", "ObjectNav episode datasets (Habitat v1 layout)");
   dataset->require_subcommand(1);
   struct MakeOptions {
     std::string split, out;
   };
   auto mo = std::make_shared<MakeOptions>();
-  CLI::App* make = dataset->add_subcommand("make", "Generate a split: DIR/scenes/*.json and DIR/<split>.json.gz");
+  CLI::App* make = dataset->add_subcommand(
+      "make", "Generate a split: DIR/scenes/*.json and DIR/<split>.json.gz");
   make->add_option("--split", mo->split, "train, dev, val or val_mini")->required();
   make->add_option("--out", mo->out, "Output folder")->required();
   make->callback([mo, &action] {
@@ -83,10 +87,12 @@ void addEvalCommands(CLI::App& app, Action& action) {
     bool resume = false, no_progress = false;
   };
   auto eo = std::make_shared<EvalOptions>();
-  CLI::App* ev = app.add_subcommand("eval", "Run an agent on episodes: episodes.jsonl, summary.json, summary.md");
+  CLI::App* ev = app.add_subcommand(
+      "eval", "Run an agent on episodes: episodes.jsonl, summary.json, summary.md");
   ev->add_option("--dataset", eo->dataset, "Episodes (.json.gz)")->required();
   ev->add_option("--agent", eo->agent, "sonar, oracle, random or frontier");
-  ev->add_option("--disable", eo->disable, "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
+  ev->add_option("--disable", eo->disable,
+                 "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
   ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
   ev->add_option("--jobs", eo->jobs, "Worker threads (results are identical for any value)");
   ev->add_option("--seed", eo->seed, "Run seed");
@@ -106,7 +112,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.seed = eo->seed;
       config.resume = eo->resume;
       config.progress = !eo->no_progress;
-      if (eo->episodes < 0) throw core::InputError("--episodes", "", "expected a non-negative integer");
+      if (eo->episodes < 0)
+        throw core::InputError("--episodes", "", "expected a non-negative integer");
       const auto factory = agentFactory(eo->agent, config.disabled);
       const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       std::signal(SIGINT, onInterrupt);

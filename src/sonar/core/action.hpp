@@ -10,10 +10,14 @@ enum class Action { kStop = 0, kMoveForward = 1, kTurnLeft = 2, kTurnRight = 3 }
 
 inline std::string_view actionName(Action action) {
   switch (action) {
-    case Action::kStop: return "STOP";
-    case Action::kMoveForward: return "MOVE_FORWARD";
-    case Action::kTurnLeft: return "TURN_LEFT";
-    case Action::kTurnRight: return "TURN_RIGHT";
+    case Action::kStop:
+      return "STOP";
+    case Action::kMoveForward:
+      return "MOVE_FORWARD";
+    case Action::kTurnLeft:
+      return "TURN_LEFT";
+    case Action::kTurnRight:
+      return "TURN_RIGHT";
   }
   return "UNKNOWN";
 }

@@ -47,16 +47,18 @@ double habitatRotationToYaw(const Eigen::Vector4d& q) {
 json datasetToJson(const EpisodeDataset& dataset) {
   json episodes = json::array();
   for (const auto& e : dataset.episodes) {
-    episodes.push_back({{"episode_id", e.episode_id},
-                        {"scene_id", e.scene_id},
-                        {"start_position", toHabitatPosition({e.start_position.x(), e.start_position.y(), 0.0})},
-                        {"start_rotation", yawToHabitatRotation(e.start_yaw_rad)},
-                        {"object_category", e.object_category},
-                        {"info", {{"geodesic_distance", e.geodesic_distance_m},
-                                  {"euclidean_distance", e.euclidean_distance_m}}},
-                        {"goals", json::array()},
-                        {"start_room", nullptr},
-                        {"shortest_paths", nullptr}});
+    episodes.push_back(
+        {{"episode_id", e.episode_id},
+         {"scene_id", e.scene_id},
+         {"start_position", toHabitatPosition({e.start_position.x(), e.start_position.y(), 0.0})},
+         {"start_rotation", yawToHabitatRotation(e.start_yaw_rad)},
+         {"object_category", e.object_category},
+         {"info",
+          {{"geodesic_distance", e.geodesic_distance_m},
+           {"euclidean_distance", e.euclidean_distance_m}}},
+         {"goals", json::array()},
+         {"start_room", nullptr},
+         {"shortest_paths", nullptr}});
   }
   json goals = json::object();
   for (const auto& [key, list] : dataset.goals_by_category) {
@@ -64,8 +66,9 @@ json datasetToJson(const EpisodeDataset& dataset) {
     for (const auto& g : list) {
       json vps = json::array();
       for (const auto& v : g.view_points) {
-        vps.push_back({{"agent_state", {{"position", toHabitatPosition({v.x(), v.y(), 0.0})},
-                                        {"rotation", json::array({0.0, 0.0, 0.0, 1.0})}}}});
+        vps.push_back({{"agent_state",
+                        {{"position", toHabitatPosition({v.x(), v.y(), 0.0})},
+                         {"rotation", json::array({0.0, 0.0, 0.0, 1.0})}}}});
       }
       arr.push_back({{"object_id", g.object_id},
                      {"object_name", g.object_category + "_" + std::to_string(g.object_id)},
@@ -99,13 +102,15 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
       GoalObject goal;
       goal.object_id = g.field("object_id").integer();
       goal.object_category = g.field("object_category").string();
-      if (!core::labelId(goal.object_category) || !core::isGoalCategory(*core::labelId(goal.object_category))) {
+      if (!core::labelId(goal.object_category) ||
+          !core::isGoalCategory(*core::labelId(goal.object_category))) {
         g.field("object_category").fail("not a goal category");
       }
       goal.position = fromHabitatPosition(g.field("position").vec3());
       const auto vps = g.field("view_points");
       for (std::size_t k = 0, m = vps.arraySize(1); k < m; ++k) {
-        const Eigen::Vector3d p = fromHabitatPosition(vps.at(k).field("agent_state").field("position").vec3());
+        const Eigen::Vector3d p =
+            fromHabitatPosition(vps.at(k).field("agent_state").field("position").vec3());
         goal.view_points.emplace_back(p.x(), p.y());
       }
       objects.push_back(std::move(goal));
@@ -122,7 +127,8 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
     ep.scene_id = e.field("scene_id").string();
     ep.object_category = e.field("object_category").string();
     const auto label = core::labelId(ep.object_category);
-    if (!label || !core::isGoalCategory(*label)) e.field("object_category").fail("not a goal category");
+    if (!label || !core::isGoalCategory(*label))
+      e.field("object_category").fail("not a goal category");
     const Eigen::Vector3d start = fromHabitatPosition(e.field("start_position").vec3());
     ep.start_position = {start.x(), start.y()};
     const auto rot = e.field("start_rotation");
@@ -133,9 +139,11 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
     ep.start_yaw_rad = habitatRotationToYaw(q);
     const auto info = e.field("info");
     ep.geodesic_distance_m = info.field("geodesic_distance").nonNegativeNumber();
-    if (const auto eu = info.optionalField("euclidean_distance")) ep.euclidean_distance_m = eu->nonNegativeNumber();
+    if (const auto eu = info.optionalField("euclidean_distance"))
+      ep.euclidean_distance_m = eu->nonNegativeNumber();
     if (!ds.goals_by_category.count(goalsKey(ep.scene_id, ep.object_category))) {
-      e.field("object_category").fail("no goals_by_category entry '" + goalsKey(ep.scene_id, ep.object_category) + "'");
+      e.field("object_category")
+          .fail("no goals_by_category entry '" + goalsKey(ep.scene_id, ep.object_category) + "'");
     }
     ds.episodes.push_back(std::move(ep));
   }

@@ -15,16 +15,16 @@ struct GoalObject {
   int object_id = -1;
   std::string object_category;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Object centre, world [m].
-  std::vector<Eigen::Vector2d> view_points;             ///< Floor positions, world x-y [m].
+  std::vector<Eigen::Vector2d> view_points;            ///< Floor positions, world x-y [m].
 };
 
 /// One ObjectNav episode.
 struct Episode {
   std::string episode_id;
-  std::string scene_id;        ///< Scene file relative to the dataset file's folder.
-  std::string object_category; ///< Goal category name.
+  std::string scene_id;         ///< Scene file relative to the dataset file's folder.
+  std::string object_category;  ///< Goal category name.
   Eigen::Vector2d start_position = Eigen::Vector2d::Zero();  ///< World x-y [m].
-  double start_yaw_rad = 0.0;  ///< World yaw [rad].
+  double start_yaw_rad = 0.0;                                ///< World yaw [rad].
   double geodesic_distance_m = 0.0;   ///< Start to the nearest view point [m].
   double euclidean_distance_m = 0.0;  ///< Start to the nearest goal object's centre (x-y) [m].
 };

@@ -38,7 +38,8 @@ SplitSpec splitSpec(const std::string& name) {
     s.episodes_per_house = 20;
     s.episode_stream = 7003;
   } else {
-    throw core::InputError("--split", "", "expected train, dev, val or val_mini, got '" + name + "'");
+    throw core::InputError("--split", "",
+                           "expected train, dev, val or val_mini, got '" + name + "'");
   }
   return s;
 }
@@ -50,7 +51,8 @@ void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int
   std::map<int, std::vector<std::size_t>> objects_of;  // goal category id -> object indices
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const auto label = core::labelId(scene.objects[i].category);
-    if (label && core::isGoalCategory(*label) && !view_points[i].empty()) objects_of[*label].push_back(i);
+    if (label && core::isGoalCategory(*label) && !view_points[i].empty())
+      objects_of[*label].push_back(i);
   }
   std::vector<core::CellIndex> starts;
   for (int r = 0; r < grid.geometry.rows(); ++r) {
@@ -111,8 +113,10 @@ void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int
     }
     if (!found) {
       // No start in [min, max] for this category here: drop it and deal on.
-      categories.erase(std::remove(categories.begin(), categories.end(), category), categories.end());
-      deck.erase(std::remove(deck.begin() + static_cast<long>(dealt), deck.end(), category), deck.end());
+      categories.erase(std::remove(categories.begin(), categories.end(), category),
+                       categories.end());
+      deck.erase(std::remove(deck.begin() + static_cast<long>(dealt), deck.end(), category),
+                 deck.end());
     }
   }
 }
@@ -123,13 +127,14 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
   EpisodeDataset ds;
   fs::create_directories(fs::path(out_dir) / "scenes");
   std::vector<std::uint64_t> seeds_json(split.house_seeds.begin(), split.house_seeds.end());
-  ds.info = {{"split", split.name},
-             {"house_seeds", seeds_json},
-             {"episodes_per_house", split.keep_first > 0 ? split.keep_first : split.episodes_per_house},
-             {"generator", "sonar-house-generator-v1"},
-             {"min_geodesic_m", config.min_geodesic_m},
-             {"max_geodesic_m", config.max_geodesic_m},
-             {"view_point_lattice_m", config.view_points.stride_cells * config.navigability.cell_size_m}};
+  ds.info = {
+      {"split", split.name},
+      {"house_seeds", seeds_json},
+      {"episodes_per_house", split.keep_first > 0 ? split.keep_first : split.episodes_per_house},
+      {"generator", "sonar-house-generator-v1"},
+      {"min_geodesic_m", config.min_geodesic_m},
+      {"max_geodesic_m", config.max_geodesic_m},
+      {"view_point_lattice_m", config.view_points.stride_cells * config.navigability.cell_size_m}};
   int index = 0;
   for (std::uint64_t seed : split.house_seeds) {
     const sim::Scene house = sim::generateHouse(seed, {});

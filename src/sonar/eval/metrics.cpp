@@ -84,8 +84,9 @@ std::pair<double, double> meanInterval(const std::vector<double>& v) {
 
 nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& agent,
                          const std::vector<std::string>& disabled) {
-  std::sort(results.begin(), results.end(),
-            [](const EpisodeResult& a, const EpisodeResult& b) { return a.episode_id < b.episode_id; });
+  std::sort(results.begin(), results.end(), [](const EpisodeResult& a, const EpisodeResult& b) {
+    return a.episode_id < b.episode_id;
+  });
   const int n = static_cast<int>(results.size());
   double success = 0, spl = 0, soft = 0, dts = 0, steps = 0;
   std::vector<double> spls;
@@ -120,7 +121,8 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   j["spl_ci"] = {spl_ci.first, spl_ci.second};
   nlohmann::json cats = nlohmann::json::object();
   for (const auto& [cat, c] : per_cat) {
-    cats[cat] = {{"episodes", static_cast<int>(c[0])}, {"success", c[1] / c[0]}, {"spl", c[2] / c[0]}};
+    cats[cat] = {
+        {"episodes", static_cast<int>(c[0])}, {"success", c[1] / c[0]}, {"spl", c[2] / c[0]}};
   }
   j["per_category"] = cats;
   j["failure_reasons"] = reasons;
@@ -135,14 +137,14 @@ std::string summaryMarkdown(const nlohmann::json& s) {
   md << "| episodes | SR | SPL | SoftSPL | DTS (m) | steps | SR 95 % CI | SPL 95 % CI |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   md << "| " << s["episodes"].get<int>() << " | " << s["success"].get<double>() << " | "
-     << s["spl"].get<double>() << " | " << s["soft_spl"].get<double>() << " | " << s["dts"].get<double>()
-     << " | " << s["steps_mean"].get<double>() << " | [" << s["success_ci"][0].get<double>() << ", "
-     << s["success_ci"][1].get<double>() << "] | [" << s["spl_ci"][0].get<double>() << ", "
-     << s["spl_ci"][1].get<double>() << "] |\n\n";
+     << s["spl"].get<double>() << " | " << s["soft_spl"].get<double>() << " | "
+     << s["dts"].get<double>() << " | " << s["steps_mean"].get<double>() << " | ["
+     << s["success_ci"][0].get<double>() << ", " << s["success_ci"][1].get<double>() << "] | ["
+     << s["spl_ci"][0].get<double>() << ", " << s["spl_ci"][1].get<double>() << "] |\n\n";
   md << "## Per category\n\n| category | episodes | SR | SPL |\n|---|---|---|---|\n";
   for (const auto& [cat, c] : s["per_category"].items()) {
-    md << "| " << cat << " | " << c["episodes"].get<int>() << " | " << c["success"].get<double>() << " | "
-       << c["spl"].get<double>() << " |\n";
+    md << "| " << cat << " | " << c["episodes"].get<int>() << " | " << c["success"].get<double>()
+       << " | " << c["spl"].get<double>() << " |\n";
   }
   md << "\n## Outcomes\n\n| outcome | episodes |\n|---|---|\n";
   for (const auto& [reason, count] : s["failure_reasons"].items()) {

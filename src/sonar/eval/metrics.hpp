@@ -12,10 +12,10 @@ inline constexpr double kSuccessDistanceM = 0.1;
 
 /// Scores of one episode, as Habitat defines them (DESIGN.md §2).
 struct EpisodeScores {
-  bool success = false;  ///< STOP called with d_T <= 0.1 m.
-  double spl = 0.0;      ///< success · d0 / max(d0, L).
-  double soft_spl = 0.0; ///< max(0, 1 − d_T / d0) · d0 / max(d0, L).
-  double dts = 0.0;      ///< d_T: geodesic distance to the nearest view point at the end [m].
+  bool success = false;   ///< STOP called with d_T <= 0.1 m.
+  double spl = 0.0;       ///< success · d0 / max(d0, L).
+  double soft_spl = 0.0;  ///< max(0, 1 − d_T / d0) · d0 / max(d0, L).
+  double dts = 0.0;       ///< d_T: geodesic distance to the nearest view point at the end [m].
 };
 
 /// d0: geodesic start → nearest view point; path_length_m: sum of step displacements L;

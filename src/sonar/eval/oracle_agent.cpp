@@ -8,13 +8,17 @@ namespace sonar::eval {
 OracleAgent::OracleAgent(const Privileged& privileged, double stop_distance_m)
     : privileged_(&privileged), stop_distance_m_(stop_distance_m) {}
 
-void OracleAgent::reset(int /*goal_category*/, std::uint64_t /*seed*/) {}
+void OracleAgent::reset(int /*goal_category*/, std::uint64_t /*seed*/) { visits_.clear(); }
 
 core::Action OracleAgent::act(const core::Observation& /*observation*/) {
   const sim::Simulator& sim = *privileged_->simulator;
   const sim::GeodesicField& field = *privileged_->goal_distance;
   const sim::CollisionWorld& world = sim.collisionWorld();
   const core::Pose2 pose = sim.pose();
+  auto cell_of = [](const Eigen::Vector2d& p) {
+    return std::make_pair(std::lround(p.x() / 0.05), std::lround(p.y() / 0.05));
+  };
+  ++visits_[cell_of(pose.position_m)];
   const auto here = field.at(pose.position_m);
   if (here && *here <= stop_distance_m_) return core::Action::kStop;
 
@@ -26,7 +30,8 @@ core::Action OracleAgent::act(const core::Observation& /*observation*/) {
   };
   auto value = [&](const Eigen::Vector2d& p) {
     const auto d = field.at(p);
-    return d ? *d : kInf;
+    const auto seen = visits_.find(cell_of(p));
+    return (d ? *d : kInf) + (seen == visits_.end() ? 0.0 : 0.3 * seen->second);
   };
   // Heading k (k turns left, negative: right): score the best of one and two steps ahead,
   // plus the turns it costs, so ties go to fewer turns.

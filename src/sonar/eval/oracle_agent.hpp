@@ -1,5 +1,8 @@
 #pragma once
 
+#include <map>
+#include <utility>
+
 #include "sonar/eval/runner.hpp"
 
 namespace sonar::eval {
@@ -7,7 +10,8 @@ namespace sonar::eval {
 /// The oracle: the single agent allowed ground truth (DESIGN.md §3). It reads the world pose
 /// and the geodesic distance to the goal's view points, and greedily takes the action whose
 /// next one or two steps lower that distance most (a forward step, or the turn towards the
-/// best heading), calling STOP within `stop_distance_m` of a view point.
+/// best heading), calling STOP within `stop_distance_m` of a view point. Positions it has
+/// already stood on score a little worse, so it cannot cycle where the greedy choice ties.
 /// Validates metrics, view points and the body: if it fails, one of them is wrong.
 class OracleAgent : public policy::Agent {
  public:
@@ -19,6 +23,7 @@ class OracleAgent : public policy::Agent {
  private:
   const Privileged* privileged_;
   double stop_distance_m_;
+  std::map<std::pair<long, long>, int> visits_;  ///< 5 cm cells stood on this episode.
 };
 
 }  // namespace sonar::eval

@@ -52,7 +52,8 @@ class SceneCache {
       slot = std::make_unique<SceneAssets>();
       auto scene = std::make_shared<const sim::Scene>(sim::loadScene(path));
       slot->grid = std::make_unique<sim::NavGrid>(sim::buildNavGrid(*scene, nav_));
-      for (const auto& o : scene->objects) slot->label_of_object[o.id] = core::labelId(o.category).value_or(-1);
+      for (const auto& o : scene->objects)
+        slot->label_of_object[o.id] = core::labelId(o.category).value_or(-1);
       slot->scene = std::move(scene);
     }
     return *slot;
@@ -128,7 +129,8 @@ std::uint64_t episodeSeed(std::uint64_t run_seed, const std::string& episode_id)
 RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
                          const RunnerConfig& config) {
   if (config.jobs < 1) throw core::InputError("--jobs", "", "expected a positive integer");
-  if (config.max_steps < 1) throw core::InputError("--max-steps", "", "expected a positive integer");
+  if (config.max_steps < 1)
+    throw core::InputError("--max-steps", "", "expected a positive integer");
   fs::create_directories(config.out_dir);
   const std::string results_path = (fs::path(config.out_dir) / "episodes.jsonl").string();
 
@@ -142,9 +144,9 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   for (const auto& r : results) done.insert(r.episode_id);
 
   std::vector<const Episode*> pending;
-  const std::size_t limit = config.max_episodes > 0
-                                ? std::min<std::size_t>(config.max_episodes, dataset.episodes.size())
-                                : dataset.episodes.size();
+  const std::size_t limit =
+      config.max_episodes > 0 ? std::min<std::size_t>(config.max_episodes, dataset.episodes.size())
+                              : dataset.episodes.size();
   std::set<std::string> selected;
   for (std::size_t i = 0; i < limit; ++i) {
     selected.insert(dataset.episodes[i].episode_id);
@@ -225,7 +227,8 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
         const auto d_start = field.at(start.position_m);
         r.geodesic_start_m = d_start.value_or(ep.geodesic_distance_m);
         r.path_length_m = sim.pathLength();
-        r.scores = scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped);
+        r.scores =
+            scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped);
         r.steps = sim.steps();
         r.collisions = sim.collisions();
         r.stop_called = stopped;
@@ -252,8 +255,8 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           const double eta = elapsed / n * (static_cast<double>(pending.size()) - n);
           std::fprintf(stderr, "\r%s: %zu/%zu episodes  SR %.3f  SPL %.3f  ETA %s   ",
-                       config.agent_name.c_str(), done.size() + n, selected.size(),
-                       sum_success / n, sum_spl / n, formatDuration(eta).c_str());
+                       config.agent_name.c_str(), done.size() + n, selected.size(), sum_success / n,
+                       sum_spl / n, formatDuration(eta).c_str());
         }
       }
     } catch (...) {
@@ -281,8 +284,10 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   outcome.summary["seed"] = config.seed;
   outcome.summary["max_steps"] = config.max_steps;
   outcome.summary["dataset_info"] = dataset.info;
-  core::writeFileAtomic((fs::path(config.out_dir) / "summary.json").string(), outcome.summary.dump(2) + "\n");
-  core::writeFileAtomic((fs::path(config.out_dir) / "summary.md").string(), summaryMarkdown(outcome.summary));
+  core::writeFileAtomic((fs::path(config.out_dir) / "summary.json").string(),
+                        outcome.summary.dump(2) + "\n");
+  core::writeFileAtomic((fs::path(config.out_dir) / "summary.md").string(),
+                        summaryMarkdown(outcome.summary));
   return outcome;
 }
 

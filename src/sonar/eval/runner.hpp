@@ -17,8 +17,8 @@ namespace sonar::eval {
 
 /// Ground truth an evaluation may hand to the oracle agent, and to no other.
 struct Privileged {
-  const sim::Simulator* simulator = nullptr;         ///< The worker's simulator (world pose).
-  const sim::GeodesicField* goal_distance = nullptr; ///< Distance to the episode's view points.
+  const sim::Simulator* simulator = nullptr;          ///< The worker's simulator (world pose).
+  const sim::GeodesicField* goal_distance = nullptr;  ///< Distance to the episode's view points.
 };
 
 /// Makes one agent per worker. `privileged` stays valid for the worker's life and is updated
@@ -26,7 +26,7 @@ struct Privileged {
 using AgentFactory = std::function<std::unique_ptr<policy::Agent>(const Privileged& privileged)>;
 
 struct RunnerConfig {
-  std::string out_dir;                ///< episodes.jsonl, summary.json, summary.md go here.
+  std::string out_dir;  ///< episodes.jsonl, summary.json, summary.md go here.
   std::string agent_name = "random";
   std::vector<std::string> disabled;  ///< Ablation switches, echoed into the summary.
   int jobs = 1;                       ///< Worker threads; results do not depend on it.
@@ -36,9 +36,9 @@ struct RunnerConfig {
   bool resume = false;                ///< Keep finished episodes of out_dir/episodes.jsonl.
   bool progress = true;               ///< Progress line on stderr when it is a terminal.
   sim::SimulatorConfig simulator;
-  int target_seen_min_pixels = 200;   ///< A goal object "seen" when it covers this many pixels.
-  int stuck_window_steps = 100;       ///< Timed-out episodes that moved less than
-  double stuck_radius_m = 0.5;        ///< this far over the last window count as "stuck".
+  int target_seen_min_pixels = 200;  ///< A goal object "seen" when it covers this many pixels.
+  int stuck_window_steps = 100;      ///< Timed-out episodes that moved less than
+  double stuck_radius_m = 0.5;       ///< this far over the last window count as "stuck".
 };
 
 struct RunOutcome {

@@ -1,0 +1,146 @@
+#include "sonar/eval/dataset.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "sonar/core/error.hpp"
+#include "sonar/core/gzip_io.hpp"
+#include "sonar/eval/dataset_maker.hpp"
+#include "sonar/sim/geodesic.hpp"
+#include "sonar/sim/scene_io.hpp"
+#include "test_util.hpp"
+
+namespace sonar::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(HabitatFrames, PositionAndRotationConversions) {
+  EXPECT_EQ(toHabitatPosition({1.0, 2.0, 0.5}), nlohmann::json::array({1.0, 0.5, -2.0}));
+  EXPECT_EQ(fromHabitatPosition({1.0, 0.5, -2.0}), Eigen::Vector3d(1.0, 2.0, 0.5));
+  // Habitat's identity rotation looks along -z, which is world +y (yaw 90°).
+  const auto q = yawToHabitatRotation(M_PI / 2);
+  EXPECT_NEAR(q[1].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(q[3].get<double>(), 1.0, 1e-15);
+  for (double yaw : {0.0, 0.3, 1.5, -2.9, 3.1}) {
+    const auto r = yawToHabitatRotation(yaw);
+    const Eigen::Vector4d v(r[0], r[1], r[2], r[3]);
+    EXPECT_NEAR(habitatRotationToYaw(v), yaw, 1e-12);
+  }
+}
+
+class SmallSplit : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(::testing::TempDir() + "/small_split");
+    SplitSpec spec;
+    spec.name = "small";
+    spec.house_seeds = {1001, 1002};
+    spec.episodes_per_house = 60;
+    spec.episode_stream = 7001;
+    dataset_ = new EpisodeDataset(makeSplit(spec, *dir_, {}));
+    saveDataset(*dataset_, *dir_ + "/small.json.gz");
+  }
+  static void TearDownTestSuite() {
+    delete dataset_;
+    delete dir_;
+  }
+  static std::string* dir_;
+  static EpisodeDataset* dataset_;
+};
+std::string* SmallSplit::dir_ = nullptr;
+EpisodeDataset* SmallSplit::dataset_ = nullptr;
+
+TEST_F(SmallSplit, EpisodesAreValidObjectNavEpisodes) {
+  ASSERT_EQ(dataset_->episodes.size(), 120u);
+  std::map<std::string, int> per_category;
+  for (const auto& e : dataset_->episodes) {
+    const sim::Scene scene = sim::loadScene(dataset_->base_dir.empty() ? *dir_ + "/" + e.scene_id
+                                                                       : dataset_->scenePath(e));
+    const sim::CollisionWorld world(scene, {});
+    ASSERT_TRUE(world.bodyFits(e.start_position)) << e.episode_id;
+    EXPECT_GE(e.geodesic_distance_m, 1.0);
+    EXPECT_LE(e.geodesic_distance_m, 30.0);
+    const auto& goals = dataset_->goals(e);
+    ASSERT_FALSE(goals.empty());
+    for (const auto& g : goals) {
+      EXPECT_FALSE(g.view_points.empty()) << e.episode_id;
+      EXPECT_EQ(g.object_category, e.object_category);
+      for (const auto& v : g.view_points) ASSERT_TRUE(world.bodyFits(v));
+    }
+    ++per_category[e.object_category];
+  }
+  for (const auto& [cat, n] : per_category) EXPECT_LE(n, 0.2 * 120) << cat;
+}
+
+TEST_F(SmallSplit, SaveLoadRoundTrip) {
+  const EpisodeDataset back = loadDataset(*dir_ + "/small.json.gz");
+  ASSERT_EQ(back.episodes.size(), dataset_->episodes.size());
+  for (std::size_t i = 0; i < back.episodes.size(); ++i) {
+    const auto& a = dataset_->episodes[i];
+    const auto& b = back.episodes[i];
+    EXPECT_EQ(a.episode_id, b.episode_id);
+    EXPECT_EQ(a.start_position, b.start_position);
+    EXPECT_NEAR(a.start_yaw_rad, b.start_yaw_rad, 1e-12);
+    EXPECT_EQ(a.object_category, b.object_category);
+  }
+  EXPECT_EQ(back.goals_by_category.size(), dataset_->goals_by_category.size());
+  EXPECT_TRUE(back.goals_by_category.count("house_1001.json_" + back.episodes[0].object_category) ||
+              back.goals_by_category.count("house_1002.json_" + back.episodes[0].object_category));
+}
+
+TEST_F(SmallSplit, SameSplitTwiceIsByteIdentical) {
+  SplitSpec spec;
+  spec.name = "small";
+  spec.house_seeds = {1001, 1002};
+  spec.episodes_per_house = 60;
+  spec.episode_stream = 7001;
+  const std::string other = ::testing::TempDir() + "/small_split_again";
+  saveDataset(makeSplit(spec, other, {}), other + "/small.json.gz");
+  EXPECT_EQ(readBytes(other + "/small.json.gz"), readBytes(*dir_ + "/small.json.gz"));
+  EXPECT_EQ(readBytes(other + "/scenes/house_1001.json"),
+            readBytes(*dir_ + "/scenes/house_1001.json"));
+}
+
+TEST_F(SmallSplit, TruncatedOrMalformedFilesAreRejected) {
+  const std::string bytes = readBytes(*dir_ + "/small.json.gz");
+  const std::string cut = *dir_ + "/cut.json.gz";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_EQ(test::errorOf([&] { loadDataset(cut); }), cut + ": truncated gzip stream");
+  auto j = nlohmann::json::parse(core::gzipDecompress(bytes, "x"));
+  j["episodes"][4]["start_position"] = {1.0, 2.0};
+  const std::string bad = *dir_ + "/bad.json.gz";
+  std::ofstream(bad, std::ios::binary) << core::gzipCompress(j.dump());
+  EXPECT_EQ(test::errorOf([&] { loadDataset(bad); }),
+            bad + ": episodes[4].start_position: expected 3 numbers");
+  j = nlohmann::json::parse(core::gzipDecompress(bytes, "x"));
+  j["episodes"][0]["object_category"] = "unicorn";
+  std::ofstream(bad, std::ios::binary) << core::gzipCompress(j.dump());
+  EXPECT_EQ(test::errorOf([&] { loadDataset(bad); }),
+            bad + ": episodes[0].object_category: not a goal category");
+}
+
+TEST(Splits, FixedSplitsAndSizes) {
+  EXPECT_EQ(splitSpec("val").house_seeds.size(), 11u);
+  EXPECT_EQ(splitSpec("val").episodes_per_house, 200);
+  EXPECT_EQ(splitSpec("val_mini").keep_first, 20);
+  EXPECT_EQ(splitSpec("dev").house_seeds.size(), 11u);
+  for (auto s : splitSpec("val").house_seeds) {
+    for (auto t : splitSpec("train").house_seeds) ASSERT_NE(s, t);
+  }
+  EXPECT_THROW(splitSpec("test"), core::InputError);
+}
+
+}  // namespace
+}  // namespace sonar::eval

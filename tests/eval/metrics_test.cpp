@@ -1,0 +1,87 @@
+#include "sonar/eval/metrics.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sonar::eval {
+namespace {
+
+TEST(Metrics, SuccessfulShortestPathHasSplOne) {
+  const auto s = scoreEpisode(5.0, 5.0, 0.05, true);
+  EXPECT_TRUE(s.success);
+  EXPECT_DOUBLE_EQ(s.spl, 1.0);
+  EXPECT_DOUBLE_EQ(s.soft_spl, 1.0 - 0.05 / 5.0);
+  EXPECT_DOUBLE_EQ(s.dts, 0.05);
+}
+
+TEST(Metrics, DetourHalvesSpl) {
+  // A 5 m episode walked in 10 m, stopping 0.08 m from a view point.
+  const auto s = scoreEpisode(5.0, 10.0, 0.08, true);
+  EXPECT_TRUE(s.success);
+  EXPECT_DOUBLE_EQ(s.spl, 0.5);
+  EXPECT_DOUBLE_EQ(s.soft_spl, (1.0 - 0.08 / 5.0) * 0.5);
+}
+
+TEST(Metrics, SuccessNeedsStopAndTheRadius) {
+  EXPECT_FALSE(scoreEpisode(5.0, 4.0, 0.05, false).success);  // never called STOP
+  EXPECT_FALSE(scoreEpisode(5.0, 4.0, 0.11, true).success);   // stopped too far
+  EXPECT_TRUE(scoreEpisode(5.0, 4.9, 0.1, true).success);     // exactly at the radius
+  const auto s = scoreEpisode(4.0, 3.0, 1.0, false);
+  EXPECT_DOUBLE_EQ(s.spl, 0.0);
+  // Shorter path than d0 cannot happen for a real agent, but SoftSPL caps efficiency at 1.
+  EXPECT_DOUBLE_EQ(s.soft_spl, 0.75);
+}
+
+TEST(Metrics, SoftSplIsZeroWhenEndingFartherThanTheStart) {
+  EXPECT_DOUBLE_EQ(scoreEpisode(3.0, 12.0, 4.5, true).soft_spl, 0.0);
+}
+
+TEST(Metrics, FailureReasons) {
+  EXPECT_EQ(failureReason(true, true, false, true), "success");
+  EXPECT_EQ(failureReason(false, true, false, true), "stopped_too_far");
+  EXPECT_EQ(failureReason(false, false, true, true), "stuck");
+  EXPECT_EQ(failureReason(false, false, false, true), "timeout_target_seen");
+  EXPECT_EQ(failureReason(false, false, false, false), "timeout_target_never_seen");
+}
+
+TEST(Metrics, IntervalsMatchKnownValues) {
+  const auto w = wilsonInterval(50, 100);
+  EXPECT_NEAR(w.first, 0.4038, 1e-4);
+  EXPECT_NEAR(w.second, 0.5962, 1e-4);
+  const auto z = wilsonInterval(0, 20);
+  EXPECT_DOUBLE_EQ(z.first, 0.0);
+  EXPECT_NEAR(z.second, 0.1611, 1e-4);
+  const auto m = meanInterval({1.0, 2.0, 3.0, 4.0});
+  EXPECT_NEAR(0.5 * (m.first + m.second), 2.5, 1e-12);
+  EXPECT_NEAR(m.second - 2.5, 1.959963984540054 * std::sqrt((5.0 / 3.0) / 4.0), 1e-12);
+}
+
+TEST(Metrics, SummaryAggregatesAndIsOrderIndependent) {
+  std::vector<EpisodeResult> rs(3);
+  rs[0].episode_id = "a";
+  rs[0].object_category = "bed";
+  rs[0].scores = scoreEpisode(4.0, 8.0, 0.0, true);
+  rs[0].failure_reason = "success";
+  rs[0].steps = 40;
+  rs[1].episode_id = "b";
+  rs[1].object_category = "bed";
+  rs[1].scores = scoreEpisode(4.0, 9.0, 2.0, false);
+  rs[1].failure_reason = "timeout_target_seen";
+  rs[1].steps = 500;
+  rs[2].episode_id = "c";
+  rs[2].object_category = "sink";
+  rs[2].scores = scoreEpisode(2.0, 2.0, 0.05, true);
+  rs[2].failure_reason = "success";
+  rs[2].steps = 9;
+  const auto s = summarize(rs, "test", {});
+  EXPECT_EQ(s["episodes"], 3);
+  EXPECT_NEAR(s["success"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(s["spl"].get<double>(), (0.5 + 0.0 + 1.0) / 3.0, 1e-12);
+  EXPECT_NEAR(s["per_category"]["bed"]["success"].get<double>(), 0.5, 1e-12);
+  EXPECT_EQ(s["failure_reasons"]["success"], 2);
+  std::reverse(rs.begin(), rs.end());
+  EXPECT_EQ(summarize(rs, "test", {}).dump(), s.dump());
+  EXPECT_NE(summaryMarkdown(s).find("| sink | 1 | 1.000 | 1.000 |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sonar::eval
