@@ -118,7 +118,8 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   const auto sci = wilsonInterval(static_cast<int>(success), n);
   const auto spl_ci = meanInterval(spls);
   j["success_ci"] = {sci.first, sci.second};
-  j["spl_ci"] = {spl_ci.first, spl_ci.second};
+  // SPL lives in [0, 1]; the normal approximation may step outside near the ends.
+  j["spl_ci"] = {std::max(0.0, spl_ci.first), std::min(1.0, spl_ci.second)};
   nlohmann::json cats = nlohmann::json::object();
   for (const auto& [cat, c] : per_cat) {
     cats[cat] = {
