@@ -28,6 +28,8 @@ target_compile_options(sonar_warnings INTERFACE
 
 add_subdirectory(src/sonar/core)
 add_subdirectory(src/sonar/sim)
+add_subdirectory(src/sonar/perception)
+add_subdirectory(src/sonar/viz)
 add_subdirectory(src/sonar/policy)
 add_subdirectory(src/sonar/eval)
 add_subdirectory(src/apps/sonar)

@@ -31,3 +31,7 @@ add_dependencies(cli_test sonar)
 sonar_test(eval_test
   SOURCES eval/metrics_test.cpp eval/dataset_test.cpp eval/runner_test.cpp
   LIBS sonar::eval)
+
+sonar_test(perception_test
+  SOURCES perception/perception_test.cpp
+  LIBS sonar::perception sonar::sim)

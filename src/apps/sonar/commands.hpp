@@ -20,6 +20,9 @@ void addRenderCommands(CLI::App& app, Action& action);
 /// Registers `sonar dataset make` and `sonar eval`.
 void addEvalCommands(CLI::App& app, Action& action);
 
+/// Registers `sonar perceive`.
+void addPerceiveCommands(CLI::App& app, Action& action);
+
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
 

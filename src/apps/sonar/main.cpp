@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   sonar::apps::addSceneCommands(app, action);
   sonar::apps::addRenderCommands(app, action);
   sonar::apps::addEvalCommands(app, action);
+  sonar::apps::addPerceiveCommands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -24,6 +24,13 @@ const std::vector<std::string>& objectLabels() {
   return kLabels;
 }
 
+const std::vector<std::string>& roomTypeNames() {
+  static const std::vector<std::string> kNames = {
+      "bedroom", "bathroom", "kitchen", "living_room", "dining_room",
+      "office",  "hallway",  "laundry", "gym",         "closet"};
+  return kNames;
+}
+
 std::optional<int> labelId(std::string_view name) {
   const auto& labels = objectLabels();
   for (std::size_t i = 0; i < labels.size(); ++i) {

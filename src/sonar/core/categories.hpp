@@ -21,6 +21,10 @@ const std::vector<std::string>& objectLabels();
 /// Id of an object label, or nullopt when the name is unknown.
 std::optional<int> labelId(std::string_view name);
 
+/// Room type names in their fixed order (id = index; sim::RoomType uses the same order).
+const std::vector<std::string>& roomTypeNames();
+inline constexpr int kNumRoomTypeIds = 10;
+
 /// True when the label id is one of the 21 goal categories.
 inline bool isGoalCategory(int label_id) { return label_id >= 0 && label_id < kNumGoalCategories; }
 

@@ -11,8 +11,10 @@ namespace sonar::core {
 /// What a simulator frame knows that the agent must not: per-pixel ground truth, read only by
 /// the *simulated* perception backends (DESIGN.md §3).
 struct GroundTruthFrame {
-  ImageI32 object_id;  ///< Object id under each pixel, -1 where the pixel shows no object.
-  ImageI32 room_id;    ///< For floor, wall and ceiling pixels the room they belong to, else -1.
+  ImageI32 object_id;     ///< Object id under each pixel, -1 where the pixel shows no object.
+  ImageI32 object_label;  ///< Label id (core::objectLabels()) of that object, -1 elsewhere.
+  ImageI32 room_id;       ///< For floor, wall and ceiling pixels the room they belong to, else -1.
+  ImageI32 room_type;     ///< Room type id (core::roomTypeNames()) of those pixels, else -1.
 };
 
 /// One observation, as Habitat's ObjectNav gives it to the agent.

@@ -187,6 +187,21 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
   return priors;
 }
 
+std::vector<std::vector<double>> labelGivenRoomType(const HousePriors& priors) {
+  const auto& labels = core::objectLabels();
+  std::vector<std::vector<double>> table(kNumRoomTypes, std::vector<double>(labels.size(), 0.0));
+  for (const auto& [type, room] : priors.room_types) {
+    std::vector<double> absent(labels.size(), 1.0);
+    for (const auto& entry : room.objects) {
+      const int label = core::labelId(priors.kind(entry.kind).category).value_or(-1);
+      if (label >= 0) absent[label] *= 1.0 - entry.p;
+    }
+    for (std::size_t l = 0; l < labels.size(); ++l)
+      table[static_cast<int>(type)][l] = 1.0 - absent[l];
+  }
+  return table;
+}
+
 const std::string& defaultHousePriorsText() {
   static const std::string kText = kEmbeddedRoomObjectsYaml;
   return kText;

@@ -72,6 +72,12 @@ struct HousePriors {
   const FurnitureKind& kind(const std::string& name) const { return kinds.at(name); }
 };
 
+/// P(label present | room type) implied by the priors: for each room type (rows, in
+/// core::roomTypeNames() order) and object label (columns, core::objectLabels() order),
+/// 1 − Π(1 − p) over the room's kinds of that label. Placement can still fail, so realised
+/// houses show somewhat less (docs/house-generator.md has the measured table).
+std::vector<std::vector<double>> labelGivenRoomType(const HousePriors& priors);
+
 /// Parses priors from YAML text; throws core::InputError naming `source` and the field.
 HousePriors parseHousePriors(const std::string& yaml_text, const std::string& source);
 

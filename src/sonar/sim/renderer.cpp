@@ -191,7 +191,9 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
         if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
           f.depth.data[px] = max_d;
           f.ground_truth.object_id.data[px] = -1;
+          f.ground_truth.object_label.data[px] = -1;
           f.ground_truth.room_id.data[px] = -1;
+          f.ground_truth.room_type.data[px] = -1;
           for (int c = 0; c < 3; ++c) f.rgb.data[3 * px + c] = 0;
           continue;
         }
@@ -200,7 +202,9 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
         const Surface& s = mesh.surfaces[mesh.triangle_surface[rh.hit.primID[i]]];
         const bool is_object = s.kind == SurfaceKind::kObject;
         f.ground_truth.object_id.data[px] = is_object ? s.object_id : -1;
+        f.ground_truth.object_label.data[px] = is_object ? s.label : -1;
         f.ground_truth.room_id.data[px] = is_object ? -1 : s.room_id;
+        f.ground_truth.room_type.data[px] = is_object ? -1 : s.room_type;
         const Eigen::Vector3f dir(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
         Eigen::Vector3f n(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
         n.normalize();
@@ -224,7 +228,9 @@ void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads
     frame.rgb = core::ImageRgb8(w, h, 3);
     frame.depth = core::ImageF32(w, h, 1);
     frame.ground_truth.object_id = core::ImageI32(w, h, 1);
+    frame.ground_truth.object_label = core::ImageI32(w, h, 1);
     frame.ground_truth.room_id = core::ImageI32(w, h, 1);
+    frame.ground_truth.room_type = core::ImageI32(w, h, 1);
   }
   const int n = std::max(1, threads > 0 ? threads : m.config.threads);
   if (n == 1) {

@@ -95,12 +95,12 @@ double Scene::floorArea() const {
   return area;
 }
 
-std::vector<core::OrientedBox> wallPieces(const Wall& wall) {
+std::vector<core::OrientedBox> wallPieces(const Wall& wall, double start_extension_m,
+                                          double end_extension_m) {
   const Eigen::Vector2d dir = (wall.end - wall.start).normalized();
   const double yaw = std::atan2(dir.y(), dir.x());
   const double half_t = 0.5 * wall.thickness;
-  // Pieces are described in wall coordinates: u along the wall from start (the wall
-  // spans [-t/2, length + t/2]), z up.
+  // Pieces are described in wall coordinates: u along the wall from start, z up.
   auto piece = [&](double u0, double u1, double z0, double z1) {
     core::OrientedBox box;
     const double uc = 0.5 * (u0 + u1);
@@ -114,22 +114,45 @@ std::vector<core::OrientedBox> wallPieces(const Wall& wall) {
   std::sort(openings.begin(), openings.end(),
             [](const Opening& a, const Opening& b) { return a.start < b.start; });
   std::vector<core::OrientedBox> pieces;
-  double u = -half_t;
+  double u = -start_extension_m;
   for (const auto& o : openings) {
     if (o.start > u) pieces.push_back(piece(u, o.start, 0.0, wall.height));
     if (o.bottom > 0.0) pieces.push_back(piece(o.start, o.end, 0.0, o.bottom));
     if (o.top < wall.height) pieces.push_back(piece(o.start, o.end, o.top, wall.height));
     u = std::max(u, o.end);
   }
-  const double u_end = wall.length() + half_t;
+  const double u_end = wall.length() + end_extension_m;
   if (u_end > u) pieces.push_back(piece(u, u_end, 0.0, wall.height));
   return pieces;
 }
 
+std::vector<std::vector<core::OrientedBox>> sceneWallPieces(const Scene& scene) {
+  // Does another wall continue this one in line through `point`?
+  auto continued = [&](const Wall& w, const Eigen::Vector2d& point) {
+    const Eigen::Vector2d dir = (w.end - w.start).normalized();
+    for (const auto& other : scene.walls) {
+      if (other.id == w.id) continue;
+      const bool touches = (other.start - point).norm() < 1e-6 || (other.end - point).norm() < 1e-6;
+      const Eigen::Vector2d odir = (other.end - other.start).normalized();
+      if (touches && std::abs(dir.x() * odir.y() - dir.y() * odir.x()) < 1e-9) return true;
+    }
+    return false;
+  };
+  std::vector<std::vector<core::OrientedBox>> out;
+  out.reserve(scene.walls.size());
+  for (const auto& wall : scene.walls) {
+    const double corner = std::max(0.0, 0.5 * wall.thickness - 0.001);
+    out.push_back(wallPieces(wall, continued(wall, wall.start) ? 0.0 : corner,
+                             continued(wall, wall.end) ? 0.0 : corner));
+  }
+  return out;
+}
+
 std::vector<Solid> sceneSolids(const Scene& scene) {
   std::vector<Solid> solids;
-  for (const auto& wall : scene.walls) {
-    for (const auto& box : wallPieces(wall)) solids.push_back({box, SolidKind::kWall, wall.id});
+  const auto pieces = sceneWallPieces(scene);
+  for (std::size_t i = 0; i < scene.walls.size(); ++i) {
+    for (const auto& box : pieces[i]) solids.push_back({box, SolidKind::kWall, scene.walls[i].id});
   }
   for (const auto& object : scene.objects) {
     for (const auto& part : object.parts) {

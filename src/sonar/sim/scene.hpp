@@ -59,7 +59,7 @@ struct Opening {
 };
 
 /// A straight wall: a box of `thickness` centred on the segment start→end, from the
-/// floor to `height`, extended by thickness/2 past both ends so corners close.
+/// floor to `height` (ends extended at corners, see sceneWallPieces).
 /// `rooms` are the room ids on the left and right of start→end (-1: outside).
 struct Wall {
   int id = 0;
@@ -156,7 +156,15 @@ struct Solid {
 /// Every solid box of a scene: wall pieces around their openings, then object parts.
 std::vector<Solid> sceneSolids(const Scene& scene);
 
-/// The solid pieces of one wall (the wall box minus its openings).
-std::vector<core::OrientedBox> wallPieces(const Wall& wall);
+/// The solid pieces of one wall (the wall box minus its openings), extended past its start
+/// and end by the given lengths [m].
+std::vector<core::OrientedBox> wallPieces(const Wall& wall, double start_extension_m,
+                                          double end_extension_m);
+
+/// Pieces of every wall of a scene, in scene.walls order. A wall end is extended by
+/// thickness/2 less 1 mm where it meets walls at an angle (so corners close and end caps sit
+/// just inside the other wall), and not at all where another wall continues it in line (so
+/// collinear walls of different rooms never overlap with coplanar faces).
+std::vector<std::vector<core::OrientedBox>> sceneWallPieces(const Scene& scene);
 
 }  // namespace sonar::sim

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sonar/core/categories.hpp"
+
 namespace sonar::sim {
 
 namespace {
@@ -102,6 +104,7 @@ Surface floorSurface(RoomType type, int room_id) {
   Surface s;
   s.kind = SurfaceKind::kFloor;
   s.room_id = room_id;
+  s.room_type = static_cast<int>(type);
   switch (type) {
     case RoomType::kBathroom:
       s.albedo = rgb(225, 230, 235);
@@ -148,6 +151,7 @@ Surface wallSurface(RoomType type, int room_id) {
   Surface s;
   s.kind = SurfaceKind::kWall;
   s.room_id = room_id;
+  s.room_type = static_cast<int>(type);
   s.pattern = SurfacePattern::kSkirting;
   switch (type) {
     case RoomType::kBathroom:
@@ -196,6 +200,7 @@ SceneMesh buildSceneMesh(const Scene& scene) {
     Surface ceil;
     ceil.kind = SurfaceKind::kCeiling;
     ceil.room_id = room.id;
+    ceil.room_type = static_cast<int>(room.type);
     ceil.albedo = rgb(245, 245, 242);
     const auto ceiling_surface = builder.addSurface(ceil);
     for (const auto& t : triangulatePolygon(room.polygon)) {
@@ -210,7 +215,9 @@ SceneMesh buildSceneMesh(const Scene& scene) {
     const Room* r = scene.findRoom(id);
     return r ? r->type : RoomType::kHallway;
   };
-  for (const auto& wall : scene.walls) {
+  const auto all_pieces = sceneWallPieces(scene);
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
     // Local +y of a wall piece points to the wall's left side (rooms[0]).
     const int left = wall.rooms[0], right = wall.rooms[1];
     const int any = left >= 0 ? left : right;
@@ -218,7 +225,7 @@ SceneMesh buildSceneMesh(const Scene& scene) {
         builder.addSurface(wallSurface(room_type(left >= 0 ? left : any), left >= 0 ? left : any));
     const auto right_s = builder.addSurface(
         wallSurface(room_type(right >= 0 ? right : any), right >= 0 ? right : any));
-    for (const auto& piece : wallPieces(wall)) {
+    for (const auto& piece : all_pieces[w]) {
       builder.addBox(piece,
                      [&](int face) { return face == 2 ? right_s : (face == 3 ? left_s : left_s); });
     }
@@ -228,6 +235,7 @@ SceneMesh buildSceneMesh(const Scene& scene) {
     s.kind = SurfaceKind::kObject;
     s.object_id = object.id;
     s.room_id = object.room_id;
+    s.label = core::labelId(object.category).value_or(-1);
     s.albedo = rgb(object.color[0], object.color[1], object.color[2]);
     const auto surface = builder.addSurface(s);
     for (const auto& part : object.parts) {

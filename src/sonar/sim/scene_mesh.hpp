@@ -20,6 +20,8 @@ struct Surface {
   SurfaceKind kind = SurfaceKind::kWall;
   int object_id = -1;  ///< For objects.
   int room_id = -1;    ///< For floors, ceilings and the wall face towards a room.
+  int label = -1;      ///< Object label id (core::objectLabels()) for objects.
+  int room_type = -1;  ///< Room type id of room_id for floors, walls and ceilings.
   Eigen::Vector3f albedo = Eigen::Vector3f::Constant(0.8f);  ///< Linear RGB in [0, 1].
   SurfacePattern pattern = SurfacePattern::kPlain;
 };

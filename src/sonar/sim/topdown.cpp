@@ -105,8 +105,10 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
       for (const auto& part : o.parts) fillBox(img, canvas, o.partBox(part), fill, {60, 60, 60});
     }
   }
-  for (const auto& wall : scene.walls) {
-    for (const auto& piece : wallPieces(wall)) {
+  const auto all_pieces = sceneWallPieces(scene);
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
+    for (const auto& piece : all_pieces[w]) {
       // Pieces that reach the floor draw as wall; those above openings are omitted so
       // door gaps show, and pieces below windows are drawn light blue.
       if (piece.zMin() > 0.01) continue;

@@ -1,0 +1,64 @@
+#pragma once
+
+#include <vector>
+
+#include "sonar/perception/detector.hpp"
+
+namespace sonar::perception {
+
+/// Commonsense relatedness derived from the house priors: P(label | room type) for every room
+/// type (rows, core::roomTypeNames() order) and label (columns, core::objectLabels() order), and
+/// the similarity of two labels' room profiles (cosine of their P(label | room) columns).
+struct RelatednessTable {
+  std::vector<std::vector<double>> label_given_room;
+  std::vector<std::vector<double>> label_similarity;
+
+  /// Builds the similarity from P(label | room type).
+  static RelatednessTable fromLabelGivenRoom(std::vector<std::vector<double>> label_given_room);
+  /// The room type where the label is most likely.
+  int typicalRoom(int label) const;
+};
+
+/// Evidence weights and noise of the simulated VLM (docs/perception.md).
+struct SimulatedVlmConfig {
+  double bias = -3.0;           ///< Logit with no evidence.
+  double target_weight = 3.8;   ///< × visibility of the target itself.
+  double related_weight = 1.4;  ///< × best (similarity · visibility) of another object.
+  double room_weight = 2.0;     ///< × best (P(target | room type) · visibility of that room).
+  double object_visibility_fraction = 0.004;  ///< v(a) = 1 − exp(−a / this), a = pixel share.
+  double room_visibility_fraction = 0.08;     ///< Same for a room type's share of surface pixels.
+  int min_object_pixels = 30;                 ///< Smaller instances are not evidence.
+  double logit_noise_sd = 1.6;                ///< Seeded Gaussian noise on the logit.
+};
+
+/// SIMULATED SmolVLM scorer. It sees only the frame's ground-truth label and room-type images:
+/// which labels are visible and how much, and which room types the floor and walls show. It
+/// never reads the scene or the episode's goal positions. Deterministic given reset(seed),
+/// the frame's step and the target.
+class SimulatedVlm : public VlmScorer {
+ public:
+  SimulatedVlm(const RelatednessTable& table, const SimulatedVlmConfig& config = {});
+  void reset(std::uint64_t seed) override { seed_ = seed; }
+  VlmResult score(const core::Observation& observation, int target_label) override;
+  std::string name() const override { return "simulated-smolvlm"; }
+
+  /// The logit before noise, for tests and statistics.
+  double evidenceLogit(const core::Observation& observation, int target_label) const;
+
+ private:
+  /// Label and room-type pixel counts of a frame, computed once per frame for all targets.
+  struct FrameCounts {
+    const void* key = nullptr;
+    int step = -1;
+    std::vector<int> label_pixels, room_pixels;
+    int surface_pixels = 0, image_pixels = 0;
+  };
+  const FrameCounts& counts(const core::Observation& observation) const;
+
+  RelatednessTable table_;
+  SimulatedVlmConfig config_;
+  std::uint64_t seed_ = 0;
+  mutable FrameCounts counts_;
+};
+
+}  // namespace sonar::perception

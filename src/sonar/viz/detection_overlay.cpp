@@ -1,0 +1,63 @@
+#include "sonar/viz/detection_overlay.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sonar/core/categories.hpp"
+
+namespace sonar::viz {
+
+cv::Mat toBgr(const core::ImageRgb8& rgb) {
+  cv::Mat out(rgb.height, rgb.width, CV_8UC3);
+  for (int r = 0; r < rgb.height; ++r) {
+    for (int c = 0; c < rgb.width; ++c) {
+      out.at<cv::Vec3b>(r, c) = {rgb.at(r, c, 2), rgb.at(r, c, 1), rgb.at(r, c, 0)};
+    }
+  }
+  return out;
+}
+
+cv::Scalar labelColor(int label) {
+  const double hue = std::fmod(label * 0.61803398875, 1.0) * 180.0;
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, 220, 240)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  const auto v = bgr.at<cv::Vec3b>(0, 0);
+  return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
+}
+
+cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detection>& detections,
+                       const std::string& caption) {
+  cv::Mat img = toBgr(rgb);
+  for (const auto& d : detections) {
+    const cv::Scalar col = labelColor(d.label);
+    for (int r = 0; r < d.mask.height; ++r) {
+      for (int c = 0; c < d.mask.width; ++c) {
+        if (!d.mask.at(r, c)) continue;
+        auto& px = img.at<cv::Vec3b>(d.box.y0 + r, d.box.x0 + c);
+        for (int k = 0; k < 3; ++k) px[k] = static_cast<uchar>(0.55 * px[k] + 0.45 * col[k]);
+      }
+    }
+  }
+  for (const auto& d : detections) {
+    const cv::Scalar col = labelColor(d.label);
+    cv::rectangle(img, {d.box.x0, d.box.y0}, {d.box.x1 - 1, d.box.y1 - 1}, col, 2);
+    char text[96];
+    const std::string name = d.label >= 0 && d.label < static_cast<int>(core::objectLabels().size())
+                                 ? core::objectLabels()[d.label]
+                                 : "?";
+    std::snprintf(text, sizeof(text), "%s %.2f", name.c_str(), d.confidence);
+    const cv::Point at(d.box.x0 + 2, std::max(14, d.box.y0 - 4));
+    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 3, cv::LINE_AA);
+    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_AA);
+  }
+  if (!caption.empty()) {
+    cv::putText(img, caption, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 4, cv::LINE_AA);
+    cv::putText(img, caption, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {255, 255, 255}, 1,
+                cv::LINE_AA);
+  }
+  return img;
+}
+
+}  // namespace sonar::viz
