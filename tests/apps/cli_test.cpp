@@ -238,3 +238,30 @@ TEST(Cli, EvalRejectsBadInputWithOneLine) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, PerceiveOneFrameAndStats) {
+  const std::string dir = ::testing::TempDir() + "/cli_perceive";
+  fs::create_directories(dir);
+  ASSERT_EQ(run("scene generate --seed 1 --out " + dir + "/house.json").status, 0);
+  const CliRun one = run("perceive --scene " + dir + "/house.json --x 18.4 --y 8.0 --yaw 200 --target sofa --out " + dir + "/frame");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_NE(one.out.find("VLM S(sofa) = "), std::string::npos);
+  EXPECT_GT(fs::file_size(dir + "/frame/detections.png"), 10000u);
+  const auto j = nlohmann::json::parse(std::ifstream(dir + "/frame/detections.json"));
+  EXPECT_FALSE(j["detections"].empty());
+  const CliRun bad = run("perceive --scene " + dir + "/house.json --x 18.4 --y 8.0 --yaw 200 --target dragon --out " + dir + "/f2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "sonar: --target: not a goal category: 'dragon'\n");
+  const CliRun stats = run("perceive --stats --split val --frames 22 --out " + dir + "/stats.json");
+  ASSERT_EQ(stats.status, 0) << stats.err;
+  const auto s = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  for (const char* key : {"recall_near", "precision_conf_gt_0_7", "precision_all"}) {
+    EXPECT_TRUE(s["detector"].contains(key)) << key;
+  }
+  EXPECT_TRUE(s["vlm"].contains("auc_visible"));
+  EXPECT_EQ(s["frames"], 22);
+}
+
+}  // namespace
