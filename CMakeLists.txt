@@ -29,6 +29,7 @@ target_compile_options(sonar_warnings INTERFACE
 add_subdirectory(src/sonar/core)
 add_subdirectory(src/sonar/sim)
 add_subdirectory(src/sonar/perception)
+add_subdirectory(src/sonar/mapping)
 add_subdirectory(src/sonar/viz)
 add_subdirectory(src/sonar/policy)
 add_subdirectory(src/sonar/eval)

@@ -35,3 +35,7 @@ sonar_test(eval_test
 sonar_test(perception_test
   SOURCES perception/perception_test.cpp
   LIBS sonar::perception sonar::sim)
+
+sonar_test(mapping_test
+  SOURCES mapping/fusion_map_builder_test.cpp
+  LIBS sonar::mapping sonar::sim)

@@ -245,13 +245,17 @@ TEST(Cli, PerceiveOneFrameAndStats) {
   const std::string dir = ::testing::TempDir() + "/cli_perceive";
   fs::create_directories(dir);
   ASSERT_EQ(run("scene generate --seed 1 --out " + dir + "/house.json").status, 0);
-  const CliRun one = run("perceive --scene " + dir + "/house.json --x 18.4 --y 8.0 --yaw 200 --target sofa --out " + dir + "/frame");
+  const CliRun one =
+      run("perceive --scene " + dir +
+          "/house.json --x 18.4 --y 8.0 --yaw 200 --target sofa --out " + dir + "/frame");
   ASSERT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find("VLM S(sofa) = "), std::string::npos);
   EXPECT_GT(fs::file_size(dir + "/frame/detections.png"), 10000u);
   const auto j = nlohmann::json::parse(std::ifstream(dir + "/frame/detections.json"));
   EXPECT_FALSE(j["detections"].empty());
-  const CliRun bad = run("perceive --scene " + dir + "/house.json --x 18.4 --y 8.0 --yaw 200 --target dragon --out " + dir + "/f2");
+  const CliRun bad =
+      run("perceive --scene " + dir +
+          "/house.json --x 18.4 --y 8.0 --yaw 200 --target dragon --out " + dir + "/f2");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err, "sonar: --target: not a goal category: 'dragon'\n");
   const CliRun stats = run("perceive --stats --split val --frames 22 --out " + dir + "/stats.json");
@@ -262,6 +266,45 @@ TEST(Cli, PerceiveOneFrameAndStats) {
   }
   EXPECT_TRUE(s["vlm"].contains("auc_visible"));
   EXPECT_EQ(s["frames"], 22);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, MapTourOfSeedOneHouse) {
+  const std::string dir = ::testing::TempDir() + "/cli_map";
+  fs::create_directories(dir);
+  ASSERT_EQ(run("scene generate --seed 1 --out " + dir + "/house.json").status, 0);
+  // Clean detector: labelled cells agree with the footprints of objects seen from <= 3 m.
+  ASSERT_EQ(run("map --scene " + dir + "/house.json --preset clean --out " + dir + "/clean").status,
+            0);
+  const auto clean = nlohmann::json::parse(std::ifstream(dir + "/clean/map_stats.json"));
+  int checked = 0;
+  for (const auto& [label, row] : clean["per_label"].items()) {
+    if (!row.contains("iou") || row["gt_cells"].get<int>() < 20) continue;
+    EXPECT_GE(row["iou"].get<double>(), 0.5) << label;
+    ++checked;
+  }
+  EXPECT_GE(checked, 15);
+  EXPECT_GT(fs::file_size(dir + "/clean/semantic_multi.png"), 1000u);
+  // Default detector: cells with confidence > 0.7 are mostly right.
+  ASSERT_EQ(
+      run("map --scene " + dir + "/house.json --preset default --out " + dir + "/default").status,
+      0);
+  const auto noisy = nlohmann::json::parse(std::ifstream(dir + "/default/map_stats.json"));
+  EXPECT_GE(noisy["precision_conf_gt_0_7"].get<double>(), 0.85);
+  EXPECT_LT(noisy["precision_conf_gt_0_7"].get<double>(),
+            clean["precision_conf_gt_0_7"].get<double>());
+}
+
+TEST(Cli, BenchMapReportsMedianAndP90) {
+  const CliRun r = run("bench map --frames 20 --houses 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.contains("map_update_ms_median"));
+  EXPECT_TRUE(j.contains("map_update_ms_p90"));
+  EXPECT_EQ(j["frames"], 20);
 }
 
 }  // namespace

@@ -23,6 +23,11 @@ void addEvalCommands(CLI::App& app, Action& action);
 /// Registers `sonar perceive`.
 void addPerceiveCommands(CLI::App& app, Action& action);
 
+/// Registers `sonar map`.
+void addMapCommands(CLI::App& app, Action& action);
+/// Registers `sonar bench map` under `bench`.
+void addMapBench(CLI::App& bench, Action& action);
+
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
 

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   sonar::apps::addRenderCommands(app, action);
   sonar::apps::addEvalCommands(app, action);
   sonar::apps::addPerceiveCommands(app, action);
+  sonar::apps::addMapCommands(app, action);
+  sonar::apps::addMapBench(*app.get_subcommand("bench"), action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -22,7 +22,7 @@ struct Detection {
   int label = -1;           ///< Label id (core::objectLabels()).
   double confidence = 0.0;  ///< In [0, 1].
   BoxPx box;
-  Image<std::uint8_t> mask; ///< box.width() x box.height(), 1 channel.
+  Image<std::uint8_t> mask;  ///< box.width() x box.height(), 1 channel.
 
   bool covers(int row, int col) const {
     return col >= box.x0 && col < box.x1 && row >= box.y0 && row < box.y1 &&

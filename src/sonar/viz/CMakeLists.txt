@@ -1,6 +1,7 @@
 add_library(sonar_viz
-  detection_overlay.cpp)
+  detection_overlay.cpp
+  map_images.cpp)
 add_library(sonar::viz ALIAS sonar_viz)
 target_link_libraries(sonar_viz
-  PUBLIC sonar::core opencv_core
-  PRIVATE opencv_imgproc sonar_warnings)
+  PUBLIC sonar::core sonar::mapping opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs sonar_warnings)

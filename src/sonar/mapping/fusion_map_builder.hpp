@@ -1,0 +1,135 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sonar/core/camera.hpp"
+#include "sonar/core/detection.hpp"
+#include "sonar/core/grid_geometry.hpp"
+#include "sonar/core/observation.hpp"
+#include "sonar/mapping/map_rules.hpp"
+
+namespace sonar::mapping {
+
+/// Everything tunable in the map builder; defaults follow the paper and Habitat's camera.
+struct FusionMapConfig {
+  double size_m = 60.0;  ///< Square map side; the episode start is at the centre.
+  double cell_size_m = 0.05;
+  core::CameraConfig camera;  ///< Intrinsics, height and the depth clip range.
+  double obstacle_min_height_m =
+      0.10;  ///< Depth points in [min, max] above the floor are obstacles.
+  double obstacle_max_height_m = 1.00;
+  int depth_stride_px = 2;                      ///< Back-project every n-th pixel in x and y.
+  double collision_mark_distance_m = 0.35;      ///< A collision marks cells this far ahead ...
+  double collision_mark_half_angle_deg = 15.0;  ///< ... over this half-angle.
+  double explored_ray_step_deg = 0.5;           ///< Angular spacing of explored-map rays.
+  int min_frontier_cells = 5;                   ///< Smaller frontiers are dropped.
+  double value_max_range_m = 5.0;               ///< d_max of Algorithm 2.
+  double value_ray_step_deg = 0.5;              ///< Angular spacing of value-map rays.
+  double sci_confidence = 0.6;                  ///< SCI counts CMap_multi > this (paper).
+  double sci_dense = 0.6;  ///< SCI > dense: dense; >= sparse: moderate; else sparse.
+  double sci_sparse = 0.3;
+};
+
+/// The paper's Semantic Cue Intensity classes.
+enum class SciClass { kSparse, kModerate, kDense };
+const char* sciClassName(SciClass c);
+
+/// One connected group of frontier cells.
+struct Frontier {
+  std::vector<core::CellIndex> cells;
+  Eigen::Vector2d centroid_m = Eigen::Vector2d::Zero();  ///< Map frame [m].
+  core::CellIndex representative;  ///< The member cell closest to the centroid.
+};
+
+/// The map layers over one geometry (map frame = the episode start frame: x along the start
+/// heading, y to its left, metres; index (row, col) with row along +y). Unknown is 0 in O, E, F,
+/// 0 confidence, kNoLabel label.
+struct FusionMaps {
+  using ByteLayer = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using LabelLayer = Eigen::Matrix<std::int16_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using FloatLayer = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  core::GridGeometry geometry;
+  ByteLayer obstacle;            ///< O: 1 occupied.
+  ByteLayer explored;            ///< E: 1 observed.
+  ByteLayer frontier;            ///< F: 1 frontier cell.
+  ByteLayer target_semantic;     ///< SMap_target: 1 where the target was detected.
+  FloatLayer target_confidence;  ///< CMap_target.
+  LabelLayer multi_label;        ///< SMap_multi: label id, kNoLabel if none.
+  FloatLayer multi_confidence;   ///< CMap_multi.
+  FloatLayer value;              ///< V (raw, Algorithm 2).
+};
+
+/// Per-step summary of what the update saw.
+struct MapUpdateInfo {
+  double sci = 0.0;  ///< Semantic Cue Intensity of this frame.
+  SciClass sci_class = SciClass::kSparse;
+  int fov_pixels = 0;   ///< Pixels with a valid depth counted for SCI.
+  int value_cells = 0;  ///< Cells updated in V this step.
+  core::CellIndex agent_cell;
+};
+
+/// The Multi-scale Fusion Map Builder (paper §3.1, Algorithm 1) and the VLM value map
+/// (§3.2, Algorithm 2). Fed once per step with the observation (depth, GPS + compass,
+/// collision), the detections and the VLM score; it never sees simulator ground truth.
+/// Not thread-safe.
+class FusionMapBuilder {
+ public:
+  explicit FusionMapBuilder(const FusionMapConfig& config = {});
+
+  /// Clears every layer and sets the target for the single-target layers.
+  void reset(int target_label);
+  /// One step: obstacles from depth, explored region, semantic and confidence maps from the
+  /// detections, the value map from `vlm_score`, frontiers, and SCI.
+  MapUpdateInfo update(const core::Observation& observation,
+                       const std::vector<core::Detection>& detections, double vlm_score);
+
+  const FusionMaps& maps() const { return maps_; }
+  const FusionMapConfig& config() const { return config_; }
+  int targetLabel() const { return target_label_; }
+  /// Frontiers (connected F cells of at least min_frontier_cells), from the latest update.
+  const std::vector<Frontier>& frontiers() const { return frontiers_; }
+  /// V after the 3x3 Gaussian and min-max normalisation to [0, 1] (paper §3.4 item 2), over
+  /// the explored bounding box; cells outside it are 0.
+  FusionMaps::FloatLayer smoothedValue() const;
+  /// Bounding box (inclusive) of every cell written so far.
+  std::pair<core::CellIndex, core::CellIndex> touchedBounds() const {
+    return {touched_lo_, touched_hi_};
+  }
+  /// Agent pose in the map frame from GPS + compass.
+  static core::Pose2 agentPose(const core::Observation& observation);
+
+  // The steps of update(), public for tests.
+  void updateObstacles(const core::Observation& observation, const core::Pose2& pose);
+  void updateExplored(const core::Observation& observation, const core::Pose2& pose);
+  void updateSemantics(const core::Observation& observation, const core::Pose2& pose,
+                       const std::vector<core::Detection>& detections);
+  int updateValue(const core::Pose2& pose, double score);
+  double computeSci(const core::Observation& observation, const core::Pose2& pose) const;
+  void updateFrontiers();
+  /// Declares cells [lo, hi] written from outside (tools, tests editing layers by hand), so the
+  /// next frontier update covers them.
+  void touchRegion(const core::CellIndex& lo, const core::CellIndex& hi);
+
+ private:
+  /// Map cell of a pixel's 3-D point (nullopt for invalid depth), and its height [m].
+  bool projectPixel(const core::Observation& observation, const core::Pose2& pose, int row, int col,
+                    core::CellIndex& cell, double& height) const;
+  void touch(const core::CellIndex& c);
+
+  FusionMapConfig config_;
+  core::CameraIntrinsics k_;
+  FusionMaps maps_;
+  int target_label_ = -1;
+  std::vector<Frontier> frontiers_;
+  std::vector<std::uint32_t> stamp_;  // per-cell marks for once-per-pass updates
+  std::uint32_t stamp_value_ = 0;
+  std::vector<float> best_weight_;  // value update: best weighted score per cell this step
+  core::CellIndex touched_lo_, touched_hi_;
+  core::CellIndex dirty_lo_, dirty_hi_;  // cells changed this step (frontier recompute)
+};
+
+}  // namespace sonar::mapping

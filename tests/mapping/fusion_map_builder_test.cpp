@@ -1,0 +1,212 @@
+#include "sonar/mapping/fusion_map_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "../sim/test_worlds.hpp"
+#include "sonar/sim/renderer.hpp"
+
+namespace sonar::mapping {
+namespace {
+
+TEST(MapRules, TargetConfidenceTakesHigherElseAverages) {
+  std::uint8_t s = 0;
+  float c = 0.0f;
+  updateTargetCell(s, c, 0.6f);
+  EXPECT_EQ(s, 1);
+  EXPECT_FLOAT_EQ(c, 0.6f);
+  updateTargetCell(s, c, 0.8f);  // higher: take it
+  EXPECT_FLOAT_EQ(c, 0.8f);
+  updateTargetCell(s, c, 0.8f);  // tie: C >= CMap takes C (unchanged)
+  EXPECT_FLOAT_EQ(c, 0.8f);
+  updateTargetCell(s, c, 0.4f);  // lower: average
+  EXPECT_FLOAT_EQ(c, 0.6f);
+  EXPECT_EQ(s, 1);
+}
+
+TEST(MapRules, MultiObjectLabelAndConfidence) {
+  std::int16_t l = kNoLabel;
+  float c = 0.0f;
+  updateMultiCell(l, c, 3, 0.5f);  // empty cell takes the first detection
+  EXPECT_EQ(l, 3);
+  EXPECT_FLOAT_EQ(c, 0.5f);
+  updateMultiCell(l, c, 7, 0.9f);  // higher, other label: replaced
+  EXPECT_EQ(l, 7);
+  EXPECT_FLOAT_EQ(c, 0.9f);
+  updateMultiCell(l, c, 7, 0.5f);  // lower, same label: averaged
+  EXPECT_EQ(l, 7);
+  EXPECT_FLOAT_EQ(c, 0.7f);
+  updateMultiCell(l, c, 2, 0.3f);  // lower, other label: left alone
+  EXPECT_EQ(l, 7);
+  EXPECT_FLOAT_EQ(c, 0.7f);
+  updateMultiCell(l, c, 2, 0.7f);  // tie, other label: label unchanged (C > CMap is false)
+  EXPECT_EQ(l, 7);
+  EXPECT_FLOAT_EQ(c, 0.7f);
+}
+
+TEST(MapRules, ValueUpdate) {
+  EXPECT_FLOAT_EQ(updateValueCell(0.0f, 0.8f), 0.8f);  // from 0 the first score is taken
+  EXPECT_FLOAT_EQ(updateValueCell(0.0f, 0.0f), 0.0f);
+  EXPECT_FLOAT_EQ(updateValueCell(0.5f, 0.5f), 0.5f);
+  EXPECT_FLOAT_EQ(updateValueCell(0.2f, 0.8f), (0.04f + 0.64f) / 1.0f);
+  EXPECT_FLOAT_EQ(updateValueCell(0.8f, 0.2f),
+                  (0.64f + 0.04f) / 1.0f);  // symmetric: leans to the larger
+}
+
+TEST(ValueMap, RaysStopAtTheFirstObstacle) {
+  FusionMapBuilder b;
+  b.reset(0);
+  // A wall of obstacle cells 2 m ahead of the agent (map frame x = 2).
+  auto& maps = const_cast<FusionMaps&>(b.maps());
+  const auto& g = maps.geometry;
+  for (double y = -3.0; y <= 3.0; y += 0.025) {
+    const auto cell = g.index({2.0, y});
+    maps.obstacle(cell.row, cell.col) = 1;
+  }
+  core::Pose2 pose;  // origin, facing +x
+  const int updated = b.updateValue(pose, 0.9);
+  EXPECT_GT(updated, 1000);
+  EXPECT_NEAR(maps.value(g.index({1.0, 0.0}).row, g.index({1.0, 0.0}).col), 0.9f,
+              1e-5);                                                              // on the axis
+  EXPECT_EQ(maps.value(g.index({2.5, 0.0}).row, g.index({2.5, 0.0}).col), 0.0f);  // behind the wall
+  EXPECT_EQ(maps.value(g.index({-1.0, 0.0}).row, g.index({-1.0, 0.0}).col),
+            0.0f);  // behind the agent
+  // Off-axis rays carry less: cos^2 of the angle scaled to the half-FOV.
+  const double a = 30.0 * M_PI / 180.0, half = 39.5 * M_PI / 180.0;
+  const auto off = g.index({1.5 * std::cos(a), 1.5 * std::sin(a)});
+  EXPECT_NEAR(maps.value(off.row, off.col), 0.9 * std::pow(std::cos(a / half * M_PI / 2), 2), 0.03);
+}
+
+TEST(Sci, ShareOfViewPixelsOnConfidentLabels) {
+  FusionMapConfig config;
+  config.camera.width_px = 8;
+  config.camera.height_px = 4;
+  config.depth_stride_px = 1;
+  FusionMapBuilder b(config);
+  b.reset(0);
+  // Depth 2 m everywhere: every pixel sees a wall 2 m ahead; rows differ only in height.
+  core::Observation obs;
+  obs.depth = core::ImageF32(8, 4, 1, 2.0f);
+  auto& maps = const_cast<FusionMaps&>(b.maps());
+  core::Pose2 pose;
+  // Label the cells seen by the left half of the image with high confidence, one of them low.
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      const double xo = (c + 0.5 - 4.0) / core::CameraIntrinsics::fromConfig(config.camera).fx;
+      const auto cell = maps.geometry.index({2.0, -2.0 * xo});
+      maps.multi_label(cell.row, cell.col) = 5;
+      maps.multi_confidence(cell.row, cell.col) = c == 0 ? 0.5f : 0.9f;
+    }
+  }
+  // 3 of 8 columns are labelled with confidence > 0.6.
+  EXPECT_NEAR(b.computeSci(obs, pose), 3.0 / 8.0, 1e-12);
+  obs.depth = core::ImageF32(8, 4, 1, 5.0f);  // beyond range: nothing seen
+  EXPECT_EQ(b.computeSci(obs, pose), 0.0);
+}
+
+TEST(FusionMap, FullTurnInABoxRoomMapsTheWallsAndTheRoom) {
+  const double w = 6.0, h = 5.0, t = 0.1;
+  const sim::Scene room = sim::test::boxRoom(w, h, t);
+  const sim::Renderer renderer(room, {});
+  FusionMapBuilder b;
+  b.reset(0);
+  const Eigen::Vector2d start(3.0, 2.5);
+  for (int k = 0; k < 12; ++k) {
+    core::Pose2 pose;
+    pose.position_m = start;
+    pose.yaw_rad = k * M_PI / 6.0;
+    const sim::RenderedFrame f = renderer.render(pose);
+    core::Observation obs;
+    obs.depth = f.depth;
+    obs.gps_m = Eigen::Vector2d::Zero();
+    obs.compass_rad = pose.yaw_rad;
+    obs.step = k;
+    b.update(obs, {}, 0.5);
+  }
+  const auto& maps = b.maps();
+  const auto& g = maps.geometry;
+  // World position of a cell (map frame = start frame, start yaw 0).
+  auto world = [&](int r, int c) { return Eigen::Vector2d(g.position({r, c}) + start); };
+  auto wall_dist = [&](const Eigen::Vector2d& p) {
+    // Distance to the inner wall faces' band (the wall bodies).
+    const double dx = std::min(std::abs(p.x() - 0.0), std::abs(p.x() - w));
+    const double dy = std::min(std::abs(p.y() - 0.0), std::abs(p.y() - h));
+    return std::min(dx, dy) - t / 2;
+  };
+  const double res = g.resolution();
+  int obstacles = 0, near_wall = 0, face_cells = 0, face_found = 0, interior = 0, explored = 0;
+  for (int r = 0; r < g.rows(); ++r) {
+    for (int c = 0; c < g.cols(); ++c) {
+      const Eigen::Vector2d p = world(r, c);
+      const bool inside = p.x() > t / 2 && p.x() < w - t / 2 && p.y() > t / 2 && p.y() < h - t / 2;
+      if (maps.obstacle(r, c)) {
+        ++obstacles;
+        near_wall += wall_dist(p) <= 1.5 * res;  // one-cell tolerance
+      }
+      // Cells of the inner face band inside the room's outline.
+      if (p.x() >= 0 && p.x() <= w && p.y() >= 0 && p.y() <= h &&
+          std::abs(wall_dist(p)) <= 0.5 * res) {
+        ++face_cells;
+        bool found = false;
+        for (int dr = -1; dr <= 1 && !found; ++dr) {
+          for (int dc = -1; dc <= 1 && !found; ++dc) found = maps.obstacle(r + dr, c + dc);
+        }
+        face_found += found;
+      }
+      if (inside && wall_dist(p) > res) {
+        ++interior;
+        explored += maps.explored(r, c);
+      }
+    }
+  }
+  ASSERT_GT(obstacles, 100);
+  EXPECT_GE(static_cast<double>(near_wall) / obstacles, 0.95);
+  EXPECT_GE(static_cast<double>(face_found) / face_cells, 0.95);
+  EXPECT_GE(static_cast<double>(explored) / interior, 0.95);
+  // Frontier cells are explored, free and touch the unexplored (here: nothing is left inside).
+  for (const auto& f : b.frontiers()) {
+    for (const auto& cell : f.cells) {
+      ASSERT_TRUE(maps.explored(cell.row, cell.col));
+      ASSERT_FALSE(maps.obstacle(cell.row, cell.col));
+      bool touches = false;
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc)
+          touches = touches || !maps.explored(cell.row + dr, cell.col + dc);
+      }
+      ASSERT_TRUE(touches);
+    }
+  }
+}
+
+TEST(FusionMap, FrontiersSplitAndSmallOnesDrop) {
+  FusionMapConfig config;
+  config.min_frontier_cells = 5;
+  FusionMapBuilder b(config);
+  b.reset(0);
+  auto& maps = const_cast<FusionMaps&>(b.maps());
+  const auto& g = maps.geometry;
+  const auto c0 = g.index({0.0, 0.0});
+  // An explored 20 x 20 block with an obstacle column cutting its right edge in two, plus a
+  // 2-cell explored speck elsewhere.
+  for (int r = c0.row; r < c0.row + 20; ++r) {
+    for (int c = c0.col; c < c0.col + 20; ++c) maps.explored(r, c) = 1;
+  }
+  for (int c = c0.col; c < c0.col + 20; ++c) maps.obstacle(c0.row + 10, c) = 1;
+  maps.explored(c0.row + 50, c0.col + 50) = maps.explored(c0.row + 50, c0.col + 51) = 1;
+  b.touchRegion({c0.row - 2, c0.col - 2}, {c0.row + 53, c0.col + 53});
+  b.updateFrontiers();
+  // The block's border splits at the obstacle row into two frontiers (38 and 36 cells); the
+  // 2-cell speck is below the minimum size.
+  ASSERT_EQ(b.frontiers().size(), 2u);
+  std::vector<std::size_t> sizes = {b.frontiers()[0].cells.size(), b.frontiers()[1].cells.size()};
+  std::sort(sizes.begin(), sizes.end());
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{36, 38}));
+  for (const auto& f : b.frontiers()) {
+    EXPECT_TRUE(maps.frontier(f.representative.row, f.representative.col));
+  }
+}
+
+}  // namespace
+}  // namespace sonar::mapping
