@@ -39,3 +39,7 @@ sonar_test(perception_test
 sonar_test(mapping_test
   SOURCES mapping/fusion_map_builder_test.cpp
   LIBS sonar::mapping sonar::sim)
+
+sonar_test(prediction_test
+  SOURCES prediction/tpm_test.cpp
+  LIBS sonar::prediction)

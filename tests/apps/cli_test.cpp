@@ -308,3 +308,30 @@ TEST(Cli, BenchMapReportsMedianAndP90) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, TpmMakeDataTrainEvaluateSmoke) {
+  const std::string dir = ::testing::TempDir() + "/cli_tpm";
+  fs::create_directories(dir);
+  const CliRun data =
+      run("tpm make-data --split val --houses 1 --steps 60 --every 6 --out " + dir + "/tiny.bin");
+  ASSERT_EQ(data.status, 0) << data.err;
+  const CliRun train = run("tpm train --data " + dir + "/tiny.bin --val " + dir +
+                           "/tiny.bin --epochs 2 --out " + dir + "/model");
+  ASSERT_EQ(train.status, 0) << train.err;
+  for (const char* f : {"tpm.pt", "manifest.json", "loss.csv", "loss.png"})
+    EXPECT_TRUE(fs::exists(dir + "/model/" + f)) << f;
+  const CliRun ev =
+      run("tpm evaluate --data " + dir + "/tiny.bin --checkpoint " + dir + "/model/tpm.pt");
+  ASSERT_EQ(ev.status, 0) << ev.err;
+  const auto j = nlohmann::json::parse(ev.out);
+  for (const char* key : {"tpm_median_error_m", "baselines", "best_baseline_median_error_m"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const CliRun bad =
+      run("tpm evaluate --data " + dir + "/tiny.bin --checkpoint " + dir + "/tiny.bin");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(lines(bad.err), 1);
+}
+
+}  // namespace

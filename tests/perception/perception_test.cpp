@@ -27,12 +27,6 @@ core::Observation render(const sim::Scene& scene, const core::Pose2& pose, int s
   return obs;
 }
 
-std::vector<int> allLabels() {
-  std::vector<int> v(core::objectLabels().size());
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
-  return v;
-}
-
 // Poses in house 1 that look at furniture (fixed for the tests).
 std::vector<core::Pose2> poses() {
   std::vector<core::Pose2> out;
@@ -62,7 +56,7 @@ TEST(SimulatedDetector, CleanPresetIsExactlyTheGroundTruth) {
   SimulatedDetector detector(detectorPreset("clean"));
   for (const auto& pose : poses()) {
     const core::Observation obs = render(house(), pose);
-    const auto result = detector.detect(obs, allLabels());
+    const auto result = detector.detect(obs, core::allLabelIds());
     std::map<int, int> pixels;  // object id -> pixels
     for (int id : obs.ground_truth.object_id.data) {
       if (id >= 0) ++pixels[id];
@@ -121,7 +115,7 @@ TEST(SimulatedDetector, MasksBleedOntoTheBackgroundButMostlyCoverTheObject) {
   int step = 0;
   for (const auto& pose : poses()) {
     const core::Observation obs = render(house(), pose, step++);
-    for (const auto& d : detector.detect(obs, allLabels()).detections) {
+    for (const auto& d : detector.detect(obs, core::allLabelIds()).detections) {
       std::map<int, int> under;
       int area = 0;
       for (int r = d.box.y0; r < d.box.y1; ++r) {

@@ -1,8 +1,11 @@
 add_executable(sonar
   eval_commands.cpp
   main.cpp
+  tpm_commands.cpp
   map_commands.cpp
   perceive_commands.cpp
   render_commands.cpp
   scene_commands.cpp)
-target_link_libraries(sonar PRIVATE sonar::eval sonar::perception sonar::mapping sonar::viz sonar::sim CLI11::CLI11 sonar_warnings)
+target_link_libraries(sonar PRIVATE sonar::eval sonar::perception sonar::mapping sonar::prediction sonar::viz sonar::sim CLI11::CLI11 sonar_warnings)
+target_compile_definitions(sonar PRIVATE SONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sonar PRIVATE opencv_imgproc)

@@ -28,6 +28,10 @@ void addMapCommands(CLI::App& app, Action& action);
 /// Registers `sonar bench map` under `bench`.
 void addMapBench(CLI::App& bench, Action& action);
 
+/// Registers `sonar tpm make-data | train | evaluate` and `sonar bench tpm`.
+void addTpmCommands(CLI::App& app, Action& action);
+void addTpmBench(CLI::App& bench, Action& action);
+
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
 

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   sonar::apps::addPerceiveCommands(app, action);
   sonar::apps::addMapCommands(app, action);
   sonar::apps::addMapBench(*app.get_subcommand("bench"), action);
+  sonar::apps::addTpmCommands(app, action);
+  sonar::apps::addTpmBench(*app.get_subcommand("bench"), action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -31,12 +31,6 @@ perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
 namespace {
 
-std::vector<int> allLabels() {
-  std::vector<int> v(core::objectLabels().size());
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
-  return v;
-}
-
 /// Observation at a world pose, with GPS + compass relative to `start`.
 core::Observation observe(const sim::Renderer& renderer, const core::Pose2& start,
                           const core::Pose2& pose, int step, sim::RenderedFrame& frame) {
@@ -118,7 +112,7 @@ void addMapCommands(CLI::App& app, Action& action) {
       for (std::size_t i = 0; i < tour.size(); ++i) {
         const core::Observation obs =
             observe(renderer, tour.front(), tour[i], static_cast<int>(i), frame);
-        const auto det = detector.detect(obs, allLabels());
+        const auto det = detector.detect(obs, core::allLabelIds());
         sci_sum += builder.update(obs, det.detections, vlm.score(obs, target).score).sci;
         std::map<int, std::vector<float>> depths;
         for (std::size_t p = 0; p < obs.depth.data.size(); ++p) {
@@ -249,7 +243,7 @@ void addMapBench(CLI::App& bench, Action& action) {
         sim::RenderedFrame frame;
         for (int i = 0; i < o->frames; ++i) {
           core::Observation obs = observe(renderer, tour.front(), tour[i % tour.size()], i, frame);
-          const auto det = detector.detect(obs, allLabels());
+          const auto det = detector.detect(obs, core::allLabelIds());
           const double s = vlm.score(obs, *core::labelId("toilet")).score;
           const auto t0 = std::chrono::steady_clock::now();
           builder.update(obs, det.detections, s);

@@ -40,12 +40,6 @@ int goalLabel(const std::string& name, const std::string& flag) {
   return *id;
 }
 
-std::vector<int> allLabels() {
-  std::vector<int> v(core::objectLabels().size());
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
-  return v;
-}
-
 core::Observation frameObservation(sim::RenderedFrame& frame, int step) {
   core::Observation obs;
   obs.rgb = frame.rgb;
@@ -259,7 +253,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
         pose.yaw_rad = core::degToRad(o->yaw_deg);
         sim::RenderedFrame frame = renderer.render(pose);
         const core::Observation obs = frameObservation(frame, 0);
-        const auto det = detector.detect(obs, allLabels());
+        const auto det = detector.detect(obs, core::allLabelIds());
         const auto s = vlm.score(obs, target);
         fs::create_directories(o->out);
         char caption[128];
@@ -293,12 +287,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
         const sim::Scene scene = sim::generateHouse(split.house_seeds[h], {});
         const sim::Renderer renderer(scene, rconfig);
         const sim::NavGrid grid = sim::buildNavGrid(scene, {});
-        std::vector<core::CellIndex> cells;
-        for (int r = 0; r < grid.geometry.rows(); ++r) {
-          for (int c = 0; c < grid.geometry.cols(); ++c) {
-            if (grid.inMainComponent({r, c})) cells.push_back({r, c});
-          }
-        }
+        const std::vector<core::CellIndex> cells = sim::mainComponentCells(grid);
         sim::RenderedFrame frame;
         for (int k = 0; k < count; ++k) {
           core::Pose2 pose;
@@ -307,7 +296,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
           pose.yaw_rad = rng.uniform(-M_PI, M_PI);
           renderer.render(pose, frame);
           const core::Observation obs = frameObservation(frame, frame_index++);
-          accumulate(obs, detector.detect(obs, allLabels()), vlm, table, st);
+          accumulate(obs, detector.detect(obs, core::allLabelIds()), vlm, table, st);
         }
         std::cerr << "\rperceive: house " << h + 1 << "/" << houses << std::flush;
       }

@@ -37,12 +37,7 @@ double percentile(std::vector<double> v, double q) {
 std::vector<core::Pose2> randomWalk(const sim::Scene& scene, int frames, std::uint64_t seed) {
   const sim::NavGrid grid = sim::buildNavGrid(scene, {});
   const sim::CollisionWorld world(scene, {});
-  std::vector<core::CellIndex> cells;
-  for (int r = 0; r < grid.geometry.rows(); ++r) {
-    for (int c = 0; c < grid.geometry.cols(); ++c) {
-      if (grid.inMainComponent({r, c})) cells.push_back({r, c});
-    }
-  }
+  const std::vector<core::CellIndex> cells = sim::mainComponentCells(grid);
   core::Rng rng(seed);
   sim::AgentBody body(world, {});
   core::Pose2 start;

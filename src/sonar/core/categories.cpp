@@ -31,6 +31,12 @@ const std::vector<std::string>& roomTypeNames() {
   return kNames;
 }
 
+std::vector<int> allLabelIds() {
+  std::vector<int> ids(objectLabels().size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+  return ids;
+}
+
 std::optional<int> labelId(std::string_view name) {
   const auto& labels = objectLabels();
   for (std::size_t i = 0; i < labels.size(); ++i) {

@@ -18,6 +18,9 @@ const std::vector<std::string>& goalCategories();
 /// the multi-object semantic map uses these ids.
 const std::vector<std::string>& objectLabels();
 
+/// Every label id, 0..objectLabels().size()-1 (a detector prompt for everything).
+std::vector<int> allLabelIds();
+
 /// Id of an object label, or nullopt when the name is unknown.
 std::optional<int> labelId(std::string_view name);
 

@@ -79,6 +79,16 @@ double NavGrid::mainArea() const {
   return component_sizes[largest_component] * geometry.resolution() * geometry.resolution();
 }
 
+std::vector<core::CellIndex> mainComponentCells(const NavGrid& grid) {
+  std::vector<core::CellIndex> cells;
+  for (int r = 0; r < grid.geometry.rows(); ++r) {
+    for (int c = 0; c < grid.geometry.cols(); ++c) {
+      if (grid.inMainComponent({r, c})) cells.push_back({r, c});
+    }
+  }
+  return cells;
+}
+
 NavGrid buildNavGrid(const Scene& scene, const NavigabilityConfig& config) {
   NavGrid grid;
   const auto [lo, hi] = scene.bounds();

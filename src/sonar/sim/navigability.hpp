@@ -70,6 +70,9 @@ struct NavGrid {
   double mainArea() const;
 };
 
+/// Cells of the grid's main component, row-major order.
+std::vector<core::CellIndex> mainComponentCells(const NavGrid& grid);
+
 /// Rasterises navigability at cell centres; exact for the body model (disc vs. footprints).
 NavGrid buildNavGrid(const Scene& scene, const NavigabilityConfig& config);
 

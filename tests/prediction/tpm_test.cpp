@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sonar/core/error.hpp"
+#include "sonar/core/rng.hpp"
+#include "sonar/prediction/map_encoding.hpp"
+#include "sonar/prediction/target_prediction_module.hpp"
+#include "test_util.hpp"
+
+namespace sonar::prediction {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A synthetic sample: the "toilet" is wherever a "sink" blob is drawn, so the target offset is
+// readable from the map and a network can learn it in a few steps.
+TpmSample syntheticSample(core::Rng& rng, const TpmInputConfig& cfg) {
+  TpmSample s;
+  s.input.channels = TpmInputConfig::channels();
+  s.input.size = cfg.crop_cells;
+  s.input.data.assign(static_cast<std::size_t>(s.input.channels) * cfg.crop_cells * cfg.crop_cells,
+                      0);
+  const int n = cfg.crop_cells;
+  const int r = rng.uniformInt(4, n - 5), c = rng.uniformInt(4, n - 5);
+  const int sink = 2 + *core::labelId("sink");
+  for (int dr = -2; dr <= 2; ++dr) {
+    for (int dc = -2; dc <= 2; ++dc)
+      s.input.data[(static_cast<std::size_t>(sink) * n + r + dr) * n + c + dc] = 230;
+  }
+  for (auto& o : s.target_offset_m) o.setZero();
+  const int toilet = *core::labelId("toilet");
+  s.target_offset_m[toilet] = Eigen::Vector2f((c + 0.5f - 0.5f * n) * cfg.cell_size_m,
+                                              (r + 0.5f - 0.5f * n) * cfg.cell_size_m);
+  s.present[toilet] = 1;
+  return s;
+}
+
+TEST(MapEncoding, SymmetriesMoveMapsAndLabelsTogether) {
+  const TpmInputConfig cfg;
+  core::Rng rng(3);
+  const TpmSample s = syntheticSample(rng, cfg);
+  const int toilet = *core::labelId("toilet"), sink = 2 + *core::labelId("sink");
+  for (int k = 0; k < 4; ++k) {
+    for (bool mirror : {false, true}) {
+      const TpmSample t = transformSample(s, k, mirror);
+      // The label still points at the blob's centre.
+      const Eigen::Vector2f o = t.target_offset_m[toilet] / cfg.cell_size_m;
+      const int c = static_cast<int>(std::floor(o.x() + 0.5f * cfg.crop_cells));
+      const int r = static_cast<int>(std::floor(o.y() + 0.5f * cfg.crop_cells));
+      EXPECT_GT(t.input.at(sink, r, c), 0.8f) << "k " << k << " mirror " << mirror;
+      EXPECT_NEAR(t.target_offset_m[toilet].norm(), s.target_offset_m[toilet].norm(), 1e-5);
+    }
+  }
+}
+
+TEST(MapEncoding, SampleFilesRoundTripAndRejectTruncation) {
+  const TpmInputConfig cfg;
+  core::Rng rng(4);
+  std::vector<TpmSample> samples;
+  for (int i = 0; i < 3; ++i) samples.push_back(syntheticSample(rng, cfg));
+  const std::string path = ::testing::TempDir() + "/samples.bin";
+  writeSamples(samples, cfg, path);
+  const auto back = readSamples(path, cfg);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[2].input.data, samples[2].input.data);
+  EXPECT_EQ(back[1].target_offset_m[*core::labelId("toilet")],
+            samples[1].target_offset_m[*core::labelId("toilet")]);
+  fs::resize_file(path, fs::file_size(path) - 100);
+  EXPECT_EQ(test::errorOf([&] { readSamples(path, cfg); }), path + ": samples: file is truncated");
+}
+
+TEST(TargetPrediction, SmokeTrainingLowersTheLoss) {
+  const TpmInputConfig cfg;
+  core::Rng rng(5);
+  std::vector<TpmSample> train, val;
+  for (int i = 0; i < 192; ++i) train.push_back(syntheticSample(rng, cfg));
+  for (int i = 0; i < 32; ++i) val.push_back(syntheticSample(rng, cfg));
+  TpmTrainConfig config;
+  config.epochs = 6;
+  config.batch_size = 32;
+  config.learning_rate = 3e-3;
+  config.augment = false;
+  const std::string path = ::testing::TempDir() + "/smoke_tpm.pt";
+  const auto log = trainTpm(train, val, cfg, config, path);
+  ASSERT_EQ(log.size(), 6u);
+  EXPECT_LT(log.back().train_loss, 0.7 * log.front().train_loss);
+  const TargetPredictor predictor(path);
+  const auto offsets = predictor.predictOffsets(val.front().input);
+  for (const auto& o : offsets) EXPECT_TRUE(std::isfinite(o.x()) && std::isfinite(o.y()));
+}
+
+TEST(TargetPrediction, CommittedCheckpointLoadsAndPredictsFiniteOffsets) {
+  const std::string path = std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt";
+  ASSERT_TRUE(fs::exists(path)) << "the trained TPM must be committed under models/tpm/";
+  const TargetPredictor predictor(path);
+  EXPECT_EQ(predictor.inputConfig().crop_cells, TpmInputConfig{}.crop_cells);
+  core::Rng rng(6);
+  const auto offsets =
+      predictor.predictOffsets(syntheticSample(rng, predictor.inputConfig()).input);
+  ASSERT_EQ(offsets.size(), static_cast<std::size_t>(core::kNumGoalCategories));
+  for (const auto& o : offsets) {
+    EXPECT_TRUE(std::isfinite(o.x()) && std::isfinite(o.y()));
+    EXPECT_LT(o.norm(), 50.0);  // inside any plausible house
+  }
+}
+
+TEST(TargetPrediction, CorruptOrMissingCheckpointIsAClearError) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_NE(
+      test::errorOf([&] { TargetPredictor(dir + "/nope.pt"); }).find("TPM checkpoint not found"),
+      std::string::npos);
+  std::ofstream(dir + "/corrupt.pt") << "this is not a torch archive";
+  EXPECT_EQ(test::errorOf([&] { TargetPredictor(dir + "/corrupt.pt"); }),
+            dir + "/corrupt.pt: not a readable TPM checkpoint (corrupt or truncated)");
+  // A truncated copy of a real checkpoint.
+  const std::string real = std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt";
+  std::ifstream in(real, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir + "/cut.pt", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  EXPECT_THROW(TargetPredictor(dir + "/cut.pt"), core::InputError);
+}
+
+TEST(DistanceMap, EuclideanToNearestPoint) {
+  const core::GridGeometry g({-1.0, -1.0}, 0.5, 4, 4);
+  const auto d = distanceMap(g, {{0.25, 0.25}, {-0.75, -0.75}}, {0, 0}, {3, 3});
+  EXPECT_FLOAT_EQ(d(2, 2), 0.0f);
+  EXPECT_FLOAT_EQ(d(0, 0), 0.0f);
+  EXPECT_NEAR(d(3, 3), std::hypot(0.5, 0.5), 1e-6);
+}
+
+}  // namespace
+}  // namespace sonar::prediction
