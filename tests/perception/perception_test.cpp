@@ -18,13 +18,7 @@ namespace {
 
 core::Observation render(const sim::Scene& scene, const core::Pose2& pose, int step = 0) {
   const sim::Renderer renderer(scene, {});
-  sim::RenderedFrame f = renderer.render(pose);
-  core::Observation obs;
-  obs.rgb = f.rgb;
-  obs.depth = f.depth;
-  obs.ground_truth = f.ground_truth;
-  obs.step = step;
-  return obs;
+  return sim::observationFromFrame(renderer.render(pose), step);
 }
 
 // Poses in house 1 that look at furniture (fixed for the tests).

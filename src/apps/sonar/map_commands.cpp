@@ -35,11 +35,7 @@ namespace {
 core::Observation observe(const sim::Renderer& renderer, const core::Pose2& start,
                           const core::Pose2& pose, int step, sim::RenderedFrame& frame) {
   renderer.render(pose, frame);
-  core::Observation obs;
-  obs.rgb = frame.rgb;
-  obs.depth = frame.depth;
-  obs.ground_truth = frame.ground_truth;
-  obs.step = step;
+  core::Observation obs = sim::observationFromFrame(frame, step);
   const Eigen::Vector2d d = pose.position_m - start.position_m;
   const double c = std::cos(start.yaw_rad), s = std::sin(start.yaw_rad);
   obs.gps_m = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};

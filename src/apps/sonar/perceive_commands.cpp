@@ -40,15 +40,6 @@ int goalLabel(const std::string& name, const std::string& flag) {
   return *id;
 }
 
-core::Observation frameObservation(sim::RenderedFrame& frame, int step) {
-  core::Observation obs;
-  obs.rgb = frame.rgb;
-  obs.depth = frame.depth;
-  obs.ground_truth = frame.ground_truth;
-  obs.step = step;
-  return obs;
-}
-
 // Area under the ROC curve by ranks (Mann-Whitney U), ties counted half.
 double rocAuc(std::vector<std::pair<double, bool>> scored) {
   std::sort(scored.begin(), scored.end());
@@ -252,7 +243,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
         pose.position_m = {o->x, o->y};
         pose.yaw_rad = core::degToRad(o->yaw_deg);
         sim::RenderedFrame frame = renderer.render(pose);
-        const core::Observation obs = frameObservation(frame, 0);
+        const core::Observation obs = sim::observationFromFrame(frame, 0);
         const auto det = detector.detect(obs, core::allLabelIds());
         const auto s = vlm.score(obs, target);
         fs::create_directories(o->out);
@@ -295,7 +286,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
               grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
           pose.yaw_rad = rng.uniform(-M_PI, M_PI);
           renderer.render(pose, frame);
-          const core::Observation obs = frameObservation(frame, frame_index++);
+          const core::Observation obs = sim::observationFromFrame(frame, frame_index++);
           accumulate(obs, detector.detect(obs, core::allLabelIds()), vlm, table, st);
         }
         std::cerr << "\rperceive: house " << h + 1 << "/" << houses << std::flush;

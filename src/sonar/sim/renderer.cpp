@@ -244,6 +244,15 @@ void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads
   for (auto& worker : workers) worker.join();
 }
 
+core::Observation observationFromFrame(const RenderedFrame& frame, int step) {
+  core::Observation obs;
+  obs.rgb = frame.rgb;
+  obs.depth = frame.depth;
+  obs.ground_truth = frame.ground_truth;
+  obs.step = step;
+  return obs;
+}
+
 RenderedFrame Renderer::render(const core::Pose2& pose) const {
   RenderedFrame frame;
   render(pose, frame);

@@ -24,6 +24,10 @@ struct RenderedFrame {
   core::GroundTruthFrame ground_truth;
 };
 
+/// An observation holding a rendered frame's images (GPS, compass and collision left at rest),
+/// for tools that render poses directly rather than through a Simulator.
+core::Observation observationFromFrame(const RenderedFrame& frame, int step);
+
 /// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 8-ray packets).
 ///
 /// The camera sits at camera.height_m above the floor at a planar pose and looks along the
