@@ -13,6 +13,7 @@
 #include "sonar/core/geometry.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/core/statistics.hpp"
 #include "sonar/mapping/fusion_map_builder.hpp"
 #include "sonar/perception/simulated_detector.hpp"
 #include "sonar/perception/simulated_vlm.hpp"
@@ -249,8 +250,7 @@ void addMapBench(CLI::App& bench, Action& action) {
         }
         for (const auto& f : builder.frontiers()) frontier_cells += f.cells.size();
       }
-      std::sort(ms.begin(), ms.end());
-      auto q = [&](double p) { return ms[static_cast<std::size_t>(p * (ms.size() - 1))]; };
+      auto q = [&](double p) { return core::quantile(ms, p); };
       nlohmann::json j;
       j["frames"] = ms.size();
       j["width"] = 640;
@@ -259,7 +259,7 @@ void addMapBench(CLI::App& bench, Action& action) {
       j["map_cells"] = std::pow(std::lround(o->size_m / config.cell_size_m), 2);
       j["map_update_ms_median"] = q(0.5);
       j["map_update_ms_p90"] = q(0.9);
-      j["map_update_ms_max"] = ms.back();
+      j["map_update_ms_max"] = q(1.0);
       j["threads"] = 1;
       j["final_frontier_cells_mean"] = frontier_cells / o->houses;
       emitJson(j, o->out);

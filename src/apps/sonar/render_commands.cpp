@@ -9,6 +9,7 @@
 #include "sonar/core/error.hpp"
 #include "sonar/core/geometry.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/core/statistics.hpp"
 #include "sonar/sim/agent_body.hpp"
 #include "sonar/sim/frame_io.hpp"
 #include "sonar/sim/house_generator.hpp"
@@ -24,13 +25,6 @@ namespace {
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v[i];
 }
 
 /// Poses of a seeded random walk of the agent's body (forward 70 %, turns 30 %).
@@ -137,12 +131,12 @@ void addRenderCommands(CLI::App& app, Action& action) {
       j["frames"] = ms1.size();
       j["houses"] = bo->houses;
       j["triangles_mean"] = triangles / bo->houses;
-      j["render_ms_median_1_thread"] = percentile(ms1, 0.5);
-      j["render_ms_p90_1_thread"] = percentile(ms1, 0.9);
-      j["render_ms_median_2_threads"] = percentile(ms2, 0.5);
-      j["render_ms_p90_2_threads"] = percentile(ms2, 0.9);
-      j["fps_1_thread"] = 1000.0 / percentile(ms1, 0.5);
-      j["fps_2_threads"] = 1000.0 / percentile(ms2, 0.5);
+      j["render_ms_median_1_thread"] = core::quantile(ms1, 0.5);
+      j["render_ms_p90_1_thread"] = core::quantile(ms1, 0.9);
+      j["render_ms_median_2_threads"] = core::quantile(ms2, 0.5);
+      j["render_ms_p90_2_threads"] = core::quantile(ms2, 0.9);
+      j["fps_1_thread"] = 1000.0 / core::quantile(ms1, 0.5);
+      j["fps_2_threads"] = 1000.0 / core::quantile(ms2, 0.5);
       j["hardware_threads"] = std::thread::hardware_concurrency();
       emitJson(j, bo->out);
       return 0;

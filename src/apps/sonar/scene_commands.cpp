@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
+#include "sonar/core/statistics.hpp"
 #include "sonar/sim/house_generator.hpp"
 #include "sonar/sim/house_priors.hpp"
 #include "sonar/sim/scene_check.hpp"
@@ -59,15 +61,6 @@ void requireParentDir(const std::string& path, const std::string& flag) {
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
       .count();
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double frac = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - frac) + v[i + 1] * frac : v[i];
 }
 
 std::pair<std::uint64_t, std::uint64_t> parseSeedRange(const std::string& text) {
@@ -249,12 +242,12 @@ void addSceneCommands(CLI::App& app, Action& action) {
         }
       }
       j["category_given_room_type"] = given;
-      j["rooms_mean"] = quantile(rooms, 0.5);
+      j["rooms_mean"] = std::accumulate(rooms.begin(), rooms.end(), 0.0) / n;
       j["floor_area_m2_min"] = *std::min_element(areas.begin(), areas.end());
       j["floor_area_m2_max"] = *std::max_element(areas.begin(), areas.end());
-      j["generate_ms_median"] = quantile(gen_ms, 0.5);
-      j["generate_ms_p90"] = quantile(gen_ms, 0.9);
-      j["generate_ms_max"] = quantile(gen_ms, 1.0);
+      j["generate_ms_median"] = core::quantile(gen_ms, 0.5);
+      j["generate_ms_p90"] = core::quantile(gen_ms, 0.9);
+      j["generate_ms_max"] = core::quantile(gen_ms, 1.0);
       emitJson(j, sv->out);
       return valid == static_cast<int>(n) ? 0 : 1;
     };

@@ -17,6 +17,7 @@
 #include "sonar/core/geometry.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/core/statistics.hpp"
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/mapping/fusion_map_builder.hpp"
 #include "sonar/perception/simulated_detector.hpp"
@@ -405,10 +406,7 @@ void addTpmBench(CLI::App& bench, Action& action) {
         encode_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
       }
-      auto q = [](std::vector<double> v, double p) {
-        std::sort(v.begin(), v.end());
-        return v[static_cast<std::size_t>(p * (v.size() - 1))];
-      };
+      const auto q = [](const std::vector<double>& v, double p) { return core::quantile(v, p); };
       nlohmann::json j;
       j["frames"] = *frames;
       j["threads"] = 1;

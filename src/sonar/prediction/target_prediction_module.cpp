@@ -14,6 +14,7 @@
 
 #include "sonar/core/error.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/core/statistics.hpp"
 
 namespace sonar::prediction {
 
@@ -133,10 +134,6 @@ torch::Tensor maskedMse(const torch::Tensor& pred, const torch::Tensor& y, const
   return diff.pow(2).sum() / (2.0 * m.sum()).clamp_min(1.0);
 }
 
-struct Checkpoint {
-  TpmInputConfig input;
-};
-
 void saveCheckpoint(TpmNet& net, const TpmInputConfig& input, const std::string& path) {
   torch::serialize::OutputArchive archive;
   net->save(archive);
@@ -150,13 +147,7 @@ void saveCheckpoint(TpmNet& net, const TpmInputConfig& input, const std::string&
   std::filesystem::rename(tmp, path);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  double m = v[v.size() / 2];
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + v.size() / 2));
-  return m;
-}
+double median(const std::vector<double>& v) { return core::quantile(v, 0.5); }
 
 }  // namespace
 
