@@ -4,13 +4,12 @@
 #include <memory>
 #include <sstream>
 
+#include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/dataset_maker.hpp"
-#include "sonar/eval/oracle_agent.hpp"
 #include "sonar/eval/runner.hpp"
-#include "sonar/policy/random_agent.hpp"
 
 namespace sonar::apps {
 
@@ -28,24 +27,6 @@ std::vector<std::string> splitList(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
-}
-
-eval::AgentFactory agentFactory(const std::string& name, const std::vector<std::string>& disabled) {
-  if (!disabled.empty() && name != "sonar") {
-    throw core::InputError("--disable", "", "only the sonar agent has components to disable");
-  }
-  if (name == "random") {
-    return [](const eval::Privileged&) { return std::make_unique<policy::RandomAgent>(); };
-  }
-  if (name == "oracle") {
-    return [](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); };
-  }
-  if (name == "sonar" || name == "frontier") {
-    throw core::InputError("--agent", "",
-                           "agent '" + name + "' is not built yet (see the agent issue)");
-  }
-  throw core::InputError("--agent", "",
-                         "expected sonar, oracle, random or frontier, got '" + name + "'");
 }
 
 }  // namespace
@@ -81,7 +62,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
   });
 
   struct EvalOptions {
-    std::string dataset, agent = "sonar", disable, out;
+    std::string dataset, agent = "sonar", disable, out, detector = "default", tpm;
     int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
@@ -93,6 +74,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
   ev->add_option("--agent", eo->agent, "sonar, oracle, random or frontier");
   ev->add_option("--disable", eo->disable,
                  "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
+  ev->add_option("--detector", eo->detector, "Simulated detector preset: default or clean");
+  ev->add_option("--tpm", eo->tpm, "TPM checkpoint (default: models/tpm/tpm.pt)");
   ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
   ev->add_option("--jobs", eo->jobs, "Worker threads (results are identical for any value)");
   ev->add_option("--seed", eo->seed, "Run seed");
@@ -114,7 +97,12 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.progress = !eo->no_progress;
       if (eo->episodes < 0)
         throw core::InputError("--episodes", "", "expected a non-negative integer");
-      const auto factory = agentFactory(eo->agent, config.disabled);
+      AgentOptions agent;
+      agent.agent = eo->agent;
+      agent.disabled = config.disabled;
+      agent.detector = eo->detector;
+      agent.tpm_checkpoint = eo->tpm;
+      const auto factory = makeAgentFactory(agent);
       const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);

@@ -17,6 +17,7 @@
 #include "sonar/core/geometry.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
+#include "apps/sonar/agent_factory.hpp"
 #include "sonar/core/statistics.hpp"
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/mapping/fusion_map_builder.hpp"
@@ -38,7 +39,9 @@ namespace fs = std::filesystem;
 
 perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
-std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
+std::string defaultTpmCheckpoint() {
+  return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt";
+}
 
 namespace {
 

@@ -39,7 +39,8 @@ nlohmann::json resultToJson(const EpisodeResult& r) {
           {"collisions", r.collisions},
           {"stop_called", r.stop_called},
           {"target_seen", r.target_seen},
-          {"failure_reason", r.failure_reason}};
+          {"failure_reason", r.failure_reason},
+          {"agent_info", r.agent_info}};
 }
 
 EpisodeResult resultFromJson(const nlohmann::json& j) {
@@ -58,6 +59,7 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   r.stop_called = j.at("stop_called").get<bool>();
   r.target_seen = j.value("target_seen", false);
   r.failure_reason = j.at("failure_reason").get<std::string>();
+  r.agent_info = j.value("agent_info", nlohmann::json::object());
   return r;
 }
 

@@ -40,6 +40,7 @@ struct EpisodeResult {
   bool stop_called = false;
   bool target_seen = false;
   std::string failure_reason;
+  nlohmann::json agent_info = nlohmann::json::object();  ///< Agent::episodeInfo().
 };
 
 nlohmann::json resultToJson(const EpisodeResult& result);

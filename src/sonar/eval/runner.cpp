@@ -242,6 +242,7 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
           stuck = spread < config.stuck_radius_m;
         }
         r.failure_reason = failureReason(r.scores.success, stopped, stuck, seen);
+        r.agent_info = agent->episodeInfo();
 
         std::lock_guard<std::mutex> lock(out_mutex);
         out << resultToJson(r).dump() << "\n";

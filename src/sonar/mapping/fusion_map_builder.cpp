@@ -68,10 +68,12 @@ void FusionMapBuilder::touchRegion(const core::CellIndex& lo, const core::CellIn
 }
 
 bool FusionMapBuilder::projectPixel(const core::Observation& obs, const core::Pose2& pose, int row,
-                                    int col, core::CellIndex& cell, double& height) const {
+                                    int col, core::CellIndex& cell, double& height,
+                                    bool accept_near_clip) const {
   const double d = obs.depth.at(row, col);
-  // Clipped readings carry no position: nearer than min or beyond max.
-  if (d <= config_.camera.min_depth_m + 1e-4 || d >= config_.camera.max_depth_m - 1e-4)
+  // Clipped readings carry no exact position: nearer than min or beyond max.
+  if ((!accept_near_clip && d <= config_.camera.min_depth_m + 1e-4) ||
+      d >= config_.camera.max_depth_m - 1e-4)
     return false;
   const double xo = (col + 0.5 - k_.cx) / k_.fx, yo = (row + 0.5 - k_.cy) / k_.fy;
   const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
@@ -89,7 +91,10 @@ void FusionMapBuilder::updateObstacles(const core::Observation& obs, const core:
     for (int c = stride / 2; c < obs.depth.width; c += stride) {
       core::CellIndex cell;
       double h = 0.0;
-      if (!projectPixel(obs, pose, r, c, cell, h)) continue;
+      // A reading clipped at the minimum range is something within it (the floor is never that
+      // close in view): mark it at the clip range, on the far side of the truth, so that an
+      // agent standing at a wall still has the wall in its map.
+      if (!projectPixel(obs, pose, r, c, cell, h, config_.near_clip_is_obstacle)) continue;
       if (h < config_.obstacle_min_height_m || h > config_.obstacle_max_height_m) continue;
       maps_.obstacle(cell.row, cell.col) = 1;
       touch(cell);
@@ -138,6 +143,35 @@ void FusionMapBuilder::updateExplored(const core::Observation& obs, const core::
   }
 }
 
+std::pair<float, float> FusionMapBuilder::maskDepthRange(const core::Observation& obs,
+                                                        const core::Detection& det) const {
+  constexpr float kAll = std::numeric_limits<float>::infinity();
+  if (!(config_.semantic_depth_bin_m > 0.0)) return {-kAll, kAll};
+  // Histogram of the mask's depths; keep the run of occupied bins around the fullest one. A
+  // mask that bleeds over an occluder in front of (or a wall behind) the object puts those
+  // pixels in a separate run, which is dropped.
+  const double lo = config_.camera.min_depth_m, bin = config_.semantic_depth_bin_m;
+  const int bins = static_cast<int>(std::ceil((config_.camera.max_depth_m - lo) / bin)) + 1;
+  std::vector<int> hist(static_cast<std::size_t>(bins), 0);
+  int total = 0;
+  const int stride = std::max(1, config_.depth_stride_px);
+  for (int r = det.box.y0 + stride / 2; r < det.box.y1; r += stride) {
+    for (int col = det.box.x0 + stride / 2; col < det.box.x1; col += stride) {
+      if (!det.mask.at(r - det.box.y0, col - det.box.x0)) continue;
+      const int b = std::clamp(static_cast<int>((obs.depth.at(r, col) - lo) / bin), 0, bins - 1);
+      ++hist[b];
+      ++total;
+    }
+  }
+  if (total == 0) return {-kAll, kAll};
+  const int peak = static_cast<int>(std::max_element(hist.begin(), hist.end()) - hist.begin());
+  const double min_count = config_.semantic_depth_min_bin_fraction * total;
+  int first = peak, last = peak;
+  while (first > 0 && hist[first - 1] > min_count) --first;
+  while (last + 1 < bins && hist[last + 1] > min_count) ++last;
+  return {static_cast<float>(lo + first * bin), static_cast<float>(lo + (last + 1) * bin)};
+}
+
 void FusionMapBuilder::updateSemantics(const core::Observation& obs, const core::Pose2& pose,
                                        const std::vector<core::Detection>& detections) {
   const int stride = std::max(1, config_.depth_stride_px);
@@ -147,9 +181,12 @@ void FusionMapBuilder::updateSemantics(const core::Observation& obs, const core:
     ++stamp_value_;
     const auto c = static_cast<float>(det.confidence);
     const bool is_target = det.label == target_label_;
+    const auto [near_m, far_m] = maskDepthRange(obs, det);
     for (int r = det.box.y0 + stride / 2; r < det.box.y1; r += stride) {
       for (int col = det.box.x0 + stride / 2; col < det.box.x1; col += stride) {
         if (!det.mask.at(r - det.box.y0, col - det.box.x0)) continue;
+        const float d = obs.depth.at(r, col);
+        if (d < near_m || d > far_m) continue;
         core::CellIndex cell;
         double h = 0.0;
         if (!projectPixel(obs, pose, r, col, cell, h)) continue;

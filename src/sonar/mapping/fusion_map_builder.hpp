@@ -22,6 +22,11 @@ struct FusionMapConfig {
       0.10;  ///< Depth points in [min, max] above the floor are obstacles.
   double obstacle_max_height_m = 1.00;
   int depth_stride_px = 2;                      ///< Back-project every n-th pixel in x and y.
+  bool near_clip_is_obstacle = true;  ///< Depth clipped at min range marks an obstacle there.
+  /// Mask depth filter: a detection's pixels are projected only within the run of occupied
+  /// depth-histogram bins (this wide) around the fullest bin; 0 turns the filter off.
+  double semantic_depth_bin_m = 0.25;
+  double semantic_depth_min_bin_fraction = 0.02;  ///< Bins under this share of pixels are gaps.
   double collision_mark_distance_m = 0.35;      ///< A collision marks cells this far ahead ...
   double collision_mark_half_angle_deg = 15.0;  ///< ... over this half-angle.
   double explored_ray_step_deg = 0.5;           ///< Angular spacing of explored-map rays.
@@ -117,8 +122,11 @@ class FusionMapBuilder {
  private:
   /// Map cell of a pixel's 3-D point (nullopt for invalid depth), and its height [m].
   bool projectPixel(const core::Observation& observation, const core::Pose2& pose, int row, int col,
-                    core::CellIndex& cell, double& height) const;
+                    core::CellIndex& cell, double& height, bool accept_near_clip = false) const;
   void touch(const core::CellIndex& c);
+  /// Depth range [m] of a detection's mask pixels that belong to the object (see config).
+  std::pair<float, float> maskDepthRange(const core::Observation& observation,
+                                         const core::Detection& detection) const;
 
   FusionMapConfig config_;
   core::CameraIntrinsics k_;

@@ -1,6 +1,10 @@
 add_library(sonar_policy
-  random_agent.cpp)
+  dar_scorer.cpp
+  navigation_map.cpp
+  random_agent.cpp
+  sonar_agent.cpp
+  target_locker.cpp)
 add_library(sonar::policy ALIAS sonar_policy)
 target_link_libraries(sonar_policy
-  PUBLIC sonar::core
+  PUBLIC sonar::core sonar::perception sonar::mapping sonar::planning sonar::prediction
   PRIVATE sonar_warnings)

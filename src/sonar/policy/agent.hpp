@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "sonar/core/action.hpp"
 #include "sonar/core/observation.hpp"
 
@@ -20,6 +22,9 @@ class Agent {
   virtual core::Action act(const core::Observation& observation) = 0;
   /// Name used in results ("random", "sonar", ...).
   virtual std::string name() const = 0;
+  /// Facts about the finished episode the agent wants recorded (locks, stop reason, ...);
+  /// written as `agent_info` in the episode's results line. Empty by default.
+  virtual nlohmann::json episodeInfo() const { return nlohmann::json::object(); }
 };
 
 }  // namespace sonar::policy

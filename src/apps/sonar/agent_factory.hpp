@@ -1,0 +1,29 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sonar/eval/runner.hpp"
+#include "sonar/policy/sonar_agent.hpp"
+
+namespace sonar::apps {
+
+/// Which agent `sonar eval`, `sonar ablate` and `sonar bench step` build, and with what.
+struct AgentOptions {
+  std::string agent = "sonar";  ///< sonar, frontier, oracle or random.
+  std::vector<std::string> disabled;  ///< STL, MOL, TPM, VM (sonar only).
+  std::string detector = "default";   ///< Simulated detector preset.
+  std::string tpm_checkpoint;         ///< Empty: the committed models/tpm/tpm.pt.
+};
+
+/// The agent configuration those options give (SONAR's defaults plus the switches).
+policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& options);
+
+/// Checks the options (unknown agent or component, a bad checkpoint: core::InputError naming
+/// the flag or file) and returns a factory making one agent per worker.
+eval::AgentFactory makeAgentFactory(const AgentOptions& options);
+
+/// Path of the committed TPM checkpoint.
+std::string defaultTpmCheckpoint();
+
+}  // namespace sonar::apps

@@ -1,0 +1,186 @@
+#include "sonar/planning/grid_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+namespace sonar::planning {
+
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr int kDr[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDc[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+struct QueueItem {
+  double key;
+  int cell;
+  bool operator>(const QueueItem& o) const {
+    // Ties broken by cell index so the search order never depends on the heap's internals.
+    return key > o.key || (key == o.key && cell > o.cell);
+  }
+};
+using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<QueueItem>>;
+
+double octile(const core::CellIndex& a, const core::CellIndex& b) {
+  const int dr = std::abs(a.row - b.row), dc = std::abs(a.col - b.col);
+  return (kSqrt2 - 1.0) * std::min(dr, dc) + std::max(dr, dc);
+}
+
+/// Calls f(neighbour, step_length) for each move out of `c` that enters an unblocked cell and
+/// does not cut a blocked corner.
+template <typename F>
+void forEachMove(const CostGrid& g, const core::CellIndex& c, F&& f) {
+  for (int k = 0; k < 8; ++k) {
+    const core::CellIndex n{c.row + kDr[k], c.col + kDc[k]};
+    if (g.blocked(n)) continue;
+    if (k >= 4 && (g.blocked({c.row + kDr[k], c.col}) || g.blocked({c.row, c.col + kDc[k]})))
+      continue;
+    f(n, k >= 4 ? kSqrt2 : 1.0);
+  }
+}
+
+}  // namespace
+
+const char* planStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kStartOccupied:
+      return "start_occupied";
+    case PlanStatus::kGoalOccupied:
+      return "goal_occupied";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kTimedOut:
+      return "timed_out";
+  }
+  return "unknown";
+}
+
+PlanResult planAStar(const CostGrid& grid, const core::CellIndex& start,
+                     const core::CellIndex& goal, const PlannerConfig& config) {
+  PlanResult result;
+  if (grid.blocked(start)) {
+    result.status = PlanStatus::kStartOccupied;
+    return result;
+  }
+  if (grid.blocked(goal)) {
+    result.status = PlanStatus::kGoalOccupied;
+    return result;
+  }
+  const auto& g = grid.geometry;
+  std::vector<double> dist(g.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> parent(g.size(), -1);
+  std::vector<std::uint8_t> closed(g.size(), 0);
+  MinQueue open;
+  const int s = g.linear(start), t = g.linear(goal);
+  dist[s] = 0.0;
+  open.push({octile(start, goal), s});
+  while (!open.empty()) {
+    const QueueItem top = open.top();
+    open.pop();
+    if (closed[top.cell]) continue;
+    closed[top.cell] = 1;
+    ++result.expansions;
+    if (top.cell == t) break;
+    if (config.max_expansions > 0 && result.expansions >= config.max_expansions) {
+      result.status = PlanStatus::kTimedOut;
+      return result;
+    }
+    const core::CellIndex c = g.fromLinear(top.cell);
+    forEachMove(grid, c, [&](const core::CellIndex& n, double step) {
+      const int ni = g.linear(n);
+      const double nd = dist[top.cell] + step * grid.cost(n.row, n.col);
+      if (nd < dist[ni]) {
+        dist[ni] = nd;
+        parent[ni] = top.cell;
+        open.push({nd + octile(n, goal), ni});
+      }
+    });
+  }
+  if (!closed[t]) return result;  // kNoPath
+  result.status = PlanStatus::kOk;
+  result.cost = dist[t];
+  for (int i = t; i != -1; i = parent[i]) result.path.push_back(g.fromLinear(i));
+  std::reverse(result.path.begin(), result.path.end());
+  return result;
+}
+
+std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start) {
+  if (grid.blocked(start)) return {};
+  const auto& g = grid.geometry;
+  std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
+  std::vector<double> exact(g.size(), std::numeric_limits<double>::infinity());
+  MinQueue open;
+  const int s = g.linear(start);
+  exact[s] = 0.0;
+  open.push({0.0, s});
+  while (!open.empty()) {
+    const QueueItem top = open.top();
+    open.pop();
+    if (top.key > exact[top.cell]) continue;
+    dist[top.cell] = static_cast<float>(top.key);
+    forEachMove(grid, g.fromLinear(top.cell), [&](const core::CellIndex& n, double step) {
+      const int ni = g.linear(n);
+      const double nd = top.key + step * grid.cost(n.row, n.col);
+      if (nd < exact[ni]) {
+        exact[ni] = nd;
+        open.push({nd, ni});
+      }
+    });
+  }
+  return dist;
+}
+
+Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> inflate(
+    const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& mask,
+    double radius_cells) {
+  const int r = static_cast<int>(std::floor(radius_cells));
+  std::vector<std::pair<int, int>> disc;
+  for (int dr = -r; dr <= r; ++dr) {
+    for (int dc = -r; dc <= r; ++dc) {
+      if (dr * dr + dc * dc <= radius_cells * radius_cells) disc.emplace_back(dr, dc);
+    }
+  }
+  auto out = mask;
+  const int rows = static_cast<int>(mask.rows()), cols = static_cast<int>(mask.cols());
+  for (int row = 0; row < rows; ++row) {
+    for (int col = 0; col < cols; ++col) {
+      if (!mask(row, col)) continue;
+      for (const auto& [dr, dc] : disc) {
+        const int rr = row + dr, cc = col + dc;
+        if (rr >= 0 && rr < rows && cc >= 0 && cc < cols) out(rr, cc) = 1;
+      }
+    }
+  }
+  return out;
+}
+
+bool lineOfSight(const CostGrid& grid, const core::CellIndex& a, const core::CellIndex& b) {
+  const int dr = b.row - a.row, dc = b.col - a.col;
+  const int n = 2 * std::max(std::abs(dr), std::abs(dc));
+  for (int i = 0; i <= n; ++i) {
+    const double t = n == 0 ? 0.0 : static_cast<double>(i) / n;
+    const core::CellIndex c{static_cast<int>(std::lround(a.row + t * dr)),
+                            static_cast<int>(std::lround(a.col + t * dc))};
+    if (grid.blocked(c)) return false;
+  }
+  return true;
+}
+
+core::CellIndex waypointAlong(const CostGrid& grid, const std::vector<core::CellIndex>& path,
+                              double distance_m) {
+  if (path.empty()) return {};
+  const double res = grid.geometry.resolution();
+  std::size_t k = 0;
+  double walked = 0.0;
+  while (k + 1 < path.size() && walked < distance_m) {
+    walked += res * std::hypot(path[k + 1].row - path[k].row, path[k + 1].col - path[k].col);
+    ++k;
+  }
+  while (k > 1 && !lineOfSight(grid, path.front(), path[k])) --k;
+  return path[k];
+}
+
+}  // namespace sonar::planning

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sonar/core/grid_geometry.hpp"
+#include "sonar/mapping/fusion_map_builder.hpp"
+
+namespace sonar::policy {
+
+/// The four components of the paper's ablation (Table 2). All on: the full agent.
+struct Components {
+  bool stl = true;  ///< Single-Target Localization: CMap_target in target locking.
+  bool mol = true;  ///< Multi-Object Localization: CMap_multi in target locking.
+  bool tpm = true;  ///< Target Prediction Module: the 1/(D + eps) term of DAR.
+  bool vm = true;   ///< Value Map: the V term of DAR.
+};
+
+/// Parses "STL,MOL,TPM,VM" style lists of disabled components (case-sensitive names);
+/// throws core::InputError naming `flag` for an unknown name, or for a combination that leaves
+/// nothing to lock with (STL and MOL) or nothing to score frontiers with (TPM and VM).
+Components componentsWithout(const std::vector<std::string>& disabled, const std::string& flag);
+/// The disabled names of a component set, in the order STL, MOL, TPM, VM.
+std::vector<std::string> disabledNames(const Components& components);
+
+/// The paper's dynamic weights (§3.4 item 3): w_pred = 1 − SCI, w_vlm = SCI; without TPM
+/// w_vlm = 1 (w_pred = 0), without VM w_pred = 1 (w_vlm = 0).
+struct DarWeights {
+  double w_pred = 0.5;
+  double w_vlm = 0.5;
+};
+DarWeights darWeights(double sci, const Components& components);
+
+struct DarConfig {
+  /// ε of DAR = w_pred / (D + ε) + w_vlm · V, with D the distance map normalised to [0, 1].
+  double epsilon = 0.5;
+};
+
+/// One candidate frontier cell and its score terms.
+struct FrontierScore {
+  core::CellIndex cell;     ///< Fusion-map cell.
+  double distance_m = 0.0;  ///< Euclidean distance to the nearest predicted target point.
+  double d_norm = 0.0;      ///< D(x, y): distance_m over the largest distance in the map box.
+  double value = 0.0;       ///< V_smoothed(x, y).
+  double dar = 0.0;
+};
+
+/// Dual-model Aggregation Reasoning (paper §3.4 item 4, Eq. DAR):
+/// DAR(x, y) = w_pred · 1 / (D(x, y) + ε) + w_vlm · V_smoothed(x, y) for each candidate cell.
+/// D is the Euclidean distance to the nearest predicted point, normalised to [0, 1] by its
+/// largest value over the box [lo, hi] of mapped cells (the domain V is normalised over).
+class DarScorer {
+ public:
+  explicit DarScorer(const DarConfig& config = {}) : config_(config) {}
+
+  std::vector<FrontierScore> score(const core::GridGeometry& geometry,
+                                   const std::vector<core::CellIndex>& candidates,
+                                   const std::vector<Eigen::Vector2d>& predicted_m,
+                                   const mapping::FusionMaps::FloatLayer& smoothed_value,
+                                   const core::CellIndex& lo, const core::CellIndex& hi,
+                                   const DarWeights& weights) const;
+  /// Index of the highest DAR (the first on ties), or -1 for no candidates. Eq. (arg max).
+  static int best(const std::vector<FrontierScore>& scores);
+
+ private:
+  DarConfig config_;
+};
+
+}  // namespace sonar::policy

@@ -1,0 +1,66 @@
+#include "sonar/policy/navigation_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sonar::policy {
+
+NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
+                                 const std::vector<Eigen::Vector2d>& visited_m,
+                                 const NavigationMapConfig& config) {
+  const mapping::FusionMaps& maps = builder.maps();
+  const core::GridGeometry& g = maps.geometry;
+  const int k = std::max(1, config.cells_per_planning_cell);
+  const double res = g.resolution() * k;
+  auto [lo, hi] = builder.touchedBounds();
+  if (hi.row < lo.row) lo = hi = g.index(Eigen::Vector2d::Zero());
+  // Align planning cells to blocks of k map cells so each covers whole map cells.
+  const int margin = static_cast<int>(std::ceil(config.margin_m / res));
+  const int r0 = std::max(0, lo.row / k - margin), c0 = std::max(0, lo.col / k - margin);
+  const int r1 = std::min((g.rows() - 1) / k, hi.row / k + margin);
+  const int c1 = std::min((g.cols() - 1) / k, hi.col / k + margin);
+  NavigationMap nav;
+  const Eigen::Vector2d origin = g.origin() + Eigen::Vector2d(c0 * k, r0 * k) * g.resolution();
+  nav.grid.geometry = core::GridGeometry(origin, res, r1 - r0 + 1, c1 - c0 + 1);
+  const int rows = nav.grid.geometry.rows(), cols = nav.grid.geometry.cols();
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> occupied =
+      decltype(occupied)::Zero(rows, cols);
+  nav.explored = decltype(nav.explored)::Zero(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int mr = (r0 + r) * k, mc = (c0 + c) * k;
+      const int hr = std::min(mr + k, g.rows()) - mr, hc = std::min(mc + k, g.cols()) - mc;
+      occupied(r, c) = maps.obstacle.block(mr, mc, hr, hc).any() ? 1 : 0;
+      nav.explored(r, c) = maps.explored.block(mr, mc, hr, hc).any() ? 1 : 0;
+    }
+  }
+  // Half a cell more than the radius: a cell is blocked if the body centred anywhere in it
+  // could touch the obstacle cell's centre.
+  const double inflate_cells = (config.body_radius_m + config.inflation_margin_m) / res + 0.5;
+  const auto blocked = planning::inflate(occupied, inflate_cells);
+  const auto near = planning::inflate(blocked, config.near_obstacle_m / res);
+  nav.grid.cost = planning::CostGrid::Layer::Constant(rows, cols, 1.0f);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      float& cost = nav.grid.cost(r, c);
+      if (blocked(r, c)) {
+        cost = planning::CostGrid::kBlocked;
+      } else {
+        if (!nav.explored(r, c)) cost = static_cast<float>(config.unknown_cost);
+        if (near(r, c)) cost = std::max(cost, static_cast<float>(config.near_obstacle_cost));
+      }
+    }
+  }
+  // The agent has stood here: whatever the inflated map says, the body fits.
+  for (const Eigen::Vector2d& p : visited_m) {
+    const core::CellIndex c = nav.cell(p);
+    if (nav.grid.geometry.contains(c) && !occupied(c.row, c.col)) {
+      float& cost = nav.grid.cost(c.row, c.col);
+      if (!(cost < planning::CostGrid::kBlocked))
+        cost = static_cast<float>(config.near_obstacle_cost);
+    }
+  }
+  return nav;
+}
+
+}  // namespace sonar::policy

@@ -1,0 +1,155 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "sonar/mapping/fusion_map_builder.hpp"
+#include "sonar/perception/detector.hpp"
+#include "sonar/planning/local_planner.hpp"
+#include "sonar/policy/agent.hpp"
+#include "sonar/policy/dar_scorer.hpp"
+#include "sonar/policy/navigation_map.hpp"
+#include "sonar/policy/target_locker.hpp"
+
+namespace sonar::prediction {
+class TargetPredictor;
+}
+
+namespace sonar::policy {
+
+/// How exploration goals are chosen when no target is locked.
+enum class Exploration {
+  kDar,              ///< SONAR: arg max of DAR over reachable frontier cells.
+  kNearestFrontier,  ///< Baseline: the frontier cell with the smallest path cost.
+};
+
+/// Everything tunable in the agent. Distances in the map frame [m], counts in steps.
+struct SonarAgentConfig {
+  mapping::FusionMapConfig map;
+  NavigationMapConfig navigation;
+  planning::GreedyLocalPlannerConfig local_planner;
+  DarConfig dar;
+  TargetLockerConfig lock;
+  Components components;
+  Exploration exploration = Exploration::kDar;
+
+  int initial_spin_turns = 12;       ///< Look around once (30° x 12) before planning.
+  int rechoose_interval_steps = 20;  ///< Re-run the frontier choice at least this often.
+  double goal_reached_m = 0.5;       ///< An exploration goal this close is reached.
+  double still_frontier_m = 0.3;     ///< A goal with no frontier cell this close is stale.
+  double waypoint_distance_m = 1.0;  ///< Paper §3.5: the local target 1 m along the path.
+  int goal_failures_to_blacklist = 2;  ///< Planning failures before a goal is blacklisted.
+  double blacklist_radius_m = 0.5;     ///< Frontier cells this close to a blacklisted goal drop.
+  int no_progress_steps = 30;  ///< No approach to the goal in this many steps: a failure.
+  int no_frontier_patience_steps = 12;  ///< Turn in place this long before giving up (STOP).
+
+  double stop_distance_m = 0.9;  ///< STOP when the lock's cells are this close and in view.
+  double verify_distance_m = 2.0;  ///< Within this range the target must show in the frame:
+  double verify_confidence = 0.5;  ///< a detection of the target at this confidence ...
+  double verify_bearing_deg = 10.0;  ///< ... whose box spans the lock's bearing (+- this);
+  int false_lock_misses = 3;         ///< this many in-view frames without one reject it.
+  double reject_radius_m = 0.75;     ///< Cells this close to a rejected lock never lock again.
+};
+
+/// What the agent did in the last step, for panels, benchmarks and tests.
+struct StepTrace {
+  core::Action action = core::Action::kStop;
+  mapping::MapUpdateInfo map;
+  DarWeights weights;
+  bool locked = false;
+  bool lock_confirmed = false;
+  std::optional<TargetLock> lock;
+  std::optional<Eigen::Vector2d> goal_m;        ///< Exploration goal or the lock's final goal.
+  std::optional<Eigen::Vector2d> waypoint_m;
+  std::vector<Eigen::Vector2d> predicted_m;     ///< TPM points used by the last DAR choice.
+  std::vector<FrontierScore> frontier_scores;   ///< Scores of the last choice (its step only).
+  std::vector<Eigen::Vector2d> path_m;
+  // Wall time of each part of the step [ms].
+  double perception_ms = 0.0, mapping_ms = 0.0, tpm_ms = 0.0, dar_ms = 0.0, planning_ms = 0.0;
+};
+
+/// The SONAR agent (paper §3.4–3.5) and, with Exploration::kNearestFrontier, the classic
+/// frontier baseline on the same maps, locking and navigation. Per step: perception, the
+/// fusion maps, target locking; without a lock, DAR chooses a frontier (re-chosen when reached,
+/// stale, unreachable or at an interval); A* on the inflated obstacle map gives a path whose
+/// 1 m waypoint the local planner follows. Sees only the observation's sensor fields; the
+/// ground-truth frame goes to the perception backends, which may be simulated.
+class SonarAgent : public Agent {
+ public:
+  /// `predictor` may be null only when the TPM is unused (TPM disabled, or the frontier mode).
+  SonarAgent(const SonarAgentConfig& config, std::unique_ptr<perception::Detector> detector,
+             std::unique_ptr<perception::VlmScorer> vlm,
+             std::shared_ptr<const prediction::TargetPredictor> predictor);
+  ~SonarAgent() override;
+
+  void reset(int goal_category, std::uint64_t seed) override;
+  core::Action act(const core::Observation& observation) override;
+  std::string name() const override;
+  nlohmann::json episodeInfo() const override;
+
+  const StepTrace& lastStep() const { return trace_; }
+  const mapping::FusionMapBuilder& mapBuilder() const { return builder_; }
+  const SonarAgentConfig& config() const { return config_; }
+
+ private:
+  struct Goal {
+    Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+    int chosen_step = 0;
+    int failures = 0;
+    double best_cost = 1e30;
+    int best_cost_step = 0;
+  };
+
+  core::Action decide(const core::Observation& obs, const perception::DetectionResult& det);
+  void updateLock(const core::Observation& obs, const perception::DetectionResult& det,
+                  const core::Pose2& pose);
+  void rejectLock(const char* why);
+  bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach);
+  bool goalIsStale() const;
+  std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
+  core::Action followPath(const core::Observation& obs, const core::Pose2& pose,
+                          const Eigen::Vector2d& goal_m, bool* failed);
+  core::Action stop(const std::string& reason);
+
+  SonarAgentConfig config_;
+  std::unique_ptr<perception::Detector> detector_;
+  std::unique_ptr<perception::VlmScorer> vlm_;
+  std::shared_ptr<const prediction::TargetPredictor> predictor_;
+  mapping::FusionMapBuilder builder_;
+  TargetLocker locker_;
+  DarScorer dar_;
+  planning::GreedyLocalPlanner local_;
+
+  // Episode state.
+  int target_ = -1;
+  int step_ = 0;
+  StepTrace trace_;
+  NavigationMap nav_;
+  std::vector<Eigen::Vector2d> visited_m_;
+  std::optional<Goal> goal_;
+  std::vector<Eigen::Vector2d> blacklist_m_;
+  std::optional<TargetLock> lock_;
+  bool lock_confirmed_ = false;
+  bool lock_seen_now_ = false;  // a detection of the target at the lock in this frame
+  int lock_misses_ = 0;
+  double lock_best_distance_m_ = 0.0;  // closest approach to the lock so far
+  int lock_best_step_ = 0;
+  std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
+  int no_frontier_steps_ = 0;
+  std::vector<core::Action> spin_;
+
+  // Episode statistics (episodeInfo()).
+  int locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0, blacklisted_ = 0;
+  int first_lock_step_ = -1, perception_failures_ = 0;
+  double sci_sum_ = 0.0;
+  std::map<std::string, int> reject_reasons_;
+  std::string stop_reason_;
+};
+
+}  // namespace sonar::policy

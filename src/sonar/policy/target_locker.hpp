@@ -1,0 +1,53 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sonar/mapping/fusion_map_builder.hpp"
+#include "sonar/policy/dar_scorer.hpp"
+
+namespace sonar::policy {
+
+struct TargetLockerConfig {
+  double lock_confidence = 0.7;        ///< A cell with CMap_target > this locks (paper §3.4.6).
+  double neighbourhood_radius_m = 0.3;  ///< Cells around the CMap_fusion peak for the centre.
+};
+
+/// A locked target: the CMap_fusion peak, the confidence-weighted centre of its neighbourhood
+/// and the neighbourhood's cells (map frame).
+struct TargetLock {
+  core::CellIndex peak;
+  double confidence = 0.0;  ///< CMap_fusion at the peak.
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> cells_m;
+};
+
+/// Target locking (paper §3.4 item 6). With STL and MOL: the lock condition is a cell with
+/// SMap_target set and CMap_target > lock_confidence; CMap_fusion is the mean of CMap_target
+/// and CMap_multi over cells where SMap_target is set and SMap_multi holds the target label.
+/// Without STL (MOL only) the multi-object map alone: condition SMap_multi = target with
+/// CMap_multi > lock_confidence, CMap_fusion = CMap_multi there. Without MOL (STL only):
+/// CMap_fusion = CMap_target over SMap_target. Cells where `rejected` is nonzero (row-major
+/// over the map geometry; may be empty) take no part: they belong to locks found false.
+class TargetLocker {
+ public:
+  TargetLocker(const TargetLockerConfig& config, const Components& components)
+      : config_(config), components_(components) {}
+
+  /// The lock, if the condition holds now; scans only the mapped box [lo, hi].
+  std::optional<TargetLock> find(const mapping::FusionMaps& maps, int target_label,
+                                 const core::CellIndex& lo, const core::CellIndex& hi,
+                                 const std::vector<std::uint8_t>& rejected) const;
+  /// CMap_fusion at a cell under the configured components (0 where a cell is no candidate).
+  float fusion(const mapping::FusionMaps& maps, int target_label, int row, int col) const;
+
+ private:
+  bool triggers(const mapping::FusionMaps& maps, int target_label, int row, int col) const;
+
+  TargetLockerConfig config_;
+  Components components_;
+};
+
+}  // namespace sonar::policy
