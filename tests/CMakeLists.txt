@@ -43,3 +43,7 @@ sonar_test(mapping_test
 sonar_test(prediction_test
   SOURCES prediction/tpm_test.cpp
   LIBS sonar::prediction)
+
+sonar_test(planning_test
+  SOURCES planning/grid_planner_test.cpp
+  LIBS sonar::planning)

@@ -1,4 +1,5 @@
 add_executable(sonar
+  agent_commands.cpp
   agent_factory.cpp
   eval_commands.cpp
   main.cpp

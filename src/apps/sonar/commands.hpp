@@ -32,6 +32,10 @@ void addMapBench(CLI::App& bench, Action& action);
 void addTpmCommands(CLI::App& app, Action& action);
 void addTpmBench(CLI::App& bench, Action& action);
 
+/// Registers `sonar ablate`.
+void addAgentCommands(CLI::App& app, Action& action);
+/// Registers `sonar bench step` under `bench`.
+void addStepBench(CLI::App& bench, Action& action);
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
 

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   sonar::apps::addMapBench(*app.get_subcommand("bench"), action);
   sonar::apps::addTpmCommands(app, action);
   sonar::apps::addTpmBench(*app.get_subcommand("bench"), action);
+  sonar::apps::addAgentCommands(app, action);
+  sonar::apps::addStepBench(*app.get_subcommand("bench"), action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -175,7 +175,7 @@ core::CellIndex waypointAlong(const CostGrid& grid, const std::vector<core::Cell
   const double res = grid.geometry.resolution();
   std::size_t k = 0;
   double walked = 0.0;
-  while (k + 1 < path.size() && walked < distance_m) {
+  while (k + 1 < path.size() && walked < distance_m - 1e-9) {
     walked += res * std::hypot(path[k + 1].row - path[k].row, path[k + 1].col - path[k].col);
     ++k;
   }

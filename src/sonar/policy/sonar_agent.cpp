@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -74,6 +72,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   lock_misses_ = 0;
   rejected_.assign(static_cast<std::size_t>(builder_.maps().geometry.size()), 0);
   no_frontier_steps_ = 0;
+  second_chance_used_ = false;
   locks_ = false_locks_ = frontier_choices_ = plan_failures_ = blacklisted_ = 0;
   first_lock_step_ = -1;
   perception_failures_ = 0;
@@ -127,15 +126,6 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   trace_.locked = lock_.has_value();
   trace_.lock_confirmed = lock_confirmed_;
   trace_.lock = lock_;
-  if (std::getenv("SONAR_DEBUG")) {
-    for (const auto& d : det.detections) if (d.label == target_) std::fprintf(stderr, "  det conf %.2f box %d %d %d %d\n", d.confidence, d.box.x0, d.box.y0, d.box.x1, d.box.y1);
-    if (lock_) { for (const auto& c : lock_->cells_m) std::fprintf(stderr, "  cell %.2f %.2f\n", c.x(), c.y()); }
-    std::fprintf(stderr, "step %d pos %.2f %.2f yaw %.0f act %d coll %d goal %s wp %s path %zu lock %d\n", step_,
-                 pose.position_m.x(), pose.position_m.y(), pose.yaw_rad * 57.3, static_cast<int>(action), obs.collided,
-                 trace_.goal_m ? (std::to_string(trace_.goal_m->x()) + "," + std::to_string(trace_.goal_m->y())).c_str() : "-",
-                 trace_.waypoint_m ? (std::to_string(trace_.waypoint_m->x()) + "," + std::to_string(trace_.waypoint_m->y())).c_str() : "-",
-                 trace_.path_m.size(), lock_.has_value());
-  }
   ++step_;
   return action;
 }
@@ -147,9 +137,6 @@ core::Action SonarAgent::stop(const std::string& reason) {
 
 void SonarAgent::rejectLock(const char* why) {
   ++reject_reasons_[why];
-  if (std::getenv("SONAR_DEBUG"))
-    std::fprintf(stderr, "reject %s centre %.2f %.2f conf %.2f cells %zu\n", why, lock_->centre_m.x(),
-                 lock_->centre_m.y(), lock_->confidence, lock_->cells_m.size());
   const core::GridGeometry& g = builder_.maps().geometry;
   const int radius = static_cast<int>(std::ceil(config_.reject_radius_m / g.resolution()));
   const core::CellIndex c = g.index(lock_->centre_m);
@@ -176,13 +163,14 @@ void SonarAgent::updateLock(const core::Observation& obs, const perception::Dete
     const bool moved = !lock_ || (found->centre_m - lock_->centre_m).norm() > 1.0;
     if (!lock_) {
       ++locks_;
+      lock_step_ = step_;
       if (first_lock_step_ < 0) first_lock_step_ = step_;
       goal_.reset();
     }
     if (moved) {
       lock_confirmed_ = false;
       lock_misses_ = 0;
-      lock_best_distance_m_ = std::numeric_limits<double>::infinity();
+      lock_best_cost_ = std::numeric_limits<float>::infinity();
       lock_best_step_ = step_;
     }
     lock_ = std::move(found);
@@ -207,7 +195,7 @@ void SonarAgent::updateLock(const core::Observation& obs, const perception::Dete
       return;
     }
   }
-  if (lock_confirmed_) return;
+  if (lock_confirmed_ || distance < config_.verify_min_distance_m) return;
   const double half_fov = 0.5 * core::degToRad(config_.map.camera.hfov_deg) - tolerance / 2;
   if (std::abs(bearing) > half_fov || obs.depth.empty()) return;
   // Counts as a miss only if the line of sight to the lock is open: the depth column toward
@@ -350,6 +338,61 @@ core::Action SonarAgent::followPath(const core::Observation& obs, const core::Po
   return local_.next(in);
 }
 
+std::optional<core::Action> SonarAgent::approachLock(const core::Observation& obs,
+                                                     const core::Pose2& pose,
+                                                     const std::vector<float>& reach) {
+  const double distance = nearestDistance(pose.position_m, lock_->cells_m);
+  // Stop in range only while the target is in this very frame: then it is visible from here,
+  // which is what makes a position a view point (close to a low or high object it is not).
+  if (distance <= config_.stop_distance_m && lock_seen_now_) return stop("target_reached");
+  const auto goal = lockGoal(reach);
+  if (!goal) {
+    rejectLock("no reachable point near the lock");
+    return std::nullopt;
+  }
+  // Progress is measured along the path (a detour may first lead away from the object).
+  const float cost = reach[nav_.grid.geometry.linear(nav_.cell(*goal))];
+  if (cost < lock_best_cost_ - 1.0f) {
+    lock_best_cost_ = cost;
+    lock_best_step_ = step_;
+  }
+  if (step_ - lock_best_step_ >= config_.no_progress_steps) {
+    rejectLock("no progress toward the lock");
+    return std::nullopt;
+  }
+  if (step_ - lock_step_ >= config_.max_approach_steps) {
+    rejectLock("approach took too long");
+    return std::nullopt;
+  }
+  trace_.goal_m = *goal;
+  if ((*goal - pose.position_m).norm() <= 1.5 * nav_.grid.geometry.resolution()) {
+    // As close as the map lets the body get: stop on a confirmed lock in view if that is near
+    // enough to be a view point, else face the lock so that verification decides.
+    if (distance > config_.closest_point_max_distance_m) {
+      rejectLock("no navigable point near enough");
+      return std::nullopt;
+    }
+    const double bearing = bearingTo(pose, lock_->centre_m);
+    if (lock_seen_now_) return stop("closest_reachable_point");
+    if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) &&
+        ++lock_misses_ >= config_.false_lock_misses) {
+      // Facing it from here and not seeing it: no view point here, or no object.
+      rejectLock("not visible from the closest point");
+      return std::nullopt;
+    }
+    return bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
+  }
+  bool failed = false;
+  const auto t0 = Clock::now();
+  const core::Action a = followPath(obs, pose, *goal, &failed);
+  trace_.planning_ms += msSince(t0);
+  if (failed) {
+    rejectLock("no path to the lock");
+    return std::nullopt;
+  }
+  return a;
+}
+
 core::Action SonarAgent::decide(const core::Observation& obs,
                                 const perception::DetectionResult& det) {
   const core::Pose2 pose = mapping::FusionMapBuilder::agentPose(obs);
@@ -362,32 +405,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
 
   updateLock(obs, det, pose);
   if (lock_) {
-    const double distance = nearestDistance(pose.position_m, lock_->cells_m);
-    // Stop in range only while the target is in this very frame: then it is visible from here,
-    // which is what makes a position a view point (close to a low or high object it is not).
-    if (distance <= config_.stop_distance_m && lock_seen_now_) return stop("target_reached");
-    if (distance < lock_best_distance_m_ - 0.1) {
-      lock_best_distance_m_ = distance;
-      lock_best_step_ = step_;
-    }
-    const auto goal = lockGoal(reach);
-    if (goal && step_ - lock_best_step_ < config_.no_progress_steps) {
-      trace_.goal_m = *goal;
-      if ((*goal - pose.position_m).norm() <= 1.5 * nav_.grid.geometry.resolution()) {
-        // As close as the map lets the body get: face the lock so that verification decides;
-        // stop on a confirmed lock that is in view.
-        const double bearing = bearingTo(pose, lock_->centre_m);
-        const double half_fov = 0.5 * core::degToRad(config_.map.camera.hfov_deg);
-        if (lock_confirmed_ && std::abs(bearing) < half_fov) return stop("closest_reachable_point");
-        return bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
-      }
-      bool failed = false;
-      t0 = Clock::now();
-      const core::Action a = followPath(obs, pose, *goal, &failed);
-      trace_.planning_ms += msSince(t0);
-      if (!failed) return a;
-    }
-    rejectLock(goal ? "no progress toward the lock" : "no reachable point near the lock");
+    if (const auto action = approachLock(obs, pose, reach)) return *action;
   }
 
   if (step_ < config_.initial_spin_turns) return core::Action::kTurnLeft;
@@ -430,7 +448,12 @@ core::Action SonarAgent::decide(const core::Observation& obs,
     }
   }
   goal_.reset();
-  // Nothing left to explore (or reach): turn in place a while in case the map changes.
+  // Nothing left to explore: locks found false get one more chance (verification can err).
+  if (!second_chance_used_ && false_locks_ > 0) {
+    second_chance_used_ = true;
+    std::fill(rejected_.begin(), rejected_.end(), 0);
+  }
+  // Turn in place a while in case the map changes.
   if (++no_frontier_steps_ > config_.no_frontier_patience_steps) return stop("no_frontier");
   return core::Action::kTurnLeft;
 }

@@ -47,13 +47,18 @@ struct SonarAgentConfig {
   int goal_failures_to_blacklist = 2;  ///< Planning failures before a goal is blacklisted.
   double blacklist_radius_m = 0.5;     ///< Frontier cells this close to a blacklisted goal drop.
   int no_progress_steps = 30;  ///< No approach to the goal in this many steps: a failure.
+  int max_approach_steps = 150;  ///< A lock not reached in this many steps is rejected.
   int no_frontier_patience_steps = 12;  ///< Turn in place this long before giving up (STOP).
 
-  double stop_distance_m = 0.9;  ///< STOP when the lock's cells are this close and in view.
+  double stop_distance_m = 0.8;  ///< STOP when the lock's cells are this close and in view.
+  double closest_point_max_distance_m = 1.0;  ///< At the closest reachable point, stop only
+                                              ///< this near the lock; farther, reject it.
   double verify_distance_m = 2.0;  ///< Within this range the target must show in the frame:
-  double verify_confidence = 0.5;  ///< a detection of the target at this confidence ...
+  double verify_confidence = 0.65;  ///< a detection of the target at this confidence ...
   double verify_bearing_deg = 10.0;  ///< ... whose box spans the lock's bearing (+- this);
-  int false_lock_misses = 3;         ///< this many in-view frames without one reject it.
+  int false_lock_misses = 3;         ///< this many in-view frames without one reject it
+  double verify_min_distance_m = 1.0;  ///< (frames nearer than this, where a low object can
+                                       ///< be under the view, do not count).
   double reject_radius_m = 0.75;     ///< Cells this close to a rejected lock never lock again.
 };
 
@@ -113,6 +118,9 @@ class SonarAgent : public Agent {
   bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach);
   bool goalIsStale() const;
   std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
+  /// The action toward a locked target, or nullopt when the lock was rejected on the way.
+  std::optional<core::Action> approachLock(const core::Observation& obs, const core::Pose2& pose,
+                                           const std::vector<float>& reach);
   core::Action followPath(const core::Observation& obs, const core::Pose2& pose,
                           const Eigen::Vector2d& goal_m, bool* failed);
   core::Action stop(const std::string& reason);
@@ -138,10 +146,12 @@ class SonarAgent : public Agent {
   bool lock_confirmed_ = false;
   bool lock_seen_now_ = false;  // a detection of the target at the lock in this frame
   int lock_misses_ = 0;
-  double lock_best_distance_m_ = 0.0;  // closest approach to the lock so far
+  float lock_best_cost_ = 0.0f;  // smallest path cost to the lock's goal so far
   int lock_best_step_ = 0;
+  int lock_step_ = 0;  // when the current lock was acquired
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   int no_frontier_steps_ = 0;
+  bool second_chance_used_ = false;
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).

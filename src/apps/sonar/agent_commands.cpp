@@ -1,0 +1,367 @@
+// `sonar ablate` (the paper's Table 2 on our benchmark) and `sonar bench step`.
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "apps/sonar/agent_factory.hpp"
+#include "apps/sonar/commands.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/core/json_reader.hpp"
+#include "sonar/core/statistics.hpp"
+#include "sonar/eval/dataset.hpp"
+#include "sonar/eval/dataset_maker.hpp"
+#include "sonar/eval/metrics.hpp"
+#include "sonar/eval/runner.hpp"
+#include "sonar/perception/simulated_detector.hpp"
+#include "sonar/perception/simulated_vlm.hpp"
+#include "sonar/prediction/target_prediction_module.hpp"
+#include "sonar/sim/scene_io.hpp"
+#include "sonar/sim/simulator.hpp"
+
+namespace sonar::apps {
+
+namespace fs = std::filesystem;
+
+perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
+
+namespace {
+
+extern "C" void onAblateInterrupt(int) { eval::requestStop(); }
+
+/// One row of the ablation table.
+struct AblationRow {
+  std::string name;
+  std::string agent;
+  std::vector<std::string> disabled;
+  double paper_sr = -1.0, paper_spl = -1.0;  ///< Table 2 of the paper (MP3D), where it has one.
+};
+
+/// Table 2's nine rows in the paper's order (named by the components kept), then baselines.
+std::vector<AblationRow> ablationRows() {
+  return {
+      {"STL+TPM", "sonar", {"MOL", "VM"}, 33.1, 14.8},
+      {"STL+VM", "sonar", {"MOL", "TPM"}, 32.1, 13.4},
+      {"STL+TPM+VM", "sonar", {"MOL"}, 35.5, 16.5},
+      {"MOL+TPM", "sonar", {"STL", "VM"}, 34.7, 15.3},
+      {"MOL+VM", "sonar", {"STL", "TPM"}, 33.5, 14.2},
+      {"MOL+TPM+VM", "sonar", {"STL"}, 36.6, 16.8},
+      {"STL+MOL+TPM", "sonar", {"VM"}, 36.2, 16.4},
+      {"STL+MOL+VM", "sonar", {"TPM"}, 35.6, 15.3},
+      {"full", "sonar", {}, 38.4, 17.7},
+      {"frontier", "frontier", {}},
+      {"random", "random", {}},
+      {"oracle", "oracle", {}},
+  };
+}
+
+/// Mean and 95 % normal interval of per-episode differences (row − full) over shared episodes.
+nlohmann::json pairedDifference(const std::map<std::string, double>& row,
+                                const std::map<std::string, double>& full) {
+  std::vector<double> d;
+  for (const auto& [id, v] : row) {
+    const auto it = full.find(id);
+    if (it != full.end()) d.push_back(v - it->second);
+  }
+  if (d.empty()) return nullptr;
+  const auto [lo, hi] = eval::meanInterval(d);
+  double mean = 0.0;
+  for (double x : d) mean += x;
+  mean /= static_cast<double>(d.size());
+  return {{"mean", mean}, {"ci", {lo, hi}}, {"episodes", d.size()}};
+}
+
+std::string pct(double v) {
+  std::ostringstream ss;
+  ss << std::fixed << std::setprecision(1) << 100.0 * v;
+  return ss.str();
+}
+
+std::string interval(const nlohmann::json& ci) {
+  return "[" + pct(ci[0].get<double>()) + ", " + pct(ci[1].get<double>()) + "]";
+}
+
+std::string tableMarkdown(const nlohmann::json& table) {
+  std::ostringstream md;
+  md << "# Ablation (paper Table 2) and baselines\n\n"
+     << "Dataset `" << table["dataset"].get<std::string>() << "`, " << table["episodes"].get<int>()
+     << " episodes per row, detector `" << table["detector"].get<std::string>()
+     << "`. Rates in %; 95 % intervals: Wilson for SR, normal for SPL; "
+        "Δ columns are paired differences to `full` over the same episodes.\n\n"
+     << "| row | STL | MOL | TPM | VM | SR | SR 95 % | SPL | SPL 95 % | SoftSPL | DTS [m] "
+        "| ΔSR vs full [95 %] | ΔSPL vs full [95 %] | paper SR | paper SPL |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : table["rows"]) {
+    const bool sonar = r["agent"] == "sonar";
+    std::set<std::string> off;
+    for (const auto& d : r["disabled"]) off.insert(d.get<std::string>());
+    auto mark = [&](const char* c) { return sonar ? (off.count(c) ? "" : "✓") : "–"; };
+    auto delta = [&](const char* key) -> std::string {
+      if (!r.contains(key) || r[key].is_null()) return "";
+      return pct(r[key]["mean"].get<double>()) + " " + interval(r[key]["ci"]);
+    };
+    auto paper = [&](const char* key) -> std::string {
+      if (!r.contains(key)) return "";
+      std::ostringstream ss;
+      ss << std::fixed << std::setprecision(1) << r[key].get<double>();
+      return ss.str();
+    };
+    std::ostringstream dts;
+    dts << std::fixed << std::setprecision(2) << r["dts"].get<double>();
+    md << "| " << r["name"].get<std::string>() << " | " << mark("STL") << " | " << mark("MOL")
+       << " | " << mark("TPM") << " | " << mark("VM") << " | " << pct(r["success"].get<double>())
+       << " | " << interval(r["success_ci"]) << " | " << pct(r["spl"].get<double>()) << " | "
+       << interval(r["spl_ci"]) << " | " << pct(r["soft_spl"].get<double>()) << " | "
+       << dts.str() << " | " << delta("delta_success_vs_full") << " | "
+       << delta("delta_spl_vs_full") << " | " << paper("paper_success") << " | "
+       << paper("paper_spl") << " |\n";
+  }
+  md << "\nFailure reasons per row:\n\n| row | reasons |\n|---|---|\n";
+  for (const auto& r : table["rows"]) {
+    md << "| " << r["name"].get<std::string>() << " | ";
+    bool first = true;
+    for (const auto& [k, v] : r["failure_reasons"].items()) {
+      if (k == "success") continue;
+      md << (first ? "" : ", ") << k << " " << v.get<int>();
+      first = false;
+    }
+    md << " |\n";
+  }
+  return md.str();
+}
+
+std::map<std::string, std::map<std::string, double>> perEpisode(const std::string& path) {
+  std::map<std::string, std::map<std::string, double>> out;  // metric -> episode -> value
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto r = eval::resultFromJson(nlohmann::json::parse(line));
+    out["success"][r.episode_id] = r.scores.success ? 1.0 : 0.0;
+    out["spl"][r.episode_id] = r.scores.spl;
+  }
+  return out;
+}
+
+}  // namespace
+
+void addAgentCommands(CLI::App& app, Action& action) {
+  struct AblateOptions {
+    std::string dataset, out, rows, detector = "default", tpm;
+    int episodes = 0, jobs = 1;
+    std::uint64_t seed = 0;
+    bool resume = false, no_progress = false;
+  };
+  auto o = std::make_shared<AblateOptions>();
+  CLI::App* ab = app.add_subcommand(
+      "ablate", "The paper's nine ablation rows and the baselines on the same episodes");
+  ab->add_option("--dataset", o->dataset, "Episodes (.json.gz)")->required();
+  ab->add_option("--episodes", o->episodes, "Only the first N episodes");
+  ab->add_option("--jobs", o->jobs, "Worker threads");
+  ab->add_option("--seed", o->seed, "Run seed");
+  ab->add_option("--rows", o->rows, "Comma list of rows to run (default: all)");
+  ab->add_option("--detector", o->detector, "Simulated detector preset");
+  ab->add_option("--tpm", o->tpm, "TPM checkpoint");
+  ab->add_flag("--resume", o->resume, "Keep finished episodes of each row in --out");
+  ab->add_flag("--no-progress", o->no_progress, "No progress line");
+  ab->add_option("--out", o->out, "Output folder: one folder per row, table.json, table.md")
+      ->required();
+  ab->callback([o, &action] {
+    action = [o] {
+      if (o->episodes < 0) throw core::InputError("--episodes", "", "expected >= 0");
+      std::vector<AblationRow> rows;
+      std::set<std::string> wanted;
+      std::stringstream ss(o->rows);
+      for (std::string item; std::getline(ss, item, ',');) {
+        if (!item.empty()) wanted.insert(item);
+      }
+      for (const auto& r : ablationRows()) {
+        if (wanted.empty() || wanted.count(r.name)) rows.push_back(r);
+      }
+      for (const auto& w : wanted) {
+        bool known = false;
+        for (const auto& r : ablationRows()) known = known || r.name == w;
+        if (!known) throw core::InputError("--rows", "", "unknown row '" + w + "'");
+      }
+      // Check every row's agent before running any.
+      std::vector<eval::AgentFactory> factories;
+      for (const auto& r : rows) {
+        AgentOptions a;
+        a.agent = r.agent;
+        a.disabled = r.disabled;
+        a.detector = o->detector;
+        a.tpm_checkpoint = o->tpm;
+        factories.push_back(makeAgentFactory(a));
+      }
+      const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
+      std::signal(SIGINT, onAblateInterrupt);
+      std::signal(SIGTERM, onAblateInterrupt);
+      fs::create_directories(o->out);
+      nlohmann::json table;
+      table["dataset"] = o->dataset;
+      table["detector"] = o->detector;
+      table["seed"] = o->seed;
+      table["rows"] = nlohmann::json::array();
+      std::map<std::string, std::map<std::string, std::map<std::string, double>>> results;
+      int episodes = 0;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const AblationRow& r = rows[i];
+        eval::RunnerConfig config;
+        config.out_dir = (fs::path(o->out) / r.name).string();
+        config.agent_name = r.agent;
+        config.disabled = r.disabled;
+        config.jobs = o->jobs;
+        config.max_episodes = o->episodes;
+        config.seed = o->seed;
+        config.resume = o->resume;
+        config.progress = !o->no_progress;
+        std::cerr << "ablate: row " << (i + 1) << "/" << rows.size() << " " << r.name << "\n";
+        const auto outcome = eval::runEvaluation(ds, factories[i], config);
+        if (outcome.interrupted) {
+          std::cerr << "interrupted: finished episodes are kept; rerun with --resume\n";
+          return 130;
+        }
+        nlohmann::json row = outcome.summary;
+        row["name"] = r.name;
+        if (r.paper_sr >= 0) {
+          row["paper_success"] = r.paper_sr;
+          row["paper_spl"] = r.paper_spl;
+        }
+        row.erase("per_category");
+        episodes = row["episodes"].get<int>();
+        results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl");
+        table["rows"].push_back(row);
+      }
+      if (results.count("full")) {
+        for (auto& row : table["rows"]) {
+          const auto& mine = results[row["name"].get<std::string>()];
+          row["delta_success_vs_full"] =
+              pairedDifference(mine.at("success"), results["full"].at("success"));
+          row["delta_spl_vs_full"] = pairedDifference(mine.at("spl"), results["full"].at("spl"));
+        }
+      }
+      table["episodes"] = episodes;
+      core::writeFileAtomic((fs::path(o->out) / "table.json").string(), table.dump(2) + "\n");
+      const std::string md = tableMarkdown(table);
+      core::writeFileAtomic((fs::path(o->out) / "table.md").string(), md);
+      std::cout << md;
+      return 0;
+    };
+  });
+}
+
+void addStepBench(CLI::App& bench, Action& action) {
+  struct StepOptions {
+    std::string dataset, out;
+    int episodes = 6, max_steps = 200;
+  };
+  auto o = std::make_shared<StepOptions>();
+  CLI::App* st = bench.add_subcommand(
+      "step", "Time one SONAR agent step (perception, mapping, TPM, DAR, planning) on one core");
+  st->add_option("--dataset", o->dataset,
+                 "Episodes (.json.gz); default: 3 episodes in each of train houses 1-2");
+  st->add_option("--episodes", o->episodes, "Episodes to run");
+  st->add_option("--max-steps", o->max_steps, "Step limit per episode");
+  st->add_option("--out", o->out, "Also write the JSON here");
+  st->callback([o, &action] {
+    action = [o] {
+      if (o->episodes <= 0 || o->max_steps <= 0)
+        throw core::InputError("--episodes/--max-steps", "", "expected positive values");
+      eval::EpisodeDataset ds;
+      fs::path temp;
+      if (o->dataset.empty()) {
+        temp = fs::temp_directory_path() / ("sonar_bench_step_" + std::to_string(::getpid()));
+        eval::SplitSpec spec;
+        spec.name = "bench";
+        spec.house_seeds = {1, 2};
+        spec.episodes_per_house = 3;
+        spec.episode_stream = 7;
+        ds = eval::makeSplit(spec, temp.string(), {});
+        ds.base_dir = temp.string();
+      } else {
+        ds = eval::loadDataset(o->dataset);
+      }
+      // One core: one renderer thread (timed apart), one libtorch thread.
+      AgentOptions agent_options;
+      const eval::AgentFactory factory = makeAgentFactory(agent_options);
+      sim::SimulatorConfig sim_config;
+      sim_config.renderer.threads = 1;
+      sim::Simulator sim(sim_config);
+      eval::Privileged privileged;
+      privileged.simulator = &sim;
+      auto agent_base = factory(privileged);
+      auto* agent = dynamic_cast<policy::SonarAgent*>(agent_base.get());
+      std::map<std::string, std::vector<double>> ms;
+      std::map<std::string, std::shared_ptr<const sim::Scene>> scenes;
+      using Clock = std::chrono::steady_clock;
+      const int n = std::min<int>(o->episodes, static_cast<int>(ds.episodes.size()));
+      int steps = 0;
+      for (int e = 0; e < n; ++e) {
+        const eval::Episode& ep = ds.episodes[e];
+        auto& scene = scenes[ep.scene_id];
+        if (!scene) {
+          scene = std::make_shared<const sim::Scene>(
+              sim::loadScene((fs::path(ds.base_dir) / ep.scene_id).string()));
+        }
+        core::Pose2 start;
+        start.position_m = ep.start_position;
+        start.yaw_rad = ep.start_yaw_rad;
+        const int goal = *core::labelId(ep.object_category);
+        const core::Observation* obs = &sim.reset(scene, start, goal);
+        agent->reset(goal, eval::episodeSeed(0, ep.episode_id));
+        for (int s = 0; s < o->max_steps; ++s) {
+          auto t0 = Clock::now();
+          const core::Action a = agent->act(*obs);
+          ms["step"].push_back(
+              std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+          const auto& tr = agent->lastStep();
+          ms["perception"].push_back(tr.perception_ms);
+          ms["mapping"].push_back(tr.mapping_ms);
+          ms["tpm"].push_back(tr.tpm_ms);
+          ms["dar"].push_back(tr.dar_ms);
+          ms["planning"].push_back(tr.planning_ms);
+          ++steps;
+          if (a == core::Action::kStop) break;
+          t0 = Clock::now();
+          obs = &sim.step(a);
+          ms["render"].push_back(
+              std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        }
+      }
+      if (!temp.empty()) fs::remove_all(temp);
+      nlohmann::json j;
+      j["episodes"] = n;
+      j["steps"] = steps;
+      j["width"] = 640;
+      j["height"] = 480;
+      j["threads"] = 1;
+      j["step_ms_median"] = core::quantile(ms["step"], 0.5);
+      j["step_ms_p90"] = core::quantile(ms["step"], 0.9);
+      j["render_ms_median"] = core::quantile(ms["render"], 0.5);
+      j["render_ms_p90"] = core::quantile(ms["render"], 0.9);
+      nlohmann::json parts;
+      for (const char* k : {"perception", "mapping", "tpm", "dar", "planning"}) {
+        double sum = 0.0;
+        for (double v : ms[k]) sum += v;
+        parts[k] = {{"median_ms", core::quantile(ms[k], 0.5)},
+                    {"p90_ms", core::quantile(ms[k], 0.9)},
+                    {"mean_ms", ms[k].empty() ? 0.0 : sum / ms[k].size()}};
+      }
+      j["parts"] = parts;
+      emitJson(j, o->out);
+      return 0;
+    };
+  });
+}
+
+}  // namespace sonar::apps
