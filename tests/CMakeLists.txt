@@ -47,3 +47,7 @@ sonar_test(prediction_test
 sonar_test(planning_test
   SOURCES planning/grid_planner_test.cpp
   LIBS sonar::planning)
+
+sonar_test(policy_test
+  SOURCES policy/dar_scorer_test.cpp policy/sonar_agent_test.cpp
+  LIBS sonar::policy sonar::sim)

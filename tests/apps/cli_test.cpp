@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -332,6 +333,80 @@ TEST(Cli, TpmMakeDataTrainEvaluateSmoke) {
       run("tpm evaluate --data " + dir + "/tiny.bin --checkpoint " + dir + "/tiny.bin");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(lines(bad.err), 1);
+}
+
+TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
+  const std::string dir = ::testing::TempDir() + "/cli_agent_bad";
+  ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
+  const std::string ds = dir + "/val_mini.json.gz";
+  const CliRun a = run("eval --dataset " + ds + " --agent sonar --disable STL,XYZ --out " + dir + "/o");
+  EXPECT_EQ(a.status, 2);
+  EXPECT_EQ(lines(a.err), 1) << a.err;
+  EXPECT_NE(a.err.find("XYZ"), std::string::npos) << a.err;
+  const CliRun b = run("eval --dataset " + ds + " --agent frontier --disable TPM --out " + dir + "/o");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_EQ(lines(b.err), 1) << b.err;
+  std::ofstream(dir + "/bad.pt") << "not a checkpoint";
+  const CliRun c = run("eval --dataset " + ds + " --agent sonar --tpm " + dir + "/bad.pt --out " +
+                       dir + "/o");
+  EXPECT_EQ(c.status, 2);
+  EXPECT_EQ(lines(c.err), 1) << c.err;
+  EXPECT_NE(c.err.find("bad.pt"), std::string::npos) << c.err;
+  const CliRun d = run("ablate --dataset " + ds + " --rows full,nonsense --out " + dir + "/t");
+  EXPECT_EQ(d.status, 2);
+  EXPECT_NE(d.err.find("nonsense"), std::string::npos) << d.err;
+  EXPECT_FALSE(fs::exists(dir + "/o/summary.json"));
+  EXPECT_FALSE(fs::exists(dir + "/t/table.json"));
+}
+
+TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {
+  const std::string dir = ::testing::TempDir() + "/cli_ablate";
+  ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
+  const std::string out = dir + "/table";
+  fs::remove_all(out);
+  const CliRun r = run("ablate --dataset " + dir +
+                       "/val_mini.json.gz --episodes 2 --max-steps 150 --jobs 2 --no-progress "
+                       "--rows STL+TPM,full,frontier,oracle --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out + "/table.json");
+  const auto t = nlohmann::json::parse(in);
+  ASSERT_EQ(t["rows"].size(), 4u);
+  std::map<std::string, nlohmann::json> rows;
+  for (const auto& row : t["rows"]) {
+    for (const char* k : {"name", "disabled", "agent", "episodes", "success", "spl", "soft_spl",
+                          "dts", "success_ci", "spl_ci"}) {
+      EXPECT_TRUE(row.contains(k)) << k;
+    }
+    EXPECT_EQ(row["episodes"], 2);
+    rows[row["name"]] = row;
+  }
+  EXPECT_EQ(rows["STL+TPM"]["disabled"], nlohmann::json({"MOL", "VM"}));
+  EXPECT_EQ(rows["full"]["disabled"], nlohmann::json::array());
+  EXPECT_EQ(rows["frontier"]["agent"], "frontier");
+  EXPECT_DOUBLE_EQ(rows["full"]["delta_success_vs_full"]["mean"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(rows["oracle"]["success"].get<double>(), 1.0);
+  const auto sci = rows["full"]["success_ci"];
+  EXPECT_LE(sci[0].get<double>(), rows["full"]["success"].get<double>());
+  EXPECT_GE(sci[1].get<double>(), rows["full"]["success"].get<double>());
+  EXPECT_TRUE(fs::exists(out + "/table.md"));
+  EXPECT_TRUE(fs::exists(out + "/full/episodes.jsonl"));
+  // The sonar rows record what the agent did.
+  std::ifstream ep(out + "/full/episodes.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(ep, line));
+  EXPECT_TRUE(nlohmann::json::parse(line)["agent_info"].contains("stop_reason"));
+}
+
+TEST(Cli, BenchStepReportsMedianAndP90) {
+  const CliRun r = run("bench step --episodes 1 --max-steps 30");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"step_ms_median", "step_ms_p90", "render_ms_median"}) {
+    ASSERT_TRUE(j.contains(k)) << k;
+    EXPECT_GT(j[k].get<double>(), 0.0) << k;
+  }
+  EXPECT_LE(j["step_ms_median"].get<double>(), j["step_ms_p90"].get<double>());
+  EXPECT_GT(j["parts"]["mapping"]["median_ms"].get<double>(), 0.0);
 }
 
 }  // namespace

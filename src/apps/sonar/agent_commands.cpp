@@ -158,7 +158,7 @@ std::map<std::string, std::map<std::string, double>> perEpisode(const std::strin
 void addAgentCommands(CLI::App& app, Action& action) {
   struct AblateOptions {
     std::string dataset, out, rows, detector = "default", tpm;
-    int episodes = 0, jobs = 1;
+    int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
   };
@@ -169,6 +169,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
   ab->add_option("--episodes", o->episodes, "Only the first N episodes");
   ab->add_option("--jobs", o->jobs, "Worker threads");
   ab->add_option("--seed", o->seed, "Run seed");
+  ab->add_option("--max-steps", o->max_steps, "Step limit (default 500)");
   ab->add_option("--rows", o->rows, "Comma list of rows to run (default: all)");
   ab->add_option("--detector", o->detector, "Simulated detector preset");
   ab->add_option("--tpm", o->tpm, "TPM checkpoint");
@@ -179,6 +180,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
   ab->callback([o, &action] {
     action = [o] {
       if (o->episodes < 0) throw core::InputError("--episodes", "", "expected >= 0");
+      if (o->max_steps <= 0) throw core::InputError("--max-steps", "", "expected > 0");
       std::vector<AblationRow> rows;
       std::set<std::string> wanted;
       std::stringstream ss(o->rows);
@@ -222,6 +224,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
         config.disabled = r.disabled;
         config.jobs = o->jobs;
         config.max_episodes = o->episodes;
+        config.max_steps = o->max_steps;
         config.seed = o->seed;
         config.resume = o->resume;
         config.progress = !o->no_progress;

@@ -1,0 +1,174 @@
+#include "sonar/policy/sonar_agent.hpp"
+
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "sim/test_worlds.hpp"
+#include "sonar/core/categories.hpp"
+#include "sonar/perception/simulated_detector.hpp"
+#include "sonar/perception/simulated_vlm.hpp"
+#include "sonar/planning/local_planner.hpp"
+#include "sonar/policy/navigation_map.hpp"
+#include "sonar/prediction/target_prediction_module.hpp"
+#include "sonar/sim/house_priors.hpp"
+#include "sonar/sim/navigability.hpp"
+#include "sonar/sim/simulator.hpp"
+#include "sonar/sim/view_points.hpp"
+
+namespace sonar::policy {
+namespace {
+
+std::unique_ptr<SonarAgent> makeAgent(const SonarAgentConfig& config) {
+  auto tpm = std::make_shared<prediction::TargetPredictor>(
+      std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt", 1);
+  return std::make_unique<SonarAgent>(
+      config,
+      std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("default")),
+      std::make_unique<perception::SimulatedVlm>(perception::RelatednessTable::fromLabelGivenRoom(
+          sim::labelGivenRoomType(sim::defaultHousePriors()))),
+      tpm);
+}
+
+struct Outcome {
+  bool stopped = false;
+  int steps = 0;
+  double view_point_distance_m = 1e9;
+};
+
+/// Runs the agent in `scene` from `start` until STOP or `max_steps`; the distance is to the
+/// nearest view point of the scene's goal objects of `category` (the success criterion).
+Outcome run(SonarAgent& agent, const sim::Scene& scene, const core::Pose2& start,
+            const std::string& category, int max_steps) {
+  sim::Simulator sim({});
+  const int goal = *core::labelId(category);
+  const auto shared = std::make_shared<const sim::Scene>(scene);
+  const core::Observation* obs = &sim.reset(shared, start, goal);
+  agent.reset(goal, 7);
+  Outcome out;
+  for (; out.steps < max_steps; ++out.steps) {
+    const core::Action a = agent.act(*obs);
+    obs = &sim.step(a);
+    if (a == core::Action::kStop) {
+      out.stopped = true;
+      break;
+    }
+  }
+  const sim::NavGrid grid = sim::buildNavGrid(scene, {});
+  const sim::VisibilityOracle oracle(scene);
+  for (const auto& o : scene.objects) {
+    if (o.category != category) continue;
+    for (const auto& v : sim::objectViewPoints(o, grid, oracle, {})) {
+      out.view_point_distance_m =
+          std::min(out.view_point_distance_m, (v - sim.pose().position_m).norm());
+    }
+  }
+  return out;
+}
+
+TEST(SonarAgent, WalksToAVisibleObjectAndStopsAtAViewPoint) {
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  start.yaw_rad = 0.0;
+  auto agent = makeAgent({});
+  const Outcome o = run(*agent, room, start, "toilet", 200);
+  EXPECT_TRUE(o.stopped);
+  EXPECT_LT(o.steps, 80);  // 6 m: ~24 forward steps, the look-around and a few turns
+  EXPECT_LE(o.view_point_distance_m, 0.1) << "stopped but not at a view point";
+  EXPECT_GE(agent->episodeInfo()["locks"].get<int>(), 1);
+  EXPECT_EQ(agent->episodeInfo()["stop_reason"], "target_reached");
+}
+
+TEST(SonarAgent, TurnsRoundForAnObjectBehindItAndGoesRoundAnObstacle) {
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBedroom;
+  room.objects.push_back(sim::test::boxObject(1, "bed", {1.2, 2.5, 0.3}, {2.0, 1.6, 0.6}));
+  // A wardrobe-sized block between the start and the bed.
+  room.objects.push_back(
+      sim::test::boxObject(2, "cabinet", {3.6, 2.5, 0.9}, {0.6, 2.0, 1.8}));
+  core::Pose2 start;
+  start.position_m = {6.5, 2.5};
+  start.yaw_rad = 0.0;  // facing away from the bed
+  auto agent = makeAgent({});
+  const Outcome o = run(*agent, room, start, "bed", 300);
+  EXPECT_TRUE(o.stopped);
+  EXPECT_LE(o.view_point_distance_m, 0.1);
+}
+
+TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  auto a = makeAgent({});
+  auto b = makeAgent({});
+  const Outcome x = run(*a, room, start, "toilet", 120);
+  const Outcome y = run(*b, room, start, "toilet", 120);
+  EXPECT_EQ(x.steps, y.steps);
+  EXPECT_DOUBLE_EQ(x.view_point_distance_m, y.view_point_distance_m);
+  EXPECT_EQ(a->episodeInfo(), b->episodeInfo());
+}
+
+TEST(SonarAgent, DisablingVmNeverAsksTheVlmAndKeepsTheValueMapEmpty) {
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
+  SonarAgentConfig config;
+  config.components.vm = false;
+  auto agent = makeAgent(config);
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  run(*agent, room, start, "toilet", 30);
+  EXPECT_EQ(agent->mapBuilder().maps().value.maxCoeff(), 0.0f);
+  EXPECT_DOUBLE_EQ(agent->lastStep().weights.w_pred, 1.0);
+  auto full = makeAgent({});
+  run(*full, room, start, "toilet", 30);
+  EXPECT_GT(full->mapBuilder().maps().value.maxCoeff(), 0.0f);
+}
+
+TEST(LocalPlanner, TurnsTowardTheWaypointAndChecksTheCorridor) {
+  planning::GreedyLocalPlanner lp;
+  core::ImageF32 far(640, 480, 1, 4.0f), wall(640, 480, 1, 0.5f);  // 0.5 = clipped: very near
+  planning::LocalPlannerInput in;
+  in.pose.yaw_rad = 0.0;
+  in.depth = &far;
+  in.waypoint_m = {1.0, 1.0};  // 45° left
+  EXPECT_EQ(lp.next(in), core::Action::kTurnLeft);
+  in.waypoint_m = {1.0, -1.0};
+  EXPECT_EQ(lp.next(in), core::Action::kTurnRight);
+  in.waypoint_m = {1.0, 0.05};
+  EXPECT_EQ(lp.next(in), core::Action::kMoveForward);
+  EXPECT_EQ(lp.blockingPoints(far), 0);
+  EXPECT_GT(lp.blockingPoints(wall), 100);
+  in.depth = &wall;
+  EXPECT_NE(lp.next(in), core::Action::kMoveForward);
+  lp.reset();
+  in.depth = &far;
+  in.collided = true;
+  EXPECT_NE(lp.next(in), core::Action::kMoveForward);  // recover: never walk into it again
+}
+
+TEST(NavigationMap, ObstaclesAreInflatedByTheBodyAndVisitedCellsStayFree) {
+  mapping::FusionMapBuilder b;
+  b.reset(0);
+  auto& m = const_cast<mapping::FusionMaps&>(b.maps());
+  const core::CellIndex wall = m.geometry.index(Eigen::Vector2d(1.0, 0.0));
+  for (int r = wall.row - 20; r <= wall.row + 20; ++r) m.obstacle(r, wall.col) = 1;
+  m.explored.block(wall.row - 20, wall.col - 40, 41, 60).setOnes();
+  b.touchRegion({wall.row - 20, wall.col - 40}, {wall.row + 20, wall.col + 20});
+  const NavigationMap nav = buildNavigationMap(b, {}, {});
+  auto blocked_at = [&](double x) { return nav.grid.blocked(nav.cell(Eigen::Vector2d(x, 0.0))); };
+  EXPECT_TRUE(blocked_at(1.0));
+  EXPECT_TRUE(blocked_at(1.0 - 0.18));  // within the body radius
+  EXPECT_FALSE(blocked_at(1.0 - 0.45));
+  const NavigationMap visited = buildNavigationMap(b, {Eigen::Vector2d(0.85, 0.0)}, {});
+  EXPECT_FALSE(visited.grid.blocked(visited.cell(Eigen::Vector2d(0.85, 0.0))));
+}
+
+}  // namespace
+}  // namespace sonar::policy
