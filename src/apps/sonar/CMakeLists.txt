@@ -1,6 +1,7 @@
 add_executable(sonar
   agent_commands.cpp
   agent_factory.cpp
+  episode_recorder.cpp
   eval_commands.cpp
   main.cpp
   tpm_commands.cpp

@@ -16,6 +16,7 @@
 
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
+#include "apps/sonar/episode_recorder.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/statistics.hpp"
@@ -362,6 +363,83 @@ void addStepBench(CLI::App& bench, Action& action) {
       }
       j["parts"] = parts;
       emitJson(j, o->out);
+      return 0;
+    };
+  });
+}
+
+void addDemoCommand(CLI::App& app, Action& action) {
+  struct DemoOptions {
+    std::string out = "demo";
+    int episodes = 3, jobs = 2;
+  };
+  auto o = std::make_shared<DemoOptions>();
+  CLI::App* demo = app.add_subcommand(
+      "demo", "Run the full SONAR agent on a few val episodes: videos, panels, summary.html");
+  demo->add_option("--out", o->out, "Output folder (default demo/)");
+  demo->add_option("--episodes", o->episodes, "Episodes to run (default 3)");
+  demo->add_option("--jobs", o->jobs, "Worker threads (default 2)");
+  demo->callback([o, &action] {
+    action = [o] {
+      if (o->episodes <= 0 || o->episodes > 200)
+        throw core::InputError("--episodes", "", "expected 1..200");
+      if (o->jobs <= 0) throw core::InputError("--jobs", "", "expected a positive integer");
+      const auto t0 = std::chrono::steady_clock::now();
+      fs::create_directories(o->out);
+      // The first val house and its first episodes (the same as val_mini's); reused if there.
+      eval::SplitSpec spec = eval::splitSpec("val");
+      spec.name = "demo";
+      spec.house_seeds.resize(1);
+      spec.keep_first = o->episodes;
+      const std::string dataset_path = (fs::path(o->out) / "demo.json.gz").string();
+      eval::EpisodeDataset ds;
+      bool reused = false;
+      if (fs::exists(dataset_path)) {
+        try {
+          ds = eval::loadDataset(dataset_path);
+          reused = static_cast<int>(ds.episodes.size()) == o->episodes;
+        } catch (const core::InputError&) {
+          reused = false;  // unreadable: make it again
+        }
+      }
+      if (!reused) {
+        std::cerr << "demo: generating house " << spec.house_seeds[0] << " and "
+                  << o->episodes << " episodes\n";
+        ds = eval::makeSplit(spec, o->out, {});
+        eval::saveDataset(ds, dataset_path);
+        ds = eval::loadDataset(dataset_path);
+      }
+      AgentOptions agent;
+      const auto factory = makeAgentFactory(agent);
+      eval::RunnerConfig config;
+      config.out_dir = (fs::path(o->out) / "run").string();
+      config.agent_name = "sonar";
+      config.jobs = o->jobs;
+      RecorderOptions recorder;
+      recorder.mode = VideoMode::kAll;
+      recorder.out_dir = config.out_dir;
+      recorder.key_panels = true;
+      const auto stats = std::make_shared<RecorderStats>();
+      config.observer = makeRecorder(recorder, stats);
+      std::signal(SIGINT, onAblateInterrupt);
+      std::signal(SIGTERM, onAblateInterrupt);
+      const auto outcome = eval::runEvaluation(ds, factory, config);
+      if (outcome.interrupted) return 130;
+      const auto& s = outcome.summary;
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::ostringstream msg;
+      msg << std::fixed << std::setprecision(3) << "demo: " << s["episodes"].get<int>()
+          << " episodes of the full SONAR agent in " << ds.episodes.front().scene_id << ", SR "
+          << s["success"].get<double>() << ", SPL " << s["spl"].get<double>() << " ("
+          << std::setprecision(0) << seconds << " s)\n";
+      std::cout << msg.str();
+      const std::string first = ds.episodes.front().episode_id;
+      const fs::path run = config.out_dir;
+      std::cout << "video:      " << (run / "videos" / (first + ".mp4")).string() << "\n"
+                << "trajectory: " << (run / "trajectories" / (first + ".png")).string() << "\n"
+                << "panels:     " << (run / "panels").string() << "/\n"
+                << "summary:    " << (run / "summary.html").string() << "\n";
       return 0;
     };
   });

@@ -11,7 +11,7 @@ namespace sonar::apps {
 /// A subcommand's action, run after parsing; returns the process exit status.
 using Action = std::function<int()>;
 
-/// Registers `sonar scene ...` and `sonar demo`; the chosen command stores its action.
+/// Registers `sonar scene ...`; the chosen command stores its action.
 void addSceneCommands(CLI::App& app, Action& action);
 
 /// Registers `sonar render` and `sonar bench render`.
@@ -34,6 +34,8 @@ void addTpmBench(CLI::App& bench, Action& action);
 
 /// Registers `sonar ablate`.
 void addAgentCommands(CLI::App& app, Action& action);
+/// Registers `sonar demo`.
+void addDemoCommand(CLI::App& app, Action& action);
 /// Registers `sonar bench step` under `bench`.
 void addStepBench(CLI::App& bench, Action& action);
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.

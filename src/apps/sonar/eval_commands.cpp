@@ -6,6 +6,7 @@
 
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
+#include "apps/sonar/episode_recorder.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/dataset_maker.hpp"
@@ -62,7 +63,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
   });
 
   struct EvalOptions {
-    std::string dataset, agent = "sonar", disable, out, detector = "default", tpm;
+    std::string dataset, agent = "sonar", disable, out, detector = "default", tpm, video = "none";
     int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
@@ -77,6 +78,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
   ev->add_option("--detector", eo->detector, "Simulated detector preset: default or clean");
   ev->add_option("--tpm", eo->tpm, "TPM checkpoint (default: models/tpm/tpm.pt)");
   ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
+  ev->add_option("--video", eo->video,
+                 "none, failures or all: OUT/videos/<id>.mp4 and OUT/trajectories/<id>.png");
   ev->add_option("--jobs", eo->jobs, "Worker threads (results are identical for any value)");
   ev->add_option("--seed", eo->seed, "Run seed");
   ev->add_option("--max-steps", eo->max_steps, "Step limit (default 500)");
@@ -103,6 +106,11 @@ void addEvalCommands(CLI::App& app, Action& action) {
       agent.detector = eo->detector;
       agent.tpm_checkpoint = eo->tpm;
       const auto factory = makeAgentFactory(agent);
+      RecorderOptions recorder;
+      recorder.mode = videoModeFromName(eo->video, "--video");
+      recorder.out_dir = eo->out;
+      const auto recorder_stats = std::make_shared<RecorderStats>();
+      config.observer = makeRecorder(recorder, recorder_stats);
       const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);
@@ -111,7 +119,12 @@ void addEvalCommands(CLI::App& app, Action& action) {
       std::cout << eo->agent << ": " << s["episodes"].get<int>() << " episodes, SR "
                 << s["success"].get<double>() << ", SPL " << s["spl"].get<double>() << ", SoftSPL "
                 << s["soft_spl"].get<double>() << ", DTS " << s["dts"].get<double>() << " m; wrote "
-                << eo->out << "/{episodes.jsonl,summary.json,summary.md}\n";
+                << eo->out << "/{episodes.jsonl,summary.json,summary.md,summary.html}\n";
+      if (recorder.mode != VideoMode::kNone) {
+        std::cout << "video: " << recorder_stats->videos.load() << " videos, "
+                  << recorder_stats->frames.load() << " panels, "
+                  << recorder_stats->microseconds.load() / 1000 << " ms drawing and encoding\n";
+      }
       if (outcome.interrupted) {
         std::cerr << "interrupted: finished episodes are kept; rerun with --resume to continue\n";
         return 130;

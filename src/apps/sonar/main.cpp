@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   sonar::apps::addTpmCommands(app, action);
   sonar::apps::addTpmBench(*app.get_subcommand("bench"), action);
   sonar::apps::addAgentCommands(app, action);
+  sonar::apps::addDemoCommand(app, action);
   sonar::apps::addStepBench(*app.get_subcommand("bench"), action);
   try {
     app.parse(argc, argv);

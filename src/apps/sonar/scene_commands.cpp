@@ -252,26 +252,6 @@ void addSceneCommands(CLI::App& app, Action& action) {
       return valid == static_cast<int>(n) ? 0 : 1;
     };
   });
-
-  auto demo_out = std::make_shared<std::string>("demo");
-  CLI::App* demo = app.add_subcommand(
-      "demo", "The main job on the embedded default (for now: a house and its picture)");
-  demo->add_option("--out", *demo_out, "Output folder (default demo/)");
-  demo->callback([demo_out, &action] {
-    action = [demo_out] {
-      fs::create_directories(*demo_out);
-      const std::uint64_t seed = 1;
-      const sim::Scene house = sim::generateHouse(seed, {});
-      const std::string scene_path = (fs::path(*demo_out) / "house.json").string();
-      const std::string png_path = (fs::path(*demo_out) / "house.png").string();
-      sim::saveScene(house, scene_path);
-      sim::writePng(sim::drawTopdown(house, sim::buildNavGrid(house, {})), png_path);
-      emitJson(sim::sceneInfo(house), (fs::path(*demo_out) / "house_info.json").string());
-      std::cout << "scene:   " << scene_path << "\n"
-                << "picture: " << png_path << "\n";
-      return 0;
-    };
-  });
 }
 
 }  // namespace sonar::apps

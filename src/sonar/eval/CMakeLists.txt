@@ -3,6 +3,7 @@ add_library(sonar_eval
   dataset_maker.cpp
   metrics.cpp
   oracle_agent.cpp
+  report.cpp
   runner.cpp)
 add_library(sonar::eval ALIAS sonar_eval)
 target_link_libraries(sonar_eval

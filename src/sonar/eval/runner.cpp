@@ -19,6 +19,7 @@
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/eval/report.hpp"
 #include "sonar/sim/scene_io.hpp"
 
 namespace sonar::eval {
@@ -201,6 +202,8 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
           }
           return false;
         };
+        std::unique_ptr<EpisodeObserver> observer =
+            config.observer ? config.observer(ep, assets.scene, *assets.grid) : nullptr;
         bool seen = shows_goal(*obs), stopped = false, interrupted = false;
         std::vector<Eigen::Vector2d> trail{start.position_m};
         for (int step = 0; step < config.max_steps; ++step) {
@@ -209,6 +212,7 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
             break;
           }
           const core::Action action = agent->act(*obs);
+          if (observer) observer->onStep(*obs, *agent, action, sim);
           obs = &sim.step(action);
           trail.push_back(sim.pose().position_m);
           seen = seen || shows_goal(*obs);
@@ -243,6 +247,7 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
         }
         r.failure_reason = failureReason(r.scores.success, stopped, stuck, seen);
         r.agent_info = agent->episodeInfo();
+        if (observer) observer->onEnd(r, trail);
 
         std::lock_guard<std::mutex> lock(out_mutex);
         out << resultToJson(r).dump() << "\n";
@@ -289,6 +294,8 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
                         outcome.summary.dump(2) + "\n");
   core::writeFileAtomic((fs::path(config.out_dir) / "summary.md").string(),
                         summaryMarkdown(outcome.summary));
+  core::writeFileAtomic((fs::path(config.out_dir) / "summary.html").string(),
+                        summaryHtml(outcome.summary, chosen, config.out_dir));
   return outcome;
 }
 

@@ -25,6 +25,25 @@ struct Privileged {
 /// before every episode; only the oracle may keep it.
 using AgentFactory = std::function<std::unique_ptr<policy::Agent>(const Privileged& privileged)>;
 
+/// Watches one episode as it runs (videos, panels); called on the worker thread running it.
+/// Destroyed without onEnd() when the run is interrupted mid-episode.
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  /// After the agent chose `action` for `observation`, before the simulator applies it.
+  virtual void onStep(const core::Observation& observation, const policy::Agent& agent,
+                      core::Action action, const sim::Simulator& simulator) = 0;
+  /// The episode's recorded result; `trail_world` is every position of the agent.
+  virtual void onEnd(const EpisodeResult& result,
+                     const std::vector<Eigen::Vector2d>& trail_world) = 0;
+};
+
+/// Makes an observer for an episode, or null to watch nothing. `grid` is the scene's
+/// navigability grid (for pictures of the house); both outlive the observer.
+using ObserverFactory = std::function<std::unique_ptr<EpisodeObserver>(
+    const Episode& episode, const std::shared_ptr<const sim::Scene>& scene,
+    const sim::NavGrid& grid)>;
+
 struct RunnerConfig {
   std::string out_dir;  ///< episodes.jsonl, summary.json, summary.md go here.
   std::string agent_name = "random";
@@ -39,6 +58,7 @@ struct RunnerConfig {
   int target_seen_min_pixels = 200;  ///< A goal object "seen" when it covers this many pixels.
   int stuck_window_steps = 100;      ///< Timed-out episodes that moved less than
   double stuck_radius_m = 0.5;       ///< this far over the last window count as "stuck".
+  ObserverFactory observer;          ///< Optional per-episode observer (videos).
 };
 
 struct RunOutcome {

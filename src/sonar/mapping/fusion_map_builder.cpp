@@ -244,7 +244,8 @@ int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
   return static_cast<int>(cells.size());
 }
 
-double FusionMapBuilder::computeSci(const core::Observation& obs, const core::Pose2& pose) const {
+double FusionMapBuilder::computeSci(const core::Observation& obs, const core::Pose2& pose,
+                                     int* valid_pixels) const {
   // SCI (paper §3.4 item 3): over the pixels of the current view, the share whose map cell has
   // a label with CMap_multi > 0.6.
   const int stride = std::max(1, config_.depth_stride_px);
@@ -259,6 +260,7 @@ double FusionMapBuilder::computeSci(const core::Observation& obs, const core::Po
                   maps_.multi_confidence(cell.row, cell.col) > config_.sci_confidence;
     }
   }
+  if (valid_pixels) *valid_pixels = valid;
   return valid > 0 ? static_cast<double>(semantic) / valid : 0.0;
 }
 
@@ -337,7 +339,7 @@ MapUpdateInfo FusionMapBuilder::update(const core::Observation& obs,
     updateSemantics(obs, pose, detections);
     updateExplored(obs, pose);
     info.value_cells = updateValue(pose, std::clamp(vlm_score, 0.0, 1.0));
-    info.sci = computeSci(obs, pose);
+    info.sci = computeSci(obs, pose, &info.fov_pixels);
   }
   updateFrontiers();
   info.sci_class = info.sci > config_.sci_dense     ? SciClass::kDense

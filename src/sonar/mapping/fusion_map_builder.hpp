@@ -113,7 +113,8 @@ class FusionMapBuilder {
   void updateSemantics(const core::Observation& observation, const core::Pose2& pose,
                        const std::vector<core::Detection>& detections);
   int updateValue(const core::Pose2& pose, double score);
-  double computeSci(const core::Observation& observation, const core::Pose2& pose) const;
+  double computeSci(const core::Observation& observation, const core::Pose2& pose,
+                    int* valid_pixels = nullptr) const;
   void updateFrontiers();
   /// Declares cells [lo, hi] written from outside (tools, tests editing layers by hand), so the
   /// next frontier update covers them.

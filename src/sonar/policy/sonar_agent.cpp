@@ -63,6 +63,8 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   builder_.reset(goal_category);
   local_.reset();
   trace_ = {};
+  last_choice_ = {};
+  last_detection_ = {};
   nav_ = {};
   visited_m_.clear();
   goal_.reset();
@@ -100,7 +102,8 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   visited_m_.push_back(pose.position_m);
 
   auto t0 = Clock::now();
-  const perception::DetectionResult det = detector_->detect(obs, core::allLabelIds());
+  last_detection_ = detector_->detect(obs, core::allLabelIds());
+  const perception::DetectionResult& det = last_detection_;
   if (det.status != core::PerceptionStatus::kOk) ++perception_failures_;
   // Without the value map nothing reads V, so the VLM is not asked. A missing score is 0, which
   // leaves V unchanged (Eq. V-update with S = 0).
@@ -279,14 +282,18 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
     const mapping::FusionMaps::FloatLayer value =
         config_.components.vm ? builder_.smoothedValue()
                               : mapping::FusionMaps::FloatLayer::Zero(g.rows(), g.cols());
-    trace_.frontier_scores =
-        dar_.score(g, candidates, predicted, value, lo, hi, trace_.weights);
+    last_choice_ = {};
+    last_choice_.step = step_;
+    last_choice_.weights = trace_.weights;
+    last_choice_.sci = trace_.map.sci;
+    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, trace_.weights);
     // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path.
     for (int i = 1; i < static_cast<int>(candidates.size()); ++i) {
-      const double a = trace_.frontier_scores[i].dar, b = trace_.frontier_scores[best].dar;
+      const double a = last_choice_.scores[i].dar, b = last_choice_.scores[best].dar;
       if (a > b + 1e-9 || (std::abs(a - b) <= 1e-9 && cost[i] < cost[best])) best = i;
     }
-    trace_.predicted_m = std::move(predicted);
+    last_choice_.predicted_m = std::move(predicted);
+    last_choice_.chosen = best;
     trace_.dar_ms = msSince(t0);
   }
   Goal goal;

@@ -72,11 +72,19 @@ struct StepTrace {
   std::optional<TargetLock> lock;
   std::optional<Eigen::Vector2d> goal_m;        ///< Exploration goal or the lock's final goal.
   std::optional<Eigen::Vector2d> waypoint_m;
-  std::vector<Eigen::Vector2d> predicted_m;     ///< TPM points used by the last DAR choice.
-  std::vector<FrontierScore> frontier_scores;   ///< Scores of the last choice (its step only).
   std::vector<Eigen::Vector2d> path_m;
   // Wall time of each part of the step [ms].
   double perception_ms = 0.0, mapping_ms = 0.0, tpm_ms = 0.0, dar_ms = 0.0, planning_ms = 0.0;
+};
+
+/// The last DAR frontier choice: its candidates' scores and the TPM points it used.
+struct FrontierChoice {
+  int step = -1;     ///< Step of the choice; -1 before the first.
+  int chosen = -1;   ///< Index into scores of the goal.
+  double sci = 0.0;  ///< SCI at the choice.
+  DarWeights weights;
+  std::vector<FrontierScore> scores;
+  std::vector<Eigen::Vector2d> predicted_m;  ///< Map frame.
 };
 
 /// The SONAR agent (paper §3.4–3.5) and, with Exploration::kNearestFrontier, the classic
@@ -99,6 +107,10 @@ class SonarAgent : public Agent {
   nlohmann::json episodeInfo() const override;
 
   const StepTrace& lastStep() const { return trace_; }
+  /// The latest DAR choice (empty for the frontier baseline).
+  const FrontierChoice& lastChoice() const { return last_choice_; }
+  /// What the detector returned for the last observation.
+  const perception::DetectionResult& lastDetections() const { return last_detection_; }
   const mapping::FusionMapBuilder& mapBuilder() const { return builder_; }
   const SonarAgentConfig& config() const { return config_; }
 
@@ -138,6 +150,8 @@ class SonarAgent : public Agent {
   int target_ = -1;
   int step_ = 0;
   StepTrace trace_;
+  FrontierChoice last_choice_;
+  perception::DetectionResult last_detection_;
   NavigationMap nav_;
   std::vector<Eigen::Vector2d> visited_m_;
   std::optional<Goal> goal_;

@@ -150,4 +150,27 @@ void writePng(const cv::Mat& image, const std::string& path) {
   core::writeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
+cv::Point topdownPixel(const Scene& scene, const TopdownConfig& config,
+                       const Eigen::Vector2d& p_world) {
+  auto [lo, hi] = scene.bounds();
+  lo -= Eigen::Vector2d::Constant(config.margin_m);
+  hi += Eigen::Vector2d::Constant(config.margin_m);
+  return Canvas{lo, hi, config.pixels_per_m}.px(p_world);
+}
+
+void drawTrajectory(cv::Mat& image, const Scene& scene, const TopdownConfig& config,
+                    const std::vector<Eigen::Vector2d>& trail, bool success) {
+  if (trail.empty()) return;
+  const std::size_t n = trail.size();
+  for (std::size_t i = 1; i < n; ++i) {
+    const double t = static_cast<double>(i) / static_cast<double>(n);
+    const cv::Scalar colour(255.0 * (1.0 - t), 40.0, 255.0 * t);  // BGR: blue -> red
+    cv::line(image, topdownPixel(scene, config, trail[i - 1]),
+             topdownPixel(scene, config, trail[i]), colour, 3, cv::LINE_AA);
+  }
+  cv::circle(image, topdownPixel(scene, config, trail.front()), 9, {255, 40, 0}, 3, cv::LINE_AA);
+  cv::circle(image, topdownPixel(scene, config, trail.back()), 9,
+             success ? cv::Scalar(40, 180, 40) : cv::Scalar(30, 30, 230), -1, cv::LINE_AA);
+}
+
 }  // namespace sonar::sim

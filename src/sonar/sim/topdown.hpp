@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -23,6 +24,13 @@ cv::Scalar roomTypeColor(RoomType type);
 /// +y points up in the picture.
 cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig& config = {});
 
+/// Pixel of a world x-y position in drawTopdown()'s picture of `scene` with `config`.
+cv::Point topdownPixel(const Scene& scene, const TopdownConfig& config,
+                       const Eigen::Vector2d& p_world);
+/// Draws an agent's trajectory (world x-y) over a drawTopdown() picture: the path from blue
+/// to red, a ring at the start and a filled dot at the end (green on success, red otherwise).
+void drawTrajectory(cv::Mat& image, const Scene& scene, const TopdownConfig& config,
+                    const std::vector<Eigen::Vector2d>& trail_world, bool success);
 /// Writes the picture as PNG (atomically; throws core::InputError when it cannot).
 void writePng(const cv::Mat& image, const std::string& path);
 

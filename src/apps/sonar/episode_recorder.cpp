@@ -1,0 +1,161 @@
+#include "apps/sonar/episode_recorder.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/error.hpp"
+#include "sonar/policy/sonar_agent.hpp"
+#include "sonar/sim/topdown.hpp"
+#include "sonar/viz/step_panel.hpp"
+#include "sonar/viz/video_writer.hpp"
+
+namespace sonar::apps {
+
+namespace fs = std::filesystem;
+
+VideoMode videoModeFromName(const std::string& name, const std::string& flag) {
+  if (name == "none") return VideoMode::kNone;
+  if (name == "failures") return VideoMode::kFailures;
+  if (name == "all") return VideoMode::kAll;
+  throw core::InputError(flag, "", "expected none, failures or all, got '" + name + "'");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string lockState(const policy::StepTrace& t) {
+  if (!t.locked) return "none (exploring)";
+  return t.lock_confirmed ? "locked, confirmed" : "locked, verifying";
+}
+
+class EpisodeRecorder : public eval::EpisodeObserver {
+ public:
+  EpisodeRecorder(const RecorderOptions& options, std::shared_ptr<RecorderStats> stats,
+                  const eval::Episode& episode, std::shared_ptr<const sim::Scene> scene,
+                  const sim::NavGrid& grid)
+      : options_(options), stats_(std::move(stats)), episode_(episode), scene_(std::move(scene)),
+        grid_(grid) {
+    const auto t0 = Clock::now();
+    fs::create_directories(fs::path(options_.out_dir) / "videos");
+    video_ = std::make_unique<viz::VideoWriter>(videoPath(), viz::kPanelWidth, viz::kPanelHeight,
+                                                options_.fps);
+    account(t0);
+  }
+
+  void onStep(const core::Observation& obs, const policy::Agent& agent, core::Action action,
+              const sim::Simulator&) override {
+    const auto t0 = Clock::now();
+    viz::PanelInput in;
+    in.observation = &obs;
+    in.target = episode_.object_category;
+    in.step = obs.step;
+    in.action = std::string(core::actionName(action));
+    in.pose.position_m = obs.gps_m;
+    in.pose.yaw_rad = obs.compass_rad;
+    trajectory_m_.push_back(obs.gps_m);
+    in.trajectory_m = trajectory_m_;
+    const auto* sonar = dynamic_cast<const policy::SonarAgent*>(&agent);
+    if (sonar) {
+      const policy::StepTrace& t = sonar->lastStep();
+      in.detections = &sonar->lastDetections().detections;
+      in.builder = &sonar->mapBuilder();
+      in.path_m = t.path_m;
+      in.goal_m = t.goal_m;
+      in.waypoint_m = t.waypoint_m;
+      if (t.lock) in.lock_m = t.lock->centre_m;
+      in.sci = t.map.sci;
+      in.sci_class = mapping::sciClassName(t.map.sci_class);
+      in.w_pred = t.weights.w_pred;
+      in.w_vlm = t.weights.w_vlm;
+      in.lock_state = lockState(t);
+      const policy::FrontierChoice& c = sonar->lastChoice();
+      in.predicted_m = c.predicted_m;
+      const auto& g = sonar->mapBuilder().maps().geometry;
+      for (const auto& s : c.scores) in.frontier_scores.push_back({g.position(s.cell), s.dar});
+    }
+    const cv::Mat panel = viz::drawStepPanel(in);
+    video_->write(panel);
+    ++stats_->frames;
+    if (options_.key_panels && sonar) keepKeyPanels(sonar->lastStep(), panel);
+    account(t0);
+  }
+
+  void onEnd(const eval::EpisodeResult& result,
+             const std::vector<Eigen::Vector2d>& trail) override {
+    const auto t0 = Clock::now();
+    const bool keep = options_.mode == VideoMode::kAll || !result.scores.success;
+    if (!keep) {
+      video_->discard();
+      account(t0);
+      return;
+    }
+    video_->close();
+    ++stats_->videos;
+    fs::create_directories(fs::path(options_.out_dir) / "trajectories");
+    const sim::TopdownConfig tc;
+    cv::Mat img = sim::drawTopdown(*scene_, grid_, tc);
+    sim::drawTrajectory(img, *scene_, tc, trail, result.scores.success);
+    sim::writePng(img, (fs::path(options_.out_dir) / "trajectories" /
+                        (episode_.episode_id + ".png"))
+                           .string());
+    if (options_.key_panels) {
+      fs::create_directories(fs::path(options_.out_dir) / "panels");
+      for (const auto& [name, panel] : {std::pair<const char*, const cv::Mat*>{"low_sci", &low_},
+                                        {"high_sci", &high_},
+                                        {"lock", &lock_}}) {
+        if (panel->empty()) continue;
+        sim::writePng(*panel, (fs::path(options_.out_dir) / "panels" /
+                               (episode_.episode_id + "_" + name + ".png"))
+                                  .string());
+      }
+    }
+    account(t0);
+  }
+
+ private:
+  std::string videoPath() const {
+    return (fs::path(options_.out_dir) / "videos" / (episode_.episode_id + ".mp4")).string();
+  }
+  void account(Clock::time_point t0) {
+    stats_->microseconds +=
+        std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
+  }
+  void keepKeyPanels(const policy::StepTrace& t, const cv::Mat& panel) {
+    // The first sparse and the first dense frame while exploring (after the look-around, so
+    // that the maps show something), and the first lock.
+    const bool exploring = !t.locked && t.goal_m.has_value() && t.map.fov_pixels > 0;
+    if (exploring && low_.empty() && t.map.sci_class == mapping::SciClass::kSparse)
+      low_ = panel.clone();
+    if (exploring && high_.empty() && t.map.sci_class == mapping::SciClass::kDense)
+      high_ = panel.clone();
+    if (lock_.empty() && t.locked) lock_ = panel.clone();
+  }
+
+  RecorderOptions options_;
+  std::shared_ptr<RecorderStats> stats_;
+  eval::Episode episode_;
+  std::shared_ptr<const sim::Scene> scene_;
+  const sim::NavGrid& grid_;
+  std::unique_ptr<viz::VideoWriter> video_;
+  std::vector<Eigen::Vector2d> trajectory_m_;
+  cv::Mat low_, high_, lock_;
+};
+
+}  // namespace
+
+eval::ObserverFactory makeRecorder(const RecorderOptions& options,
+                                   std::shared_ptr<RecorderStats> stats) {
+  if (options.mode == VideoMode::kNone) return {};
+  return [options, stats](const eval::Episode& episode,
+                          const std::shared_ptr<const sim::Scene>& scene,
+                          const sim::NavGrid& grid) -> std::unique_ptr<eval::EpisodeObserver> {
+    return std::make_unique<EpisodeRecorder>(options, stats, episode, scene, grid);
+  };
+}
+
+}  // namespace sonar::apps
