@@ -8,7 +8,8 @@ SONAR := $(BUILD_DIR)/bin/sonar
 DEB_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev \
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev \
-  libembree-dev zlib1g-dev libtorch-dev libopenblas0-openmp libgtest-dev libgmock-dev
+  libembree-dev zlib1g-dev libtorch-dev libopenblas0-openmp libgtest-dev libgmock-dev \
+  chromium
 
 .PHONY: deps build test demo clean format
 

@@ -409,4 +409,30 @@ TEST(Cli, BenchStepReportsMedianAndP90) {
   EXPECT_GT(j["parts"]["mapping"]["median_ms"].get<double>(), 0.0);
 }
 
+TEST(Cli, DemoWritesAVideoATrajectoryAndAReportThatChromiumRendersCleanly) {
+  const std::string dir = ::testing::TempDir() + "/cli_demo";
+  fs::remove_all(dir);
+  const CliRun r = run("demo --episodes 1 --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"video:", "trajectory:", "summary:"}) {
+    const auto at = r.out.find(key);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    std::string path = r.out.substr(at + std::string(key).size());
+    path = path.substr(0, path.find('\n'));
+    path.erase(0, path.find_first_not_of(' '));
+    EXPECT_TRUE(fs::exists(path)) << path;
+    EXPECT_GT(fs::file_size(path), 1000u) << path;
+  }
+  const std::string check = std::string(SONAR_SOURCE_DIR) + "/scripts/check-report.sh ";
+  EXPECT_EQ(std::system((check + dir + "/run/summary.html " + dir + "/shot.png >" + dir +
+                         "/check.log 2>&1").c_str()),
+            0);
+  EXPECT_TRUE(fs::exists(dir + "/shot.png"));
+  // The checker does fail: a console error and a broken link.
+  std::ofstream(dir + "/bad.html")
+      << "<!DOCTYPE html><html><body><img src=\"nothere.png\">"
+         "<script>console.error('x')</script></body></html>";
+  EXPECT_NE(std::system((check + dir + "/bad.html >/dev/null 2>&1").c_str()), 0);
+}
+
 }  // namespace

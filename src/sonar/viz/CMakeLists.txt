@@ -6,4 +6,4 @@ add_library(sonar_viz
 add_library(sonar::viz ALIAS sonar_viz)
 target_link_libraries(sonar_viz
   PUBLIC sonar::core sonar::mapping opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio sonar_warnings)
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio Threads::Threads sonar_warnings)

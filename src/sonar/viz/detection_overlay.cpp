@@ -10,12 +10,9 @@
 namespace sonar::viz {
 
 cv::Mat toBgr(const core::ImageRgb8& rgb) {
-  cv::Mat out(rgb.height, rgb.width, CV_8UC3);
-  for (int r = 0; r < rgb.height; ++r) {
-    for (int c = 0; c < rgb.width; ++c) {
-      out.at<cv::Vec3b>(r, c) = {rgb.at(r, c, 2), rgb.at(r, c, 1), rgb.at(r, c, 0)};
-    }
-  }
+  const cv::Mat in(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
+  cv::Mat out;
+  cv::cvtColor(in, out, cv::COLOR_RGB2BGR);
   return out;
 }
 
