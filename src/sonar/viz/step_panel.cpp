@@ -226,7 +226,8 @@ cv::Mat drawStepPanel(const PanelInput& in) {
       const int k = hi > lo ? static_cast<int>(255.0 * (fs.score - lo) / (hi - lo)) : 255;
       const auto v = jet.at<cv::Vec3b>(std::clamp(k, 0, 255), 0);
       const cv::Point p = f(fs.position_m);
-      if (p.x >= 0 && p.y >= 0 && p.x < kTile && p.y < kTile) dar.at<cv::Vec3b>(p) = v;
+      cv::rectangle(dar, {p.x - 1, p.y - 1}, {p.x + 1, p.y + 1}, cv::Scalar(v[0], v[1], v[2]),
+                    cv::FILLED);
     }
     cv::drawMarker(dar, f(in.frontier_scores[best].position_m), {255, 255, 255},
                    cv::MARKER_TILTED_CROSS, 16, 2);
