@@ -339,16 +339,18 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   const std::string dir = ::testing::TempDir() + "/cli_agent_bad";
   ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
   const std::string ds = dir + "/val_mini.json.gz";
-  const CliRun a = run("eval --dataset " + ds + " --agent sonar --disable STL,XYZ --out " + dir + "/o");
+  const CliRun a =
+      run("eval --dataset " + ds + " --agent sonar --disable STL,XYZ --out " + dir + "/o");
   EXPECT_EQ(a.status, 2);
   EXPECT_EQ(lines(a.err), 1) << a.err;
   EXPECT_NE(a.err.find("XYZ"), std::string::npos) << a.err;
-  const CliRun b = run("eval --dataset " + ds + " --agent frontier --disable TPM --out " + dir + "/o");
+  const CliRun b =
+      run("eval --dataset " + ds + " --agent frontier --disable TPM --out " + dir + "/o");
   EXPECT_EQ(b.status, 2);
   EXPECT_EQ(lines(b.err), 1) << b.err;
   std::ofstream(dir + "/bad.pt") << "not a checkpoint";
-  const CliRun c = run("eval --dataset " + ds + " --agent sonar --tpm " + dir + "/bad.pt --out " +
-                       dir + "/o");
+  const CliRun c =
+      run("eval --dataset " + ds + " --agent sonar --tpm " + dir + "/bad.pt --out " + dir + "/o");
   EXPECT_EQ(c.status, 2);
   EXPECT_EQ(lines(c.err), 1) << c.err;
   EXPECT_NE(c.err.find("bad.pt"), std::string::npos) << c.err;
@@ -366,7 +368,8 @@ TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {
   fs::remove_all(out);
   const CliRun r = run("ablate --dataset " + dir +
                        "/val_mini.json.gz --episodes 2 --max-steps 150 --jobs 2 --no-progress "
-                       "--rows STL+TPM,full,frontier,oracle --out " + out);
+                       "--rows STL+TPM,full,frontier,oracle --out " +
+                       out);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(out + "/table.json");
   const auto t = nlohmann::json::parse(in);
@@ -424,14 +427,14 @@ TEST(Cli, DemoWritesAVideoATrajectoryAndAReportThatChromiumRendersCleanly) {
     EXPECT_GT(fs::file_size(path), 1000u) << path;
   }
   const std::string check = std::string(SONAR_SOURCE_DIR) + "/scripts/check-report.sh ";
-  EXPECT_EQ(std::system((check + dir + "/run/summary.html " + dir + "/shot.png >" + dir +
-                         "/check.log 2>&1").c_str()),
+  EXPECT_EQ(std::system(
+                (check + dir + "/run/summary.html " + dir + "/shot.png >" + dir + "/check.log 2>&1")
+                    .c_str()),
             0);
   EXPECT_TRUE(fs::exists(dir + "/shot.png"));
   // The checker does fail: a console error and a broken link.
-  std::ofstream(dir + "/bad.html")
-      << "<!DOCTYPE html><html><body><img src=\"nothere.png\">"
-         "<script>console.error('x')</script></body></html>";
+  std::ofstream(dir + "/bad.html") << "<!DOCTYPE html><html><body><img src=\"nothere.png\">"
+                                      "<script>console.error('x')</script></body></html>";
   EXPECT_NE(std::system((check + dir + "/bad.html >/dev/null 2>&1").c_str()), 0);
 }
 

@@ -130,7 +130,7 @@ struct LockWorld {
 TEST(TargetLocker, EachLocalizationSwitchUsesExactlyItsMap) {
   LockWorld w;
   w.target(w.t, 0.95f);
-  w.multi(w.t, LockWorld::kOther, 0.99f);  // only the single-target map has the target here
+  w.multi(w.t, LockWorld::kOther, 0.99f);    // only the single-target map has the target here
   w.multi(w.mm, LockWorld::kTarget, 0.98f);  // only the multi-object map has it here
   w.target(w.o, 0.75f);
   w.multi(w.o, LockWorld::kTarget, 0.72f);  // both, with lower confidences
@@ -177,8 +177,7 @@ TEST(TargetLocker, CentreIsTheWeightedMeanOfTheNeighbourhood) {
   EXPECT_EQ(l->peak, (core::CellIndex{50, 50}));
   const auto& g = w.m.geometry;
   const Eigen::Vector2d expected =
-      (0.9 * g.position({50, 50}) + 0.8 * g.position({50, 52}) + 0.8 * g.position({50, 54})) /
-      2.5;
+      (0.9 * g.position({50, 50}) + 0.8 * g.position({50, 52}) + 0.8 * g.position({50, 54})) / 2.5;
   EXPECT_LT((l->centre_m - expected).norm(), 1e-6);
   EXPECT_EQ(l->cells_m.size(), 3u);
 }

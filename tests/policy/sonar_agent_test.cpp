@@ -88,8 +88,7 @@ TEST(SonarAgent, TurnsRoundForAnObjectBehindItAndGoesRoundAnObstacle) {
   room.rooms[0].type = sim::RoomType::kBedroom;
   room.objects.push_back(sim::test::boxObject(1, "bed", {1.2, 2.5, 0.3}, {2.0, 1.6, 0.6}));
   // A wardrobe-sized block between the start and the bed.
-  room.objects.push_back(
-      sim::test::boxObject(2, "cabinet", {3.6, 2.5, 0.9}, {0.6, 2.0, 1.8}));
+  room.objects.push_back(sim::test::boxObject(2, "cabinet", {3.6, 2.5, 0.9}, {0.6, 2.0, 1.8}));
   core::Pose2 start;
   start.position_m = {6.5, 2.5};
   start.yaw_rad = 0.0;  // facing away from the bed

@@ -122,10 +122,9 @@ std::string tableMarkdown(const nlohmann::json& table) {
     md << "| " << r["name"].get<std::string>() << " | " << mark("STL") << " | " << mark("MOL")
        << " | " << mark("TPM") << " | " << mark("VM") << " | " << pct(r["success"].get<double>())
        << " | " << interval(r["success_ci"]) << " | " << pct(r["spl"].get<double>()) << " | "
-       << interval(r["spl_ci"]) << " | " << pct(r["soft_spl"].get<double>()) << " | "
-       << dts.str() << " | " << delta("delta_success_vs_full") << " | "
-       << delta("delta_spl_vs_full") << " | " << paper("paper_success") << " | "
-       << paper("paper_spl") << " |\n";
+       << interval(r["spl_ci"]) << " | " << pct(r["soft_spl"].get<double>()) << " | " << dts.str()
+       << " | " << delta("delta_success_vs_full") << " | " << delta("delta_spl_vs_full") << " | "
+       << paper("paper_success") << " | " << paper("paper_spl") << " |\n";
   }
   md << "\nFailure reasons per row:\n\n| row | reasons |\n|---|---|\n";
   for (const auto& r : table["rows"]) {
@@ -403,8 +402,8 @@ void addDemoCommand(CLI::App& app, Action& action) {
         }
       }
       if (!reused) {
-        std::cerr << "demo: generating house " << spec.house_seeds[0] << " and "
-                  << o->episodes << " episodes\n";
+        std::cerr << "demo: generating house " << spec.house_seeds[0] << " and " << o->episodes
+                  << " episodes\n";
         ds = eval::makeSplit(spec, o->out, {});
         eval::saveDataset(ds, dataset_path);
         ds = eval::loadDataset(dataset_path);

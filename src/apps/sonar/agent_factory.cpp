@@ -33,9 +33,9 @@ eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   const perception::SimulatedDetectorConfig detector = perception::detectorPreset(o.detector);
-  const bool needs_tpm =
-      config.exploration == policy::Exploration::kDar && config.components.tpm;
-  const std::string checkpoint = o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
+  const bool needs_tpm = config.exploration == policy::Exploration::kDar && config.components.tpm;
+  const std::string checkpoint =
+      o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
   // Load once now so a bad checkpoint fails before any episode runs; each worker loads its own
   // copy (one libtorch thread each).
   if (needs_tpm) prediction::TargetPredictor check(checkpoint, 1);

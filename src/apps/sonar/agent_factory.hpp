@@ -10,7 +10,7 @@ namespace sonar::apps {
 
 /// Which agent `sonar eval`, `sonar ablate` and `sonar bench step` build, and with what.
 struct AgentOptions {
-  std::string agent = "sonar";  ///< sonar, frontier, oracle or random.
+  std::string agent = "sonar";        ///< sonar, frontier, oracle or random.
   std::vector<std::string> disabled;  ///< STL, MOL, TPM, VM (sonar only).
   std::string detector = "default";   ///< Simulated detector preset.
   std::string tpm_checkpoint;         ///< Empty: the committed models/tpm/tpm.pt.

@@ -38,7 +38,10 @@ class EpisodeRecorder : public eval::EpisodeObserver {
   EpisodeRecorder(const RecorderOptions& options, std::shared_ptr<RecorderStats> stats,
                   const eval::Episode& episode, std::shared_ptr<const sim::Scene> scene,
                   const sim::NavGrid& grid)
-      : options_(options), stats_(std::move(stats)), episode_(episode), scene_(std::move(scene)),
+      : options_(options),
+        stats_(std::move(stats)),
+        episode_(episode),
+        scene_(std::move(scene)),
         grid_(grid) {
     const auto t0 = Clock::now();
     fs::create_directories(fs::path(options_.out_dir) / "videos");
@@ -100,9 +103,9 @@ class EpisodeRecorder : public eval::EpisodeObserver {
     const sim::TopdownConfig tc;
     cv::Mat img = sim::drawTopdown(*scene_, grid_, tc);
     sim::drawTrajectory(img, *scene_, tc, trail, result.scores.success);
-    sim::writePng(img, (fs::path(options_.out_dir) / "trajectories" /
-                        (episode_.episode_id + ".png"))
-                           .string());
+    sim::writePng(
+        img,
+        (fs::path(options_.out_dir) / "trajectories" / (episode_.episode_id + ".png")).string());
     if (options_.key_panels) {
       fs::create_directories(fs::path(options_.out_dir) / "panels");
       for (const auto& [name, panel] : {std::pair<const char*, const cv::Mat*>{"low_sci", &low_},
@@ -151,11 +154,11 @@ class EpisodeRecorder : public eval::EpisodeObserver {
 eval::ObserverFactory makeRecorder(const RecorderOptions& options,
                                    std::shared_ptr<RecorderStats> stats) {
   if (options.mode == VideoMode::kNone) return {};
-  return [options, stats](const eval::Episode& episode,
-                          const std::shared_ptr<const sim::Scene>& scene,
-                          const sim::NavGrid& grid) -> std::unique_ptr<eval::EpisodeObserver> {
-    return std::make_unique<EpisodeRecorder>(options, stats, episode, scene, grid);
-  };
+  return
+      [options, stats](const eval::Episode& episode, const std::shared_ptr<const sim::Scene>& scene,
+                       const sim::NavGrid& grid) -> std::unique_ptr<eval::EpisodeObserver> {
+        return std::make_unique<EpisodeRecorder>(options, stats, episode, scene, grid);
+      };
 }
 
 }  // namespace sonar::apps

@@ -11,13 +11,13 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/geometry.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
-#include "apps/sonar/agent_factory.hpp"
 #include "sonar/core/statistics.hpp"
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/mapping/fusion_map_builder.hpp"
@@ -39,9 +39,7 @@ namespace fs = std::filesystem;
 
 perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
-std::string defaultTpmCheckpoint() {
-  return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt";
-}
+std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
 
 namespace {
 

@@ -62,8 +62,9 @@ img.thumb{width:120px;border:1px solid #ccc}
 std::string summaryHtml(const nlohmann::json& s, std::vector<EpisodeResult> results,
                         const std::string& out_dir) {
   namespace fs = std::filesystem;
-  std::sort(results.begin(), results.end(),
-            [](const EpisodeResult& a, const EpisodeResult& b) { return a.episode_id < b.episode_id; });
+  std::sort(results.begin(), results.end(), [](const EpisodeResult& a, const EpisodeResult& b) {
+    return a.episode_id < b.episode_id;
+  });
   std::ostringstream h;
   const std::string agent = s.value("agent", std::string("?"));
   std::string disabled;
@@ -77,15 +78,16 @@ std::string summaryHtml(const nlohmann::json& s, std::vector<EpisodeResult> resu
   h << "<h1>ObjectNav evaluation: agent <code>" << escape(agent) << "</code>"
     << (disabled.empty() ? "" : " without " + escape(disabled)) << "</h1>\n";
   h << "<p class=\"small\">" << s.value("episodes", 0) << " episodes"
-    << (s.value("complete", true) ? "" : " (run incomplete)") << ", seed "
-    << s.value("seed", 0) << ", step limit " << s.value("max_steps", 0)
+    << (s.value("complete", true) ? "" : " (run incomplete)") << ", seed " << s.value("seed", 0)
+    << ", step limit " << s.value("max_steps", 0)
     << ". Intervals are 95 % (Wilson for SR, normal for SPL).</p>\n";
   h << "<div class=\"cards\">";
   auto card = [&](const char* name, const std::string& value, const std::string& sub) {
     h << "<div class=\"card\">" << name << "<b>" << value << "</b><span class=\"small\">" << sub
       << "</span></div>";
   };
-  card("Success rate", pct(s.value("success", 0.0)) + " %", ci(s.value("success_ci", nlohmann::json())));
+  card("Success rate", pct(s.value("success", 0.0)) + " %",
+       ci(s.value("success_ci", nlohmann::json())));
   card("SPL", pct(s.value("spl", 0.0)) + " %", ci(s.value("spl_ci", nlohmann::json())));
   card("SoftSPL", pct(s.value("soft_spl", 0.0)) + " %", "");
   card("Distance to success", fixed(s.value("dts", 0.0), 2) + " m", "mean DTS");
@@ -129,14 +131,14 @@ std::string summaryHtml(const nlohmann::json& s, std::vector<EpisodeResult> resu
     h << "<tr><td>" << escape(r.episode_id) << "</td><td>" << escape(r.object_category)
       << "</td><td class=\"" << (r.scores.success ? "ok" : "fail") << "\">"
       << escape(r.failure_reason) << "</td><td class=\"num\">" << fixed(r.scores.spl, 3)
-      << "</td><td class=\"num\">" << fixed(r.scores.dts, 2) << "</td><td class=\"num\">"
-      << r.steps << "</td><td class=\"num\">" << fixed(r.geodesic_start_m, 2) << "</td><td>"
-      << escape(info) << "</td><td>"
-      << (has_video ? "<a href=\"" + escape(video) + "\">mp4</a>" : std::string("–"))
+      << "</td><td class=\"num\">" << fixed(r.scores.dts, 2) << "</td><td class=\"num\">" << r.steps
+      << "</td><td class=\"num\">" << fixed(r.geodesic_start_m, 2) << "</td><td>" << escape(info)
+      << "</td><td>" << (has_video ? "<a href=\"" + escape(video) + "\">mp4</a>" : std::string("–"))
       << "</td><td>"
-      << (has_traj ? "<a href=\"" + escape(traj) + "\"><img class=\"thumb\" loading=\"lazy\" src=\"" +
-                         escape(traj) + "\" alt=\"trajectory of " + escape(r.episode_id) + "\"></a>"
-                   : std::string("–"))
+      << (has_traj
+              ? "<a href=\"" + escape(traj) + "\"><img class=\"thumb\" loading=\"lazy\" src=\"" +
+                    escape(traj) + "\" alt=\"trajectory of " + escape(r.episode_id) + "\"></a>"
+              : std::string("–"))
       << "</td></tr>\n";
   }
   h << "</table>\n</body></html>\n";

@@ -144,7 +144,7 @@ void FusionMapBuilder::updateExplored(const core::Observation& obs, const core::
 }
 
 std::pair<float, float> FusionMapBuilder::maskDepthRange(const core::Observation& obs,
-                                                        const core::Detection& det) const {
+                                                         const core::Detection& det) const {
   constexpr float kAll = std::numeric_limits<float>::infinity();
   if (!(config_.semantic_depth_bin_m > 0.0)) return {-kAll, kAll};
   // Histogram of the mask's depths; keep the run of occupied bins around the fullest one. A
@@ -245,7 +245,7 @@ int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
 }
 
 double FusionMapBuilder::computeSci(const core::Observation& obs, const core::Pose2& pose,
-                                     int* valid_pixels) const {
+                                    int* valid_pixels) const {
   // SCI (paper §3.4 item 3): over the pixels of the current view, the share whose map cell has
   // a label with CMap_multi > 0.6.
   const int stride = std::max(1, config_.depth_stride_px);

@@ -21,19 +21,19 @@ struct FusionMapConfig {
   double obstacle_min_height_m =
       0.10;  ///< Depth points in [min, max] above the floor are obstacles.
   double obstacle_max_height_m = 1.00;
-  int depth_stride_px = 2;                      ///< Back-project every n-th pixel in x and y.
+  int depth_stride_px = 2;            ///< Back-project every n-th pixel in x and y.
   bool near_clip_is_obstacle = true;  ///< Depth clipped at min range marks an obstacle there.
   /// Mask depth filter: a detection's pixels are projected only within the run of occupied
   /// depth-histogram bins (this wide) around the fullest bin; 0 turns the filter off.
   double semantic_depth_bin_m = 0.25;
   double semantic_depth_min_bin_fraction = 0.02;  ///< Bins under this share of pixels are gaps.
-  double collision_mark_distance_m = 0.35;      ///< A collision marks cells this far ahead ...
-  double collision_mark_half_angle_deg = 15.0;  ///< ... over this half-angle.
-  double explored_ray_step_deg = 0.5;           ///< Angular spacing of explored-map rays.
-  int min_frontier_cells = 5;                   ///< Smaller frontiers are dropped.
-  double value_max_range_m = 5.0;               ///< d_max of Algorithm 2.
-  double value_ray_step_deg = 0.5;              ///< Angular spacing of value-map rays.
-  double sci_confidence = 0.6;                  ///< SCI counts CMap_multi > this (paper).
+  double collision_mark_distance_m = 0.35;        ///< A collision marks cells this far ahead ...
+  double collision_mark_half_angle_deg = 15.0;    ///< ... over this half-angle.
+  double explored_ray_step_deg = 0.5;             ///< Angular spacing of explored-map rays.
+  int min_frontier_cells = 5;                     ///< Smaller frontiers are dropped.
+  double value_max_range_m = 5.0;                 ///< d_max of Algorithm 2.
+  double value_ray_step_deg = 0.5;                ///< Angular spacing of value-map rays.
+  double sci_confidence = 0.6;                    ///< SCI counts CMap_multi > this (paper).
   double sci_dense = 0.6;  ///< SCI > dense: dense; >= sparse: moderate; else sparse.
   double sci_sparse = 0.3;
 };

@@ -49,8 +49,7 @@ bool GreedyLocalPlanner::leftIsFreer(const core::ImageF32& depth) const {
 core::Action GreedyLocalPlanner::next(const LocalPlannerInput& in) {
   const Eigen::Vector2d d = in.waypoint_m - in.pose.position_m;
   const double bearing = core::wrapAngle(std::atan2(d.y(), d.x()) - in.pose.yaw_rad);
-  const bool clear =
-      in.depth == nullptr || blockingPoints(*in.depth) < config_.min_blocking_points;
+  const bool clear = in.depth == nullptr || blockingPoints(*in.depth) < config_.min_blocking_points;
   const auto escape = escape_left_ ? core::Action::kTurnLeft : core::Action::kTurnRight;
   if (escape_turns_ > 0) {
     // Recovering from a blocked step: take the first clear heading that still leads roughly

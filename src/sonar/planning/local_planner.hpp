@@ -32,11 +32,11 @@ struct GreedyLocalPlannerConfig {
   double turn_tolerance_deg = 15.0;  ///< Move forward when the waypoint is within this bearing.
   double step_m = 0.25;              ///< Forward step length.
   double body_radius_m = 0.18;
-  double clearance_margin_m = 0.05;  ///< Extra clearance beyond the body for the depth check.
+  double clearance_margin_m = 0.05;     ///< Extra clearance beyond the body for the depth check.
   double obstacle_min_height_m = 0.10;  ///< Depth points in this height band block the step
   double obstacle_max_height_m = 1.00;  ///< (the map builder's obstacle band).
   int depth_stride_px = 4;
-  int min_blocking_points = 3;  ///< This many points in the swept corridor block the step.
+  int min_blocking_points = 3;         ///< This many points in the swept corridor block the step.
   double escape_tolerance_deg = 60.0;  ///< After a block, step on when clear within this bearing.
   int max_escape_turns = 6;            ///< Turns in one escape before the normal rule resumes.
 };

@@ -20,11 +20,13 @@ Components componentsWithout(const std::vector<std::string>& disabled, const std
     } else if (name == "VM") {
       c.vm = false;
     } else {
-      throw core::InputError(flag, "", "unknown component '" + name + "' (expected STL, MOL, TPM or VM)");
+      throw core::InputError(flag, "",
+                             "unknown component '" + name + "' (expected STL, MOL, TPM or VM)");
     }
   }
   if (!c.stl && !c.mol)
-    throw core::InputError(flag, "", "disabling both STL and MOL leaves no map to lock a target with");
+    throw core::InputError(flag, "",
+                           "disabling both STL and MOL leaves no map to lock a target with");
   if (!c.tpm && !c.vm)
     throw core::InputError(flag, "",
                            "disabling both TPM and VM leaves nothing to score frontiers with "

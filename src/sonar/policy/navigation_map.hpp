@@ -18,7 +18,7 @@ struct NavigationMapConfig {
   double unknown_cost = 1.0;        ///< Unknown cells are optimistic: traversable at this cost.
   double near_obstacle_cost = 2.0;  ///< Cost of free cells within near_obstacle_m of inflation ...
   double near_obstacle_m = 0.15;    ///< ... to keep paths off walls.
-  double margin_m = 1.5;  ///< The grid covers every mapped cell plus this margin.
+  double margin_m = 1.5;            ///< The grid covers every mapped cell plus this margin.
 };
 
 /// A planning grid over the mapped part of the fusion maps: one planning cell covers

@@ -203,10 +203,11 @@ void SonarAgent::updateLock(const core::Observation& obs, const perception::Dete
   if (std::abs(bearing) > half_fov || obs.depth.empty()) return;
   // Counts as a miss only if the line of sight to the lock is open: the depth column toward
   // it reaches at least as far as the lock (less a margin).
-  const int col = std::clamp(static_cast<int>(k.cx - k.fx * std::tan(bearing)), 0,
-                             obs.depth.width - 1);
+  const int col =
+      std::clamp(static_cast<int>(k.cx - k.fx * std::tan(bearing)), 0, obs.depth.width - 1);
   float reach = 0.0f;
-  for (int row = 0; row < obs.depth.height; row += 4) reach = std::max(reach, obs.depth.at(row, col));
+  for (int row = 0; row < obs.depth.height; row += 4)
+    reach = std::max(reach, obs.depth.at(row, col));
   if (reach + 0.3 < distance * std::cos(bearing)) return;
   if (++lock_misses_ >= config_.false_lock_misses) rejectLock("not seen when approached");
 }
@@ -334,7 +335,8 @@ core::Action SonarAgent::followPath(const core::Observation& obs, const core::Po
   }
   *failed = false;
   for (const auto& c : plan.path) trace_.path_m.push_back(g.position(c));
-  const core::CellIndex wp = planning::waypointAlong(nav_.grid, plan.path, config_.waypoint_distance_m);
+  const core::CellIndex wp =
+      planning::waypointAlong(nav_.grid, plan.path, config_.waypoint_distance_m);
   const Eigen::Vector2d wp_m = plan.path.size() > 1 ? g.position(wp) : goal_m;
   trace_.waypoint_m = wp_m;
   planning::LocalPlannerInput in;

@@ -39,27 +39,27 @@ struct SonarAgentConfig {
   Components components;
   Exploration exploration = Exploration::kDar;
 
-  int initial_spin_turns = 12;       ///< Look around once (30° x 12) before planning.
-  int rechoose_interval_steps = 20;  ///< Re-run the frontier choice at least this often.
-  double goal_reached_m = 0.5;       ///< An exploration goal this close is reached.
-  double still_frontier_m = 0.3;     ///< A goal with no frontier cell this close is stale.
-  double waypoint_distance_m = 1.0;  ///< Paper §3.5: the local target 1 m along the path.
-  int goal_failures_to_blacklist = 2;  ///< Planning failures before a goal is blacklisted.
-  double blacklist_radius_m = 0.5;     ///< Frontier cells this close to a blacklisted goal drop.
-  int no_progress_steps = 30;  ///< No approach to the goal in this many steps: a failure.
-  int max_approach_steps = 150;  ///< A lock not reached in this many steps is rejected.
+  int initial_spin_turns = 12;          ///< Look around once (30° x 12) before planning.
+  int rechoose_interval_steps = 20;     ///< Re-run the frontier choice at least this often.
+  double goal_reached_m = 0.5;          ///< An exploration goal this close is reached.
+  double still_frontier_m = 0.3;        ///< A goal with no frontier cell this close is stale.
+  double waypoint_distance_m = 1.0;     ///< Paper §3.5: the local target 1 m along the path.
+  int goal_failures_to_blacklist = 2;   ///< Planning failures before a goal is blacklisted.
+  double blacklist_radius_m = 0.5;      ///< Frontier cells this close to a blacklisted goal drop.
+  int no_progress_steps = 30;           ///< No approach to the goal in this many steps: a failure.
+  int max_approach_steps = 150;         ///< A lock not reached in this many steps is rejected.
   int no_frontier_patience_steps = 12;  ///< Turn in place this long before giving up (STOP).
 
   double stop_distance_m = 0.8;  ///< STOP when the lock's cells are this close and in view.
   double closest_point_max_distance_m = 1.0;  ///< At the closest reachable point, stop only
                                               ///< this near the lock; farther, reject it.
-  double verify_distance_m = 2.0;  ///< Within this range the target must show in the frame:
-  double verify_confidence = 0.65;  ///< a detection of the target at this confidence ...
-  double verify_bearing_deg = 10.0;  ///< ... whose box spans the lock's bearing (+- this);
-  int false_lock_misses = 3;         ///< this many in-view frames without one reject it
+  double verify_distance_m = 2.0;      ///< Within this range the target must show in the frame:
+  double verify_confidence = 0.65;     ///< a detection of the target at this confidence ...
+  double verify_bearing_deg = 10.0;    ///< ... whose box spans the lock's bearing (+- this);
+  int false_lock_misses = 3;           ///< this many in-view frames without one reject it
   double verify_min_distance_m = 1.0;  ///< (frames nearer than this, where a low object can
                                        ///< be under the view, do not count).
-  double reject_radius_m = 0.75;     ///< Cells this close to a rejected lock never lock again.
+  double reject_radius_m = 0.75;       ///< Cells this close to a rejected lock never lock again.
 };
 
 /// What the agent did in the last step, for panels, benchmarks and tests.
@@ -70,7 +70,7 @@ struct StepTrace {
   bool locked = false;
   bool lock_confirmed = false;
   std::optional<TargetLock> lock;
-  std::optional<Eigen::Vector2d> goal_m;        ///< Exploration goal or the lock's final goal.
+  std::optional<Eigen::Vector2d> goal_m;  ///< Exploration goal or the lock's final goal.
   std::optional<Eigen::Vector2d> waypoint_m;
   std::vector<Eigen::Vector2d> path_m;
   // Wall time of each part of the step [ms].
@@ -162,7 +162,7 @@ class SonarAgent : public Agent {
   int lock_misses_ = 0;
   float lock_best_cost_ = 0.0f;  // smallest path cost to the lock's goal so far
   int lock_best_step_ = 0;
-  int lock_step_ = 0;  // when the current lock was acquired
+  int lock_step_ = 0;                   // when the current lock was acquired
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   int no_frontier_steps_ = 0;
   bool second_chance_used_ = false;

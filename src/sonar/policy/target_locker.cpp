@@ -6,7 +6,8 @@
 namespace sonar::policy {
 
 bool TargetLocker::triggers(const mapping::FusionMaps& m, int target, int r, int c) const {
-  if (components_.stl) return m.target_semantic(r, c) && m.target_confidence(r, c) > config_.lock_confidence;
+  if (components_.stl)
+    return m.target_semantic(r, c) && m.target_confidence(r, c) > config_.lock_confidence;
   return m.multi_label(r, c) == target && m.multi_confidence(r, c) > config_.lock_confidence;
 }
 

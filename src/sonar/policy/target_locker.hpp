@@ -11,7 +11,7 @@
 namespace sonar::policy {
 
 struct TargetLockerConfig {
-  double lock_confidence = 0.7;        ///< A cell with CMap_target > this locks (paper §3.4.6).
+  double lock_confidence = 0.7;         ///< A cell with CMap_target > this locks (paper §3.4.6).
   double neighbourhood_radius_m = 0.3;  ///< Cells around the CMap_fusion peak for the centre.
 };
 

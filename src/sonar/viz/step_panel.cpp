@@ -71,8 +71,8 @@ cv::Mat fit(const cv::Mat& img, int w, int h) {
 
 void drawAgent(cv::Mat& tile, const TileFrame& f, const core::Pose2& pose) {
   const cv::Point c = f(pose.position_m);
-  const Eigen::Vector2d tip = pose.position_m + 0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad),
-                                                                      std::sin(pose.yaw_rad));
+  const Eigen::Vector2d tip =
+      pose.position_m + 0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
   cv::arrowedLine(tile, c, f(tip), {255, 160, 0}, 2, cv::LINE_AA, 0, 0.4);
   cv::circle(tile, c, 4, {255, 160, 0}, -1, cv::LINE_AA);
 }
@@ -132,7 +132,6 @@ cv::Mat drawStepPanel(const PanelInput& in) {
     line(buf);
     line("lock: " + in.lock_state);
     y += 10;
-
   }
   if (!in.builder) return panel;
 
@@ -161,7 +160,8 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   // 2: multi-object semantic map.
   cv::Mat sem = sampleTile(crop, [&](int r, int c) {
     const int l = maps.multi_label(r, c);
-    if (l == mapping::kNoLabel) return maps.explored(r, c) ? cv::Vec3b(70, 70, 70) : cv::Vec3b(30, 30, 30);
+    if (l == mapping::kNoLabel)
+      return maps.explored(r, c) ? cv::Vec3b(70, 70, 70) : cv::Vec3b(30, 30, 30);
     const cv::Scalar col = labelColor(l);
     const double a = 0.35 + 0.65 * maps.multi_confidence(r, c);
     return cv::Vec3b(static_cast<uchar>(a * col[0]), static_cast<uchar>(a * col[1]),
@@ -187,8 +187,8 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   cv::Mat dist(kTile, kTile, CV_8UC1, cv::Scalar(0));
   if (!in.predicted_m.empty()) {
     const double s = static_cast<double>(crop.width) / kTile * maps.geometry.resolution();
-    const Eigen::Vector2d corner = maps.geometry.origin() +
-                                   Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
+    const Eigen::Vector2d corner =
+        maps.geometry.origin() + Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
     const double extent = s * kTile;
     for (int r = 0; r < kTile; ++r) {
       for (int c = 0; c < kTile; ++c) {

@@ -57,9 +57,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   // The extension stays .mp4 so the backend picks the container.
   impl_->temp_path = path + ".partial.mp4";
   impl_->size = {width, height};
-  impl_->open = impl_->writer.open(impl_->temp_path, cv::CAP_FFMPEG,
-                                   cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
-                                   impl_->size, true);
+  impl_->open =
+      impl_->writer.open(impl_->temp_path, cv::CAP_FFMPEG,
+                         cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, impl_->size, true);
   if (!impl_->open) throw core::InputError(path, "", "cannot open an MP4 video for writing");
   impl_->encoder = std::thread([this] { impl_->run(); });
 }
