@@ -67,10 +67,16 @@ Outcome run(SonarAgent& agent, const sim::Scene& scene, const core::Pose2& start
   return out;
 }
 
-TEST(SonarAgent, WalksToAVisibleObjectAndStopsAtAViewPoint) {
+/// An 8 m x 5 m bathroom with a toilet against the far wall, in view from x = 1 m.
+sim::Scene bathroomWithToilet() {
   sim::Scene room = sim::test::boxRoom(8.0, 5.0);
   room.rooms[0].type = sim::RoomType::kBathroom;
   room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
+  return room;
+}
+
+TEST(SonarAgent, WalksToAVisibleObjectAndStopsAtAViewPoint) {
+  const sim::Scene room = bathroomWithToilet();
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
   start.yaw_rad = 0.0;
@@ -99,9 +105,7 @@ TEST(SonarAgent, TurnsRoundForAnObjectBehindItAndGoesRoundAnObstacle) {
 }
 
 TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {
-  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
+  const sim::Scene room = bathroomWithToilet();
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
   auto a = makeAgent({});
@@ -114,9 +118,7 @@ TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {
 }
 
 TEST(SonarAgent, DisablingVmNeverAsksTheVlmAndKeepsTheValueMapEmpty) {
-  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
+  const sim::Scene room = bathroomWithToilet();
   SonarAgentConfig config;
   config.components.vm = false;
   auto agent = makeAgent(config);
