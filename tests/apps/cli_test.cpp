@@ -354,6 +354,19 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(c.status, 2);
   EXPECT_EQ(lines(c.err), 1) << c.err;
   EXPECT_NE(c.err.find("bad.pt"), std::string::npos) << c.err;
+  std::ofstream(dir + "/bad.yaml") << "dar:\n  epsilonn: 1\n";
+  const CliRun e = run("eval --dataset " + ds + " --agent sonar --config " + dir +
+                       "/bad.yaml --out " + dir + "/o");
+  EXPECT_EQ(e.status, 2);
+  EXPECT_EQ(e.err, "sonar: " + dir + "/bad.yaml: dar.epsilonn: unknown setting\n");
+  // The shipped configs/sonar.yaml is a valid file of the defaults.
+  const CliRun f = run("eval --dataset " + ds + " --agent sonar --episodes 1 --max-steps 5 "
+                       "--no-progress --config " + std::string(SONAR_SOURCE_DIR) +
+                       "/configs/sonar.yaml --out " + dir + "/cfg");
+  EXPECT_EQ(f.status, 0) << f.err;
+  std::ifstream summary(dir + "/cfg/summary.json");
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(summary)["agent_config"]["dar"]["epsilon"].get<double>(),
+                   0.5);
   const CliRun d = run("ablate --dataset " + ds + " --rows full,nonsense --out " + dir + "/t");
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("nonsense"), std::string::npos) << d.err;

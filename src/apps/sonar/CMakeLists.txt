@@ -1,5 +1,6 @@
 add_executable(sonar
   agent_commands.cpp
+  agent_config_io.cpp
   agent_factory.cpp
   episode_recorder.cpp
   eval_commands.cpp
@@ -11,4 +12,4 @@ add_executable(sonar
   scene_commands.cpp)
 target_link_libraries(sonar PRIVATE sonar::eval sonar::perception sonar::mapping sonar::prediction sonar::viz sonar::sim CLI11::CLI11 sonar_warnings)
 target_compile_definitions(sonar PRIVATE SONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sonar PRIVATE opencv_imgproc)
+target_link_libraries(sonar PRIVATE opencv_imgproc yaml-cpp)

@@ -14,6 +14,7 @@
 
 #include <unistd.h>
 
+#include "apps/sonar/agent_config_io.hpp"
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "apps/sonar/episode_recorder.hpp"
@@ -157,7 +158,7 @@ std::map<std::string, std::map<std::string, double>> perEpisode(const std::strin
 
 void addAgentCommands(CLI::App& app, Action& action) {
   struct AblateOptions {
-    std::string dataset, out, rows, detector = "default", tpm;
+    std::string dataset, out, rows, detector = "default", tpm, config;
     int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
@@ -173,6 +174,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
   ab->add_option("--rows", o->rows, "Comma list of rows to run (default: all)");
   ab->add_option("--detector", o->detector, "Simulated detector preset");
   ab->add_option("--tpm", o->tpm, "TPM checkpoint");
+  ab->add_option("--config", o->config, "YAML overrides of the agent config");
   ab->add_flag("--resume", o->resume, "Keep finished episodes of each row in --out");
   ab->add_flag("--no-progress", o->no_progress, "No progress line");
   ab->add_option("--out", o->out, "Output folder: one folder per row, table.json, table.md")
@@ -197,13 +199,18 @@ void addAgentCommands(CLI::App& app, Action& action) {
       }
       // Check every row's agent before running any.
       std::vector<eval::AgentFactory> factories;
+      std::vector<nlohmann::json> configs;
       for (const auto& r : rows) {
         AgentOptions a;
         a.agent = r.agent;
         a.disabled = r.disabled;
         a.detector = o->detector;
         a.tpm_checkpoint = o->tpm;
+        a.config_file = o->config;
         factories.push_back(makeAgentFactory(a));
+        configs.push_back(r.agent == "sonar" || r.agent == "frontier"
+                              ? agentConfigJson(sonarAgentConfig(a))
+                              : nlohmann::json());
       }
       const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       std::signal(SIGINT, onAblateInterrupt);
@@ -228,6 +235,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
         config.seed = o->seed;
         config.resume = o->resume;
         config.progress = !o->no_progress;
+        config.agent_config = configs[i];
         std::cerr << "ablate: row " << (i + 1) << "/" << rows.size() << " " << r.name << "\n";
         const auto outcome = eval::runEvaluation(ds, factories[i], config);
         if (outcome.interrupted) {
@@ -241,6 +249,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
           row["paper_spl"] = r.paper_spl;
         }
         row.erase("per_category");
+        row.erase("agent_config");
         episodes = row["episodes"].get<int>();
         results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl");
         table["rows"].push_back(row);
@@ -265,7 +274,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
 
 void addStepBench(CLI::App& bench, Action& action) {
   struct StepOptions {
-    std::string dataset, out;
+    std::string dataset, out, config;
     int episodes = 6, max_steps = 200;
   };
   auto o = std::make_shared<StepOptions>();
@@ -275,6 +284,7 @@ void addStepBench(CLI::App& bench, Action& action) {
                  "Episodes (.json.gz); default: 3 episodes in each of train houses 1-2");
   st->add_option("--episodes", o->episodes, "Episodes to run");
   st->add_option("--max-steps", o->max_steps, "Step limit per episode");
+  st->add_option("--config", o->config, "YAML overrides of the agent config");
   st->add_option("--out", o->out, "Also write the JSON here");
   st->callback([o, &action] {
     action = [o] {
@@ -296,6 +306,7 @@ void addStepBench(CLI::App& bench, Action& action) {
       }
       // One core: one renderer thread (timed apart), one libtorch thread.
       AgentOptions agent_options;
+      agent_options.config_file = o->config;
       const eval::AgentFactory factory = makeAgentFactory(agent_options);
       sim::SimulatorConfig sim_config;
       sim_config.renderer.threads = 1;

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "apps/sonar/agent_config_io.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/perception/simulated_detector.hpp"
@@ -15,6 +16,7 @@ perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
   policy::SonarAgentConfig config;
+  if (!o.config_file.empty()) applyAgentConfigFile(o.config_file, config);
   config.components = policy::componentsWithout(o.disabled, "--disable");
   if (o.agent == "frontier") config.exploration = policy::Exploration::kNearestFrontier;
   return config;

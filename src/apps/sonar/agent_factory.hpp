@@ -14,6 +14,7 @@ struct AgentOptions {
   std::vector<std::string> disabled;  ///< STL, MOL, TPM, VM (sonar only).
   std::string detector = "default";   ///< Simulated detector preset.
   std::string tpm_checkpoint;         ///< Empty: the committed models/tpm/tpm.pt.
+  std::string config_file;            ///< YAML overrides of the agent config (may be empty).
 };
 
 /// The agent configuration those options give (SONAR's defaults plus the switches).

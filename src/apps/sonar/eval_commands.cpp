@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "apps/sonar/agent_config_io.hpp"
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "apps/sonar/episode_recorder.hpp"
@@ -63,7 +64,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
   });
 
   struct EvalOptions {
-    std::string dataset, agent = "sonar", disable, out, detector = "default", tpm, video = "none";
+    std::string dataset, agent = "sonar", disable, out, detector = "default", tpm, video = "none",
+                config;
     int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
@@ -77,6 +79,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
                  "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
   ev->add_option("--detector", eo->detector, "Simulated detector preset: default or clean");
   ev->add_option("--tpm", eo->tpm, "TPM checkpoint (default: models/tpm/tpm.pt)");
+  ev->add_option("--config", eo->config, "YAML overrides of the agent config (configs/sonar.yaml)");
   ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
   ev->add_option("--video", eo->video,
                  "none, failures or all: OUT/videos/<id>.mp4 and OUT/trajectories/<id>.png");
@@ -105,7 +108,10 @@ void addEvalCommands(CLI::App& app, Action& action) {
       agent.disabled = config.disabled;
       agent.detector = eo->detector;
       agent.tpm_checkpoint = eo->tpm;
+      agent.config_file = eo->config;
       const auto factory = makeAgentFactory(agent);
+      if (agent.agent == "sonar" || agent.agent == "frontier")
+        config.agent_config = agentConfigJson(sonarAgentConfig(agent));
       RecorderOptions recorder;
       recorder.mode = videoModeFromName(eo->video, "--video");
       recorder.out_dir = eo->out;

@@ -290,6 +290,7 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   outcome.summary["seed"] = config.seed;
   outcome.summary["max_steps"] = config.max_steps;
   outcome.summary["dataset_info"] = dataset.info;
+  if (!config.agent_config.is_null()) outcome.summary["agent_config"] = config.agent_config;
   core::writeFileAtomic((fs::path(config.out_dir) / "summary.json").string(),
                         outcome.summary.dump(2) + "\n");
   core::writeFileAtomic((fs::path(config.out_dir) / "summary.md").string(),

@@ -59,6 +59,7 @@ struct RunnerConfig {
   int stuck_window_steps = 100;      ///< Timed-out episodes that moved less than
   double stuck_radius_m = 0.5;       ///< this far over the last window count as "stuck".
   ObserverFactory observer;          ///< Optional per-episode observer (videos).
+  nlohmann::json agent_config;       ///< Echoed into summary.json as `agent_config` if set.
 };
 
 struct RunOutcome {

@@ -1,0 +1,133 @@
+#include "apps/sonar/agent_config_io.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <variant>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "sonar/core/error.hpp"
+
+namespace sonar::apps {
+
+namespace {
+
+using Field = std::variant<double*, int*, bool*>;
+struct Param {
+  std::string path;  // "dar.epsilon"
+  Field field;
+};
+
+/// The agent's tunables by key path; one table serves reading and echoing.
+std::vector<Param> params(policy::SonarAgentConfig& c) {
+  return {
+      {"dar.epsilon", &c.dar.epsilon},
+      {"lock.lock_confidence", &c.lock.lock_confidence},
+      {"lock.neighbourhood_radius_m", &c.lock.neighbourhood_radius_m},
+      {"initial_spin_turns", &c.initial_spin_turns},
+      {"rechoose_interval_steps", &c.rechoose_interval_steps},
+      {"goal_reached_m", &c.goal_reached_m},
+      {"still_frontier_m", &c.still_frontier_m},
+      {"waypoint_distance_m", &c.waypoint_distance_m},
+      {"goal_failures_to_blacklist", &c.goal_failures_to_blacklist},
+      {"blacklist_radius_m", &c.blacklist_radius_m},
+      {"no_progress_steps", &c.no_progress_steps},
+      {"max_approach_steps", &c.max_approach_steps},
+      {"no_frontier_patience_steps", &c.no_frontier_patience_steps},
+      {"stop_distance_m", &c.stop_distance_m},
+      {"closest_point_max_distance_m", &c.closest_point_max_distance_m},
+      {"verify_distance_m", &c.verify_distance_m},
+      {"verify_confidence", &c.verify_confidence},
+      {"verify_bearing_deg", &c.verify_bearing_deg},
+      {"false_lock_misses", &c.false_lock_misses},
+      {"verify_min_distance_m", &c.verify_min_distance_m},
+      {"reject_radius_m", &c.reject_radius_m},
+      {"navigation.cells_per_planning_cell", &c.navigation.cells_per_planning_cell},
+      {"navigation.body_radius_m", &c.navigation.body_radius_m},
+      {"navigation.inflation_margin_m", &c.navigation.inflation_margin_m},
+      {"navigation.unknown_cost", &c.navigation.unknown_cost},
+      {"navigation.near_obstacle_cost", &c.navigation.near_obstacle_cost},
+      {"navigation.near_obstacle_m", &c.navigation.near_obstacle_m},
+      {"navigation.margin_m", &c.navigation.margin_m},
+      {"local_planner.turn_tolerance_deg", &c.local_planner.turn_tolerance_deg},
+      {"local_planner.step_m", &c.local_planner.step_m},
+      {"local_planner.body_radius_m", &c.local_planner.body_radius_m},
+      {"local_planner.clearance_margin_m", &c.local_planner.clearance_margin_m},
+      {"local_planner.obstacle_min_height_m", &c.local_planner.obstacle_min_height_m},
+      {"local_planner.obstacle_max_height_m", &c.local_planner.obstacle_max_height_m},
+      {"local_planner.min_blocking_points", &c.local_planner.min_blocking_points},
+      {"local_planner.escape_tolerance_deg", &c.local_planner.escape_tolerance_deg},
+      {"local_planner.max_escape_turns", &c.local_planner.max_escape_turns},
+      {"map.obstacle_min_height_m", &c.map.obstacle_min_height_m},
+      {"map.obstacle_max_height_m", &c.map.obstacle_max_height_m},
+      {"map.depth_stride_px", &c.map.depth_stride_px},
+      {"map.near_clip_is_obstacle", &c.map.near_clip_is_obstacle},
+      {"map.semantic_depth_bin_m", &c.map.semantic_depth_bin_m},
+      {"map.semantic_depth_min_bin_fraction", &c.map.semantic_depth_min_bin_fraction},
+      {"map.min_frontier_cells", &c.map.min_frontier_cells},
+      {"map.value_max_range_m", &c.map.value_max_range_m},
+      {"map.sci_confidence", &c.map.sci_confidence},
+      {"map.sci_dense", &c.map.sci_dense},
+      {"map.sci_sparse", &c.map.sci_sparse},
+  };
+}
+
+void walk(const YAML::Node& node, const std::string& prefix, const std::string& file,
+          std::vector<Param>& table) {
+  if (!node.IsMap()) throw core::InputError(file, prefix, "expected a map of settings");
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.as<std::string>()
+                                           : prefix + "." + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      walk(kv.second, key, file, table);
+      continue;
+    }
+    auto it = std::find_if(table.begin(), table.end(), [&](const Param& p) { return p.path == key; });
+    if (it == table.end()) throw core::InputError(file, key, "unknown setting");
+    try {
+      std::visit(
+          [&](auto* field) {
+            using T = std::remove_pointer_t<decltype(field)>;
+            *field = kv.second.as<T>();
+          },
+          it->field);
+    } catch (const YAML::Exception&) {
+      throw core::InputError(file, key, "value of the wrong type");
+    }
+  }
+}
+
+}  // namespace
+
+void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw core::InputError(path, "", "cannot read the file");
+  } catch (const YAML::Exception& e) {
+    throw core::InputError(path, "", std::string("not valid YAML: ") + e.what());
+  }
+  if (root.IsNull()) return;  // an empty file changes nothing
+  auto table = params(config);
+  walk(root, "", path, table);
+}
+
+nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
+  policy::SonarAgentConfig copy = config;
+  nlohmann::json out = nlohmann::json::object();
+  for (const Param& p : params(copy)) {
+    nlohmann::json* node = &out;
+    std::string rest = p.path;
+    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1))
+      node = &(*node)[rest.substr(0, dot)];
+    std::visit([&](auto* field) { (*node)[rest] = *field; }, p.field);
+  }
+  out["components_disabled"] = policy::disabledNames(config.components);
+  out["exploration"] =
+      config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
+  return out;
+}
+
+}  // namespace sonar::apps
