@@ -32,7 +32,7 @@ map:
   sci_dense: 0.6
   sci_sparse: 0.3
   semantic_depth_bin_m: 0.25
-  semantic_depth_min_bin_fraction: 0.02
+  semantic_depth_min_bin_fraction: 0.01
   value_max_range_m: 5.0
 max_approach_steps: 150
 navigation:

@@ -26,7 +26,7 @@ struct FusionMapConfig {
   /// Mask depth filter: a detection's pixels are projected only within the run of occupied
   /// depth-histogram bins (this wide) around the fullest bin; 0 turns the filter off.
   double semantic_depth_bin_m = 0.25;
-  double semantic_depth_min_bin_fraction = 0.02;  ///< Bins under this share of pixels are gaps.
+  double semantic_depth_min_bin_fraction = 0.01;  ///< Bins with at most this share are gaps.
   double collision_mark_distance_m = 0.35;        ///< A collision marks cells this far ahead ...
   double collision_mark_half_angle_deg = 15.0;    ///< ... over this half-angle.
   double explored_ray_step_deg = 0.5;             ///< Angular spacing of explored-map rays.
