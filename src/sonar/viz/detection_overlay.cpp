@@ -16,12 +16,25 @@ cv::Mat toBgr(const core::ImageRgb8& rgb) {
   return out;
 }
 
-cv::Scalar labelColor(int label) {
+namespace {
+cv::Scalar computeLabelColor(int label) {
   const double hue = std::fmod(label * 0.61803398875, 1.0) * 180.0;
   cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, 220, 240)), bgr;
   cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
   const auto v = bgr.at<cv::Vec3b>(0, 0);
   return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
+}
+}  // namespace
+
+cv::Scalar labelColor(int label) {
+  // Panels colour every map cell by label: look the colour up instead of converting each time.
+  static const std::vector<cv::Scalar> table = [] {
+    std::vector<cv::Scalar> t;
+    for (int l = 0; l < 256; ++l) t.push_back(computeLabelColor(l));
+    return t;
+  }();
+  return label >= 0 && label < static_cast<int>(table.size()) ? table[label]
+                                                               : computeLabelColor(label);
 }
 
 cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detection>& detections,
@@ -46,8 +59,13 @@ cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detec
                                  : "?";
     std::snprintf(text, sizeof(text), "%s %.2f", name.c_str(), d.confidence);
     const cv::Point at(d.box.x0 + 2, std::max(14, d.box.y0 - 4));
-    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 3, cv::LINE_AA);
-    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_AA);
+    // Plain text on a dark box (anti-aliased outlined text is ~40x slower; videos draw this
+    // every step).
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    cv::rectangle(img, {at.x - 1, at.y - size.height - 2}, {at.x + size.width + 1, at.y + baseline},
+                  {0, 0, 0}, cv::FILLED);
+    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_8);
   }
   if (!caption.empty()) {
     cv::putText(img, caption, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 4, cv::LINE_AA);

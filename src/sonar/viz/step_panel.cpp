@@ -78,8 +78,13 @@ void drawAgent(cv::Mat& tile, const TileFrame& f, const core::Pose2& pose) {
 }
 
 void label(cv::Mat& img, const std::string& text, cv::Point at, double scale = 0.45) {
-  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 3, cv::LINE_AA);
-  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, 1, cv::LINE_AA);
+  // White on a dark box, without anti-aliasing: an anti-aliased outlined label costs ~0.4 ms,
+  // this ~0.01 ms, and a panel has about twenty.
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  cv::rectangle(img, {at.x - 2, at.y - size.height - 3}, {at.x + size.width + 2, at.y + baseline},
+                {0, 0, 0}, cv::FILLED);
+  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, 1, cv::LINE_8);
 }
 
 void polyline(cv::Mat& tile, const TileFrame& f, const std::vector<Eigen::Vector2d>& pts,
