@@ -41,14 +41,16 @@ cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detec
                        const std::string& caption) {
   cv::Mat img = toBgr(rgb);
   for (const auto& d : detections) {
-    const cv::Scalar col = labelColor(d.label);
-    for (int r = 0; r < d.mask.height; ++r) {
-      for (int c = 0; c < d.mask.width; ++c) {
-        if (!d.mask.at(r, c)) continue;
-        auto& px = img.at<cv::Vec3b>(d.box.y0 + r, d.box.x0 + c);
-        for (int k = 0; k < 3; ++k) px[k] = static_cast<uchar>(0.55 * px[k] + 0.45 * col[k]);
-      }
-    }
+    if (d.mask.empty()) continue;
+    // Tint the masked pixels: 55 % picture, 45 % label colour.
+    const cv::Rect box(d.box.x0, d.box.y0, d.mask.width, d.mask.height);
+    if ((box & cv::Rect(0, 0, img.cols, img.rows)) != box) continue;  // not inside the frame
+    const cv::Mat mask(d.mask.height, d.mask.width, CV_8UC1,
+                       const_cast<std::uint8_t*>(d.mask.data.data()));
+    cv::Mat roi = img(box), tinted;
+    cv::addWeighted(roi, 0.55, cv::Mat(roi.size(), roi.type(), labelColor(d.label)), 0.45, 0.0,
+                    tinted);
+    tinted.copyTo(roi, mask);
   }
   for (const auto& d : detections) {
     const cv::Scalar col = labelColor(d.label);

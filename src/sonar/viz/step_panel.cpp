@@ -188,22 +188,25 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   drawAgent(val, f, in.pose);
   place(val, 2, "value map V");
 
-  // 4: TPM distance map D over the tile, with the predicted points.
-  cv::Mat dist(kTile, kTile, CV_8UC1, cv::Scalar(0));
+  // 4: TPM distance map D over the tile, with the predicted points (computed at a quarter of
+  // the tile's resolution and interpolated: it is smooth).
+  constexpr int kCoarse = kTile / 4;
+  cv::Mat coarse(kCoarse, kCoarse, CV_8UC1, cv::Scalar(0)), dist;
   if (!in.predicted_m.empty()) {
-    const double s = static_cast<double>(crop.width) / kTile * maps.geometry.resolution();
-    const Eigen::Vector2d corner =
-        maps.geometry.origin() + Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
-    const double extent = s * kTile;
-    for (int r = 0; r < kTile; ++r) {
-      for (int c = 0; c < kTile; ++c) {
+    const double s = static_cast<double>(crop.width) / kCoarse * maps.geometry.resolution();
+    const Eigen::Vector2d corner = maps.geometry.origin() +
+                                   Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
+    const double extent = s * kCoarse;
+    for (int r = 0; r < kCoarse; ++r) {
+      for (int c = 0; c < kCoarse; ++c) {
         const Eigen::Vector2d p = corner + Eigen::Vector2d((c + 0.5) * s, extent - (r + 0.5) * s);
         double d = std::numeric_limits<double>::infinity();
         for (const auto& q : in.predicted_m) d = std::min(d, (p - q).norm());
-        dist.at<uchar>(r, c) = static_cast<uchar>(255.0 * std::max(0.0, 1.0 - d / extent));
+        coarse.at<uchar>(r, c) = static_cast<uchar>(255.0 * std::max(0.0, 1.0 - d / extent));
       }
     }
   }
+  cv::resize(coarse, dist, {kTile, kTile}, 0, 0, cv::INTER_LINEAR);
   cv::Mat tpm;
   cv::applyColorMap(dist, tpm, cv::COLORMAP_MAGMA);
   for (const auto& q : in.predicted_m)
