@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "sonar/core/categories.hpp"
@@ -154,6 +155,9 @@ class EpisodeRecorder : public eval::EpisodeObserver {
 eval::ObserverFactory makeRecorder(const RecorderOptions& options,
                                    std::shared_ptr<RecorderStats> stats) {
   if (options.mode == VideoMode::kNone) return {};
+  // OpenCV's own worker threads would compete with the renderer's and the encoder's for the
+  // same cores; the panels' image operations are small enough to run on the calling thread.
+  cv::setNumThreads(1);
   return
       [options, stats](const eval::Episode& episode, const std::shared_ptr<const sim::Scene>& scene,
                        const sim::NavGrid& grid) -> std::unique_ptr<eval::EpisodeObserver> {

@@ -1,5 +1,6 @@
 #include "sonar/viz/detection_overlay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -38,15 +39,27 @@ cv::Scalar labelColor(int label) {
 }
 
 cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detection>& detections,
-                       const std::string& caption) {
+                       const std::string& caption, const cv::Size& size) {
   cv::Mat img = toBgr(rgb);
+  const bool scaled = size.width > 0 && size.height > 0 && size != img.size();
+  const double sx = scaled ? static_cast<double>(size.width) / img.cols : 1.0;
+  const double sy = scaled ? static_cast<double>(size.height) / img.rows : 1.0;
+  if (scaled) cv::resize(img, img, size, 0, 0, cv::INTER_LINEAR);
+  // A detection's box in the output picture.
+  auto outBox = [&](const core::Detection& d) {
+    const int x0 = static_cast<int>(d.box.x0 * sx), y0 = static_cast<int>(d.box.y0 * sy);
+    const int x1 = std::max(x0 + 1, static_cast<int>(d.box.x1 * sx));
+    const int y1 = std::max(y0 + 1, static_cast<int>(d.box.y1 * sy));
+    return cv::Rect(x0, y0, x1 - x0, y1 - y0);
+  };
   for (const auto& d : detections) {
     if (d.mask.empty()) continue;
     // Tint the masked pixels: 55 % picture, 45 % label colour.
-    const cv::Rect box(d.box.x0, d.box.y0, d.mask.width, d.mask.height);
+    const cv::Rect box = outBox(d);
     if ((box & cv::Rect(0, 0, img.cols, img.rows)) != box) continue;  // not inside the frame
-    const cv::Mat mask(d.mask.height, d.mask.width, CV_8UC1,
-                       const_cast<std::uint8_t*>(d.mask.data.data()));
+    cv::Mat mask(d.mask.height, d.mask.width, CV_8UC1,
+                 const_cast<std::uint8_t*>(d.mask.data.data()));
+    if (scaled) cv::resize(mask, mask, box.size(), 0, 0, cv::INTER_NEAREST);
     cv::Mat roi = img(box), tinted;
     cv::addWeighted(roi, 0.55, cv::Mat(roi.size(), roi.type(), labelColor(d.label)), 0.45, 0.0,
                     tinted);
@@ -54,18 +67,19 @@ cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detec
   }
   for (const auto& d : detections) {
     const cv::Scalar col = labelColor(d.label);
-    cv::rectangle(img, {d.box.x0, d.box.y0}, {d.box.x1 - 1, d.box.y1 - 1}, col, 2);
+    const cv::Rect box = outBox(d);
+    cv::rectangle(img, box.tl(), box.br() - cv::Point(1, 1), col, scaled ? 1 : 2);
     char text[96];
     const std::string name = d.label >= 0 && d.label < static_cast<int>(core::objectLabels().size())
                                  ? core::objectLabels()[d.label]
                                  : "?";
     std::snprintf(text, sizeof(text), "%s %.2f", name.c_str(), d.confidence);
-    const cv::Point at(d.box.x0 + 2, std::max(14, d.box.y0 - 4));
+    const cv::Point at(box.x + 2, std::max(14, box.y - 4));
     // Plain text on a dark box (anti-aliased outlined text is ~40x slower; videos draw this
     // every step).
     int baseline = 0;
-    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
-    cv::rectangle(img, {at.x - 1, at.y - size.height - 2}, {at.x + size.width + 1, at.y + baseline},
+    const cv::Size extent = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    cv::rectangle(img, {at.x - 1, at.y - extent.height - 2}, {at.x + extent.width + 1, at.y + baseline},
                   {0, 0, 0}, cv::FILLED);
     cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_8);
   }

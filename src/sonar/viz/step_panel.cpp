@@ -63,11 +63,6 @@ cv::Vec3b occupancyColour(const mapping::FusionMaps& m, int r, int c) {
   return {128, 128, 128};
 }
 
-cv::Mat fit(const cv::Mat& img, int w, int h) {
-  cv::Mat out;
-  cv::resize(img, out, {w, h}, 0, 0, cv::INTER_NEAREST);
-  return out;
-}
 
 void drawAgent(cv::Mat& tile, const TileFrame& f, const core::Pose2& pose) {
   const cv::Point c = f(pose.position_m);
@@ -112,8 +107,8 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   // Top row: RGB with detections, depth, caption.
   if (in.observation && !in.observation->rgb.empty()) {
     const std::vector<core::Detection> none;
-    const cv::Mat rgb = drawDetections(in.observation->rgb, in.detections ? *in.detections : none);
-    fit(rgb, kTopW, kTopH).copyTo(panel(cv::Rect(0, 0, kTopW, kTopH)));
+    drawDetections(in.observation->rgb, in.detections ? *in.detections : none, "", {kTopW, kTopH})
+        .copyTo(panel(cv::Rect(0, 0, kTopW, kTopH)));
     label(panel, "RGB + detections", {8, 20});
   }
   if (in.observation && !in.observation->depth.empty()) {
