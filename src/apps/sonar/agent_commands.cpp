@@ -141,13 +141,17 @@ std::string tableMarkdown(const nlohmann::json& table) {
   return md.str();
 }
 
-std::map<std::string, std::map<std::string, double>> perEpisode(const std::string& path) {
+/// Per-episode success and SPL of a row's episodes.jsonl, restricted to the run's episodes
+/// (a row folder may hold more from an earlier, longer run).
+std::map<std::string, std::map<std::string, double>> perEpisode(
+    const std::string& path, const std::set<std::string>& selected) {
   std::map<std::string, std::map<std::string, double>> out;  // metric -> episode -> value
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const auto r = eval::resultFromJson(nlohmann::json::parse(line));
+    if (!selected.count(r.episode_id)) continue;
     out["success"][r.episode_id] = r.scores.success ? 1.0 : 0.0;
     out["spl"][r.episode_id] = r.scores.spl;
   }
@@ -213,6 +217,11 @@ void addAgentCommands(CLI::App& app, Action& action) {
                               : nlohmann::json());
       }
       const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
+      std::set<std::string> selected;
+      for (const auto& ep : ds.episodes) {
+        if (o->episodes > 0 && static_cast<int>(selected.size()) >= o->episodes) break;
+        selected.insert(ep.episode_id);
+      }
       std::signal(SIGINT, onAblateInterrupt);
       std::signal(SIGTERM, onAblateInterrupt);
       fs::create_directories(o->out);
@@ -251,7 +260,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
         row.erase("per_category");
         row.erase("agent_config");
         episodes = row["episodes"].get<int>();
-        results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl");
+        results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl", selected);
         table["rows"].push_back(row);
       }
       if (results.count("full")) {
