@@ -162,7 +162,8 @@ std::map<std::string, std::map<std::string, double>> perEpisode(
 
 void addAgentCommands(CLI::App& app, Action& action) {
   struct AblateOptions {
-    std::string dataset, out, rows, detector = "default", tpm, config;
+    std::string dataset, out, rows;
+    AgentOptions agent_flags;
     int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
@@ -176,9 +177,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
   ab->add_option("--seed", o->seed, "Run seed");
   ab->add_option("--max-steps", o->max_steps, "Step limit (default 500)");
   ab->add_option("--rows", o->rows, "Comma list of rows to run (default: all)");
-  ab->add_option("--detector", o->detector, "Simulated detector preset");
-  ab->add_option("--tpm", o->tpm, "TPM checkpoint");
-  ab->add_option("--config", o->config, "YAML overrides of the agent config");
+  addAgentFlags(*ab, o->agent_flags);
   ab->add_flag("--resume", o->resume, "Keep finished episodes of each row in --out");
   ab->add_flag("--no-progress", o->no_progress, "No progress line");
   ab->add_option("--out", o->out, "Output folder: one folder per row, table.json, table.md")
@@ -205,12 +204,9 @@ void addAgentCommands(CLI::App& app, Action& action) {
       std::vector<eval::AgentFactory> factories;
       std::vector<nlohmann::json> configs;
       for (const auto& r : rows) {
-        AgentOptions a;
+        AgentOptions a = o->agent_flags;
         a.agent = r.agent;
         a.disabled = r.disabled;
-        a.detector = o->detector;
-        a.tpm_checkpoint = o->tpm;
-        a.config_file = o->config;
         factories.push_back(makeAgentFactory(a));
         configs.push_back(r.agent == "sonar" || r.agent == "frontier"
                               ? agentConfigJson(sonarAgentConfig(a))
@@ -227,7 +223,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
       fs::create_directories(o->out);
       nlohmann::json table;
       table["dataset"] = o->dataset;
-      table["detector"] = o->detector;
+      table["detector"] = o->agent_flags.detector;
       table["seed"] = o->seed;
       table["rows"] = nlohmann::json::array();
       std::map<std::string, std::map<std::string, std::map<std::string, double>>> results;
@@ -283,7 +279,8 @@ void addAgentCommands(CLI::App& app, Action& action) {
 
 void addStepBench(CLI::App& bench, Action& action) {
   struct StepOptions {
-    std::string dataset, out, config;
+    std::string dataset, out;
+    AgentOptions agent_flags;
     int episodes = 6, max_steps = 200;
   };
   auto o = std::make_shared<StepOptions>();
@@ -293,7 +290,7 @@ void addStepBench(CLI::App& bench, Action& action) {
                  "Episodes (.json.gz); default: 3 episodes in each of train houses 1-2");
   st->add_option("--episodes", o->episodes, "Episodes to run");
   st->add_option("--max-steps", o->max_steps, "Step limit per episode");
-  st->add_option("--config", o->config, "YAML overrides of the agent config");
+  addAgentFlags(*st, o->agent_flags);
   st->add_option("--out", o->out, "Also write the JSON here");
   st->callback([o, &action] {
     action = [o] {
@@ -314,9 +311,7 @@ void addStepBench(CLI::App& bench, Action& action) {
         ds = eval::loadDataset(o->dataset);
       }
       // One core: one renderer thread (timed apart), one libtorch thread.
-      AgentOptions agent_options;
-      agent_options.config_file = o->config;
-      const eval::AgentFactory factory = makeAgentFactory(agent_options);
+      const eval::AgentFactory factory = makeAgentFactory(o->agent_flags);
       sim::SimulatorConfig sim_config;
       sim_config.renderer.threads = 1;
       sim::Simulator sim(sim_config);

@@ -77,13 +77,14 @@ void walk(const YAML::Node& node, const std::string& prefix, const std::string& 
           std::vector<Param>& table) {
   if (!node.IsMap()) throw core::InputError(file, prefix, "expected a map of settings");
   for (const auto& kv : node) {
-    const std::string key = prefix.empty() ? kv.first.as<std::string>()
-                                           : prefix + "." + kv.first.as<std::string>();
+    const std::string key =
+        prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
     if (kv.second.IsMap()) {
       walk(kv.second, key, file, table);
       continue;
     }
-    auto it = std::find_if(table.begin(), table.end(), [&](const Param& p) { return p.path == key; });
+    auto it =
+        std::find_if(table.begin(), table.end(), [&](const Param& p) { return p.path == key; });
     if (it == table.end()) throw core::InputError(file, key, "unknown setting");
     try {
       std::visit(
@@ -125,8 +126,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
     std::visit([&](auto* field) { (*node)[rest] = *field; }, p.field);
   }
   out["components_disabled"] = policy::disabledNames(config.components);
-  out["exploration"] =
-      config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
+  out["exploration"] = config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
   return out;
 }
 

@@ -14,6 +14,13 @@ namespace sonar::apps {
 
 perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
+void addAgentFlags(CLI::App& command, AgentOptions& o) {
+  command.add_option("--detector", o.detector, "Simulated detector preset: default or clean");
+  command.add_option("--tpm", o.tpm_checkpoint, "TPM checkpoint (default: models/tpm/tpm.pt)");
+  command.add_option("--config", o.config_file,
+                     "YAML overrides of the agent config (see configs/sonar.yaml)");
+}
+
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
   policy::SonarAgentConfig config;
   if (!o.config_file.empty()) applyAgentConfigFile(o.config_file, config);

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "sonar/eval/runner.hpp"
 #include "sonar/policy/sonar_agent.hpp"
 
@@ -16,6 +18,10 @@ struct AgentOptions {
   std::string tpm_checkpoint;         ///< Empty: the committed models/tpm/tpm.pt.
   std::string config_file;            ///< YAML overrides of the agent config (may be empty).
 };
+
+/// Adds --detector, --tpm and --config (perception preset, TPM checkpoint, settings file) to a
+/// command, storing them in `options`.
+void addAgentFlags(CLI::App& command, AgentOptions& options);
 
 /// The agent configuration those options give (SONAR's defaults plus the switches).
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& options);

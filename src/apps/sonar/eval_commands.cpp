@@ -64,8 +64,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
   });
 
   struct EvalOptions {
-    std::string dataset, agent = "sonar", disable, out, detector = "default", tpm, video = "none",
-                config;
+    std::string dataset, agent = "sonar", disable, out, video = "none";
+    AgentOptions agent_flags;
     int episodes = 0, jobs = 1, max_steps = 500;
     std::uint64_t seed = 0;
     bool resume = false, no_progress = false;
@@ -77,9 +77,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
   ev->add_option("--agent", eo->agent, "sonar, oracle, random or frontier");
   ev->add_option("--disable", eo->disable,
                  "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
-  ev->add_option("--detector", eo->detector, "Simulated detector preset: default or clean");
-  ev->add_option("--tpm", eo->tpm, "TPM checkpoint (default: models/tpm/tpm.pt)");
-  ev->add_option("--config", eo->config, "YAML overrides of the agent config (configs/sonar.yaml)");
+  addAgentFlags(*ev, eo->agent_flags);
   ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
   ev->add_option("--video", eo->video,
                  "none, failures or all: OUT/videos/<id>.mp4 and OUT/trajectories/<id>.png");
@@ -103,12 +101,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.progress = !eo->no_progress;
       if (eo->episodes < 0)
         throw core::InputError("--episodes", "", "expected a non-negative integer");
-      AgentOptions agent;
+      AgentOptions agent = eo->agent_flags;
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
-      agent.detector = eo->detector;
-      agent.tpm_checkpoint = eo->tpm;
-      agent.config_file = eo->config;
       const auto factory = makeAgentFactory(agent);
       if (agent.agent == "sonar" || agent.agent == "frontier")
         config.agent_config = agentConfigJson(sonarAgentConfig(agent));

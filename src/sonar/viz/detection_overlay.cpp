@@ -35,7 +35,7 @@ cv::Scalar labelColor(int label) {
     return t;
   }();
   return label >= 0 && label < static_cast<int>(table.size()) ? table[label]
-                                                               : computeLabelColor(label);
+                                                              : computeLabelColor(label);
 }
 
 cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detection>& detections,
@@ -79,8 +79,8 @@ cv::Mat drawDetections(const core::ImageRgb8& rgb, const std::vector<core::Detec
     // every step).
     int baseline = 0;
     const cv::Size extent = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
-    cv::rectangle(img, {at.x - 1, at.y - extent.height - 2}, {at.x + extent.width + 1, at.y + baseline},
-                  {0, 0, 0}, cv::FILLED);
+    cv::rectangle(img, {at.x - 1, at.y - extent.height - 2},
+                  {at.x + extent.width + 1, at.y + baseline}, {0, 0, 0}, cv::FILLED);
     cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_8);
   }
   if (!caption.empty()) {

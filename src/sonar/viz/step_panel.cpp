@@ -63,7 +63,6 @@ cv::Vec3b occupancyColour(const mapping::FusionMaps& m, int r, int c) {
   return {128, 128, 128};
 }
 
-
 void drawAgent(cv::Mat& tile, const TileFrame& f, const core::Pose2& pose) {
   const cv::Point c = f(pose.position_m);
   const Eigen::Vector2d tip =
@@ -189,8 +188,8 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   cv::Mat coarse(kCoarse, kCoarse, CV_8UC1, cv::Scalar(0)), dist;
   if (!in.predicted_m.empty()) {
     const double s = static_cast<double>(crop.width) / kCoarse * maps.geometry.resolution();
-    const Eigen::Vector2d corner = maps.geometry.origin() +
-                                   Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
+    const Eigen::Vector2d corner =
+        maps.geometry.origin() + Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
     const double extent = s * kCoarse;
     for (int r = 0; r < kCoarse; ++r) {
       for (int c = 0; c < kCoarse; ++c) {
