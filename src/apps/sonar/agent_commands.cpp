@@ -164,28 +164,21 @@ void addAgentCommands(CLI::App& app, Action& action) {
   struct AblateOptions {
     std::string dataset, out, rows;
     AgentOptions agent_flags;
-    int episodes = 0, jobs = 1, max_steps = 500;
-    std::uint64_t seed = 0;
-    bool resume = false, no_progress = false;
+    RunFlags run;
   };
   auto o = std::make_shared<AblateOptions>();
   CLI::App* ab = app.add_subcommand(
       "ablate", "The paper's nine ablation rows and the baselines on the same episodes");
   ab->add_option("--dataset", o->dataset, "Episodes (.json.gz)")->required();
-  ab->add_option("--episodes", o->episodes, "Only the first N episodes");
-  ab->add_option("--jobs", o->jobs, "Worker threads");
-  ab->add_option("--seed", o->seed, "Run seed");
-  ab->add_option("--max-steps", o->max_steps, "Step limit (default 500)");
+  addRunFlags(*ab, o->run);
   ab->add_option("--rows", o->rows, "Comma list of rows to run (default: all)");
   addAgentFlags(*ab, o->agent_flags);
-  ab->add_flag("--resume", o->resume, "Keep finished episodes of each row in --out");
-  ab->add_flag("--no-progress", o->no_progress, "No progress line");
   ab->add_option("--out", o->out, "Output folder: one folder per row, table.json, table.md")
       ->required();
   ab->callback([o, &action] {
     action = [o] {
-      if (o->episodes < 0) throw core::InputError("--episodes", "", "expected >= 0");
-      if (o->max_steps <= 0) throw core::InputError("--max-steps", "", "expected > 0");
+      eval::RunnerConfig run_config;
+      applyRunFlags(o->run, run_config);  // checks the flags before anything runs
       std::vector<AblationRow> rows;
       std::set<std::string> wanted;
       std::stringstream ss(o->rows);
@@ -215,7 +208,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
       const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       std::set<std::string> selected;
       for (const auto& ep : ds.episodes) {
-        if (o->episodes > 0 && static_cast<int>(selected.size()) >= o->episodes) break;
+        if (o->run.episodes > 0 && static_cast<int>(selected.size()) >= o->run.episodes) break;
         selected.insert(ep.episode_id);
       }
       std::signal(SIGINT, onAblateInterrupt);
@@ -224,7 +217,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
       nlohmann::json table;
       table["dataset"] = o->dataset;
       table["detector"] = o->agent_flags.detector;
-      table["seed"] = o->seed;
+      table["seed"] = o->run.seed;
       table["rows"] = nlohmann::json::array();
       std::map<std::string, std::map<std::string, std::map<std::string, double>>> results;
       int episodes = 0;
@@ -234,12 +227,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
         config.out_dir = (fs::path(o->out) / r.name).string();
         config.agent_name = r.agent;
         config.disabled = r.disabled;
-        config.jobs = o->jobs;
-        config.max_episodes = o->episodes;
-        config.max_steps = o->max_steps;
-        config.seed = o->seed;
-        config.resume = o->resume;
-        config.progress = !o->no_progress;
+        applyRunFlags(o->run, config);
         config.agent_config = configs[i];
         std::cerr << "ablate: row " << (i + 1) << "/" << rows.size() << " " << r.name << "\n";
         const auto outcome = eval::runEvaluation(ds, factories[i], config);

@@ -21,6 +21,26 @@ void addAgentFlags(CLI::App& command, AgentOptions& o) {
                      "YAML overrides of the agent config (see configs/sonar.yaml)");
 }
 
+void addRunFlags(CLI::App& command, RunFlags& f) {
+  command.add_option("--episodes", f.episodes, "Only the first N episodes");
+  command.add_option("--jobs", f.jobs, "Worker threads (results are identical for any value)");
+  command.add_option("--seed", f.seed, "Run seed");
+  command.add_option("--max-steps", f.max_steps, "Step limit (default 500)");
+  command.add_flag("--resume", f.resume, "Keep finished episodes in --out and continue");
+  command.add_flag("--no-progress", f.no_progress, "No progress line");
+}
+
+void applyRunFlags(const RunFlags& f, eval::RunnerConfig& config) {
+  if (f.episodes < 0) throw core::InputError("--episodes", "", "expected a non-negative integer");
+  if (f.max_steps <= 0) throw core::InputError("--max-steps", "", "expected a positive integer");
+  config.jobs = f.jobs;
+  config.max_episodes = f.episodes;
+  config.max_steps = f.max_steps;
+  config.seed = f.seed;
+  config.resume = f.resume;
+  config.progress = !f.no_progress;
+}
+
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
   policy::SonarAgentConfig config;
   if (!o.config_file.empty()) applyAgentConfigFile(o.config_file, config);

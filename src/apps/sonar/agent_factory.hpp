@@ -23,6 +23,17 @@ struct AgentOptions {
 /// command, storing them in `options`.
 void addAgentFlags(CLI::App& command, AgentOptions& options);
 
+/// The runner flags `sonar eval` and `sonar ablate` share.
+struct RunFlags {
+  int episodes = 0, jobs = 1, max_steps = 500;
+  std::uint64_t seed = 0;
+  bool resume = false, no_progress = false;
+};
+/// Adds --episodes, --jobs, --seed, --max-steps, --resume and --no-progress.
+void addRunFlags(CLI::App& command, RunFlags& flags);
+/// Checks the flags (core::InputError naming the flag) and copies them into `config`.
+void applyRunFlags(const RunFlags& flags, eval::RunnerConfig& config);
+
 /// The agent configuration those options give (SONAR's defaults plus the switches).
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& options);
 

@@ -66,9 +66,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
   struct EvalOptions {
     std::string dataset, agent = "sonar", disable, out, video = "none";
     AgentOptions agent_flags;
-    int episodes = 0, jobs = 1, max_steps = 500;
-    std::uint64_t seed = 0;
-    bool resume = false, no_progress = false;
+    RunFlags run;
   };
   auto eo = std::make_shared<EvalOptions>();
   CLI::App* ev = app.add_subcommand(
@@ -78,14 +76,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
   ev->add_option("--disable", eo->disable,
                  "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
   addAgentFlags(*ev, eo->agent_flags);
-  ev->add_option("--episodes", eo->episodes, "Only the first N episodes");
+  addRunFlags(*ev, eo->run);
   ev->add_option("--video", eo->video,
                  "none, failures or all: OUT/videos/<id>.mp4 and OUT/trajectories/<id>.png");
-  ev->add_option("--jobs", eo->jobs, "Worker threads (results are identical for any value)");
-  ev->add_option("--seed", eo->seed, "Run seed");
-  ev->add_option("--max-steps", eo->max_steps, "Step limit (default 500)");
-  ev->add_flag("--resume", eo->resume, "Continue a run in --out, skipping finished episodes");
-  ev->add_flag("--no-progress", eo->no_progress, "No progress line");
   ev->add_option("--out", eo->out, "Output folder")->required();
   ev->callback([eo, &action] {
     action = [eo] {
@@ -93,14 +86,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.out_dir = eo->out;
       config.agent_name = eo->agent;
       config.disabled = splitList(eo->disable);
-      config.jobs = eo->jobs;
-      config.max_episodes = eo->episodes;
-      config.max_steps = eo->max_steps;
-      config.seed = eo->seed;
-      config.resume = eo->resume;
-      config.progress = !eo->no_progress;
-      if (eo->episodes < 0)
-        throw core::InputError("--episodes", "", "expected a non-negative integer");
+      applyRunFlags(eo->run, config);
       AgentOptions agent = eo->agent_flags;
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
