@@ -82,10 +82,11 @@ class EpisodeRecorder : public eval::EpisodeObserver {
       const auto& g = sonar->mapBuilder().maps().geometry;
       for (const auto& s : c.scores) in.frontier_scores.push_back({g.position(s.cell), s.dar});
     }
-    const cv::Mat panel = viz::drawStepPanel(in);
-    video_->write(panel);
+    // Only the copy is taken here; the panel is drawn on the encoder's thread.
+    auto capture = std::make_shared<const viz::PanelCapture>(viz::capturePanel(in));
+    if (options_.key_panels && sonar) keepKeyPanels(sonar->lastStep(), *capture);
+    video_->write([capture] { return viz::drawPanel(*capture); });
     ++stats_->frames;
-    if (options_.key_panels && sonar) keepKeyPanels(sonar->lastStep(), panel);
     account(t0);
   }
 
@@ -95,10 +96,12 @@ class EpisodeRecorder : public eval::EpisodeObserver {
     const bool keep = options_.mode == VideoMode::kAll || !result.scores.success;
     if (!keep) {
       video_->discard();
+      accountEncoder();
       account(t0);
       return;
     }
     video_->close();
+    accountEncoder();
     ++stats_->videos;
     fs::create_directories(fs::path(options_.out_dir) / "trajectories");
     const sim::TopdownConfig tc;
@@ -129,15 +132,18 @@ class EpisodeRecorder : public eval::EpisodeObserver {
     stats_->microseconds +=
         std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
   }
-  void keepKeyPanels(const policy::StepTrace& t, const cv::Mat& panel) {
+  void accountEncoder() {
+    stats_->encoder_microseconds += static_cast<long long>(video_->encoderSeconds() * 1e6);
+  }
+  void keepKeyPanels(const policy::StepTrace& t, const viz::PanelCapture& capture) {
     // The first sparse and the first dense frame while exploring (after the look-around, so
     // that the maps show something), and the first lock.
     const bool exploring = !t.locked && t.goal_m.has_value() && t.map.fov_pixels > 0;
     if (exploring && low_.empty() && t.map.sci_class == mapping::SciClass::kSparse)
-      low_ = panel.clone();
+      low_ = viz::drawPanel(capture);
     if (exploring && high_.empty() && t.map.sci_class == mapping::SciClass::kDense)
-      high_ = panel.clone();
-    if (lock_.empty() && t.locked) lock_ = panel.clone();
+      high_ = viz::drawPanel(capture);
+    if (lock_.empty() && t.locked) lock_ = viz::drawPanel(capture);
   }
 
   RecorderOptions options_;

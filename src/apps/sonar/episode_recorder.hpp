@@ -20,9 +20,10 @@ struct RecorderOptions {
   double fps = 8.0;
 };
 
-/// Time spent drawing and encoding (for the overhead measurement), shared by all workers.
+/// Where the recorder's time goes (for the overhead measurement), shared by all workers.
 struct RecorderStats {
-  std::atomic<long long> microseconds{0};
+  std::atomic<long long> microseconds{0};          ///< On the agent's threads: copies, pictures.
+  std::atomic<long long> encoder_microseconds{0};  ///< On the encoders': drawing, encoding.
   std::atomic<int> frames{0};
   std::atomic<int> videos{0};
 };

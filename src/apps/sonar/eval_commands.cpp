@@ -110,7 +110,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
       if (recorder.mode != VideoMode::kNone) {
         std::cout << "video: " << recorder_stats->videos.load() << " videos, "
                   << recorder_stats->frames.load() << " panels, "
-                  << recorder_stats->microseconds.load() / 1000 << " ms drawing and encoding\n";
+                  << recorder_stats->microseconds.load() / 1000 << " ms on the agent's thread, "
+                  << recorder_stats->encoder_microseconds.load() / 1000
+                  << " ms drawing and encoding on the encoder's\n";
       }
       if (outcome.interrupted) {
         std::cerr << "interrupted: finished episodes are kept; rerun with --resume to continue\n";

@@ -42,13 +42,13 @@ struct TileFrame {
 
 /// A tile drawn by sampling the map cell under each tile pixel (cheaper than drawing the
 /// whole crop at 5 cm and shrinking it). `colour(row, col)` gives a cell's colour.
-template <typename F>
+template <typename Pixel = cv::Vec3b, typename F>
 cv::Mat sampleTile(const cv::Rect& crop, F&& colour) {
-  cv::Mat tile(kTile, kTile, CV_8UC3);
+  cv::Mat tile(kTile, kTile, cv::traits::Type<Pixel>::value);
   const double s = static_cast<double>(crop.width) / kTile;
   for (int y = 0; y < kTile; ++y) {
     const int row = crop.y + crop.height - 1 - std::min(crop.height - 1, static_cast<int>(y * s));
-    auto* out = tile.ptr<cv::Vec3b>(y);
+    auto* out = tile.ptr<Pixel>(y);
     for (int x = 0; x < kTile; ++x) {
       out[x] = colour(row, crop.x + std::min(crop.width - 1, static_cast<int>(x * s)));
     }
@@ -101,17 +101,50 @@ cv::Mat depthImage(const core::ImageF32& depth) {
 
 }  // namespace
 
-cv::Mat drawStepPanel(const PanelInput& in) {
+PanelCapture capturePanel(const PanelInput& in) {
+  PanelCapture cap;
+  cap.overlay = in;
+  cap.overlay.observation = nullptr;
+  cap.overlay.detections = nullptr;
+  cap.overlay.builder = nullptr;
+  if (in.observation) {
+    cap.rgb = in.observation->rgb;
+    cap.depth = in.observation->depth;
+  }
+  if (in.detections) cap.detections = *in.detections;
+  if (!in.builder) return cap;
+
+  const auto& maps = in.builder->maps();
+  cap.has_maps = true;
+  cap.geometry = maps.geometry;
+  cap.crop = squareCrop(*in.builder);
+  cap.occupancy = sampleTile(cap.crop, [&](int r, int c) { return occupancyColour(maps, r, c); });
+  cap.semantic = sampleTile(cap.crop, [&](int r, int c) {
+    const int l = maps.multi_label(r, c);
+    if (l == mapping::kNoLabel)
+      return maps.explored(r, c) ? cv::Vec3b(70, 70, 70) : cv::Vec3b(30, 30, 30);
+    const cv::Scalar col = labelColor(l);
+    const double a = 0.35 + 0.65 * maps.multi_confidence(r, c);
+    return cv::Vec3b(static_cast<uchar>(a * col[0]), static_cast<uchar>(a * col[1]),
+                     static_cast<uchar>(a * col[2]));
+  });
+  cap.value = sampleTile<uchar>(cap.crop, [&](int r, int c) {
+    return static_cast<uchar>(std::clamp(maps.value(r, c), 0.0f, 1.0f) * 255.0f);
+  });
+  return cap;
+}
+
+cv::Mat drawPanel(const PanelCapture& cap) {
+  const PanelInput& in = cap.overlay;
   cv::Mat panel(kPanelHeight, kPanelWidth, CV_8UC3, cv::Scalar(24, 24, 24));
   // Top row: RGB with detections, depth, caption.
-  if (in.observation && !in.observation->rgb.empty()) {
-    const std::vector<core::Detection> none;
-    drawDetections(in.observation->rgb, in.detections ? *in.detections : none, "", {kTopW, kTopH})
+  if (!cap.rgb.empty()) {
+    drawDetections(cap.rgb, cap.detections, "", {kTopW, kTopH})
         .copyTo(panel(cv::Rect(0, 0, kTopW, kTopH)));
     label(panel, "RGB + detections", {8, 20});
   }
-  if (in.observation && !in.observation->depth.empty()) {
-    depthImage(in.observation->depth).copyTo(panel(cv::Rect(kTopW, 0, kTopW, kTopH)));
+  if (!cap.depth.empty()) {
+    depthImage(cap.depth).copyTo(panel(cv::Rect(kTopW, 0, kTopW, kTopH)));
     label(panel, "depth", {kTopW + 8, 20});
   }
   {
@@ -130,24 +163,19 @@ cv::Mat drawStepPanel(const PanelInput& in) {
     std::snprintf(buf, sizeof buf, "w_pred %.2f  w_vlm %.2f", in.w_pred, in.w_vlm);
     line(buf);
     line("lock: " + in.lock_state);
-    y += 10;
   }
-  if (!in.builder) return panel;
+  if (!cap.has_maps) return panel;
 
-  const auto& b = *in.builder;
-  const auto& maps = b.maps();
-  const cv::Rect crop = squareCrop(b);
-  const TileFrame f{maps.geometry, crop};
+  const cv::Rect& crop = cap.crop;
+  const TileFrame f{cap.geometry, crop};
   const int y0 = kTopH;
-  auto place = [&](cv::Mat tile, int k, const char* name) {
+  auto place = [&](const cv::Mat& tile, int k, const char* name) {
     tile.copyTo(panel(cv::Rect(k * kTile, y0, kTile, kTile)));
     label(panel, name, {k * kTile + 6, y0 + 16}, 0.42);
   };
 
   // 1: occupancy, frontiers, trajectory, path, waypoint, goal.
-  const cv::Mat occ_base =
-      sampleTile(crop, [&](int r, int c) { return occupancyColour(maps, r, c); });
-  cv::Mat occ = occ_base.clone();
+  cv::Mat occ = cap.occupancy.clone();
   polyline(occ, f, in.trajectory_m, {200, 120, 40}, 1);
   polyline(occ, f, in.path_m, {0, 170, 0}, 2);
   if (in.goal_m) cv::drawMarker(occ, f(*in.goal_m), {0, 140, 255}, cv::MARKER_CROSS, 14, 2);
@@ -157,28 +185,13 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   place(occ, 0, "map, path, frontiers");
 
   // 2: multi-object semantic map.
-  cv::Mat sem = sampleTile(crop, [&](int r, int c) {
-    const int l = maps.multi_label(r, c);
-    if (l == mapping::kNoLabel)
-      return maps.explored(r, c) ? cv::Vec3b(70, 70, 70) : cv::Vec3b(30, 30, 30);
-    const cv::Scalar col = labelColor(l);
-    const double a = 0.35 + 0.65 * maps.multi_confidence(r, c);
-    return cv::Vec3b(static_cast<uchar>(a * col[0]), static_cast<uchar>(a * col[1]),
-                     static_cast<uchar>(a * col[2]));
-  });
+  cv::Mat sem = cap.semantic.clone();
   drawAgent(sem, f, in.pose);
   place(sem, 1, "objects (SMap_multi)");
 
   // 3: value map (raw V; the smoothed one differs by a 3x3 blur).
-  cv::Mat val_gray(kTile, kTile, CV_8UC1), val;
-  {
-    const cv::Mat v = sampleTile(crop, [&](int r, int c) {
-      const auto g = static_cast<uchar>(std::clamp(maps.value(r, c), 0.0f, 1.0f) * 255.0f);
-      return cv::Vec3b(g, g, g);
-    });
-    cv::extractChannel(v, val_gray, 0);
-    cv::applyColorMap(val_gray, val, cv::COLORMAP_INFERNO);
-  }
+  cv::Mat val;
+  cv::applyColorMap(cap.value, val, cv::COLORMAP_INFERNO);
   drawAgent(val, f, in.pose);
   place(val, 2, "value map V");
 
@@ -187,9 +200,9 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   constexpr int kCoarse = kTile / 4;
   cv::Mat coarse(kCoarse, kCoarse, CV_8UC1, cv::Scalar(0)), dist;
   if (!in.predicted_m.empty()) {
-    const double s = static_cast<double>(crop.width) / kCoarse * maps.geometry.resolution();
+    const double s = static_cast<double>(crop.width) / kCoarse * cap.geometry.resolution();
     const Eigen::Vector2d corner =
-        maps.geometry.origin() + Eigen::Vector2d(crop.x, crop.y) * maps.geometry.resolution();
+        cap.geometry.origin() + Eigen::Vector2d(crop.x, crop.y) * cap.geometry.resolution();
     const double extent = s * kCoarse;
     for (int r = 0; r < kCoarse; ++r) {
       for (int c = 0; c < kCoarse; ++c) {
@@ -209,7 +222,7 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   place(tpm, 3, "TPM distance D");
 
   // 5: DAR scores on the frontier cells of the last choice, the chosen one marked.
-  cv::Mat dar = occ_base * 0.5;
+  cv::Mat dar = cap.occupancy * 0.5;
   if (!in.frontier_scores.empty()) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::size_t best = 0;
@@ -238,5 +251,7 @@ cv::Mat drawStepPanel(const PanelInput& in) {
   place(dar, 4, "DAR + choice");
   return panel;
 }
+
+cv::Mat drawStepPanel(const PanelInput& input) { return drawPanel(capturePanel(input)); }
 
 }  // namespace sonar::viz

@@ -50,7 +50,29 @@ struct PanelInput {
 inline constexpr int kPanelWidth = 960;
 inline constexpr int kPanelHeight = 462;
 
-/// Draws one step's panel (BGR, 8 bit). The map tiles share one square crop of the mapped area.
+/// One step's panel data, owned: copies of the frame and the detections, and the map layers
+/// already sampled at tile resolution. Taking it is cheap (about 1 ms) and needs the builder;
+/// drawing it does not, so videos draw their panels on the encoder's thread.
+struct PanelCapture {
+  PanelInput overlay;  ///< Poses, paths, scores and caption; its pointers are null.
+  core::ImageRgb8 rgb;
+  core::ImageF32 depth;
+  std::vector<core::Detection> detections;
+  bool has_maps = false;
+  core::GridGeometry geometry;  ///< The map's, for placing positions on the tiles.
+  cv::Rect crop;                ///< Map cells shown by every tile (square).
+  cv::Mat occupancy;            ///< Tiles, BGR: obstacle/explored/frontier, multi-object;
+  cv::Mat semantic;
+  cv::Mat value;  ///< and the value map, 8-bit gray (0..1 -> 0..255).
+};
+
+/// Copies what drawPanel() needs out of `input` (whose pointers need only live this long).
+PanelCapture capturePanel(const PanelInput& input);
+
+/// Draws a captured panel (BGR, 8 bit, kPanelWidth x kPanelHeight).
+cv::Mat drawPanel(const PanelCapture& capture);
+
+/// drawPanel(capturePanel(input)). The map tiles share one square crop of the mapped area.
 cv::Mat drawStepPanel(const PanelInput& input);
 
 }  // namespace sonar::viz

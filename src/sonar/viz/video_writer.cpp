@@ -1,7 +1,9 @@
 #include "sonar/viz/video_writer.hpp"
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <thread>
@@ -13,8 +15,8 @@
 
 namespace sonar::viz {
 
-// Frames are encoded on a thread of their own, so encoding overlaps the agent's next step; the
-// queue is bounded so a slow encoder slows the producer instead of growing memory.
+// Frames are drawn and encoded on a thread of their own, so both overlap the agent's next step;
+// the queue is bounded so a slow encoder slows the producer instead of growing memory.
 struct VideoWriter::Impl {
   cv::VideoWriter writer;
   std::string path, temp_path;
@@ -22,21 +24,39 @@ struct VideoWriter::Impl {
   bool open = false;
   std::mutex mutex;
   std::condition_variable changed;
-  std::deque<cv::Mat> queue;
+  std::deque<std::function<cv::Mat()>> queue;
   bool done = false;
+  double busy_s = 0.0;  ///< Encoder thread's drawing and encoding time.
+  std::exception_ptr error;  ///< The first failure of a draw or write, rethrown by close().
   std::thread encoder;
 
+  void encode(const cv::Mat& frame) {
+    if (frame.size() == size) {
+      writer.write(frame);
+      return;
+    }
+    cv::Mat resized;
+    cv::resize(frame, resized, size);
+    writer.write(resized);
+  }
   void run() {
     std::unique_lock<std::mutex> lock(mutex);
     while (true) {
       changed.wait(lock, [&] { return done || !queue.empty(); });
       if (queue.empty()) return;  // done and drained
-      cv::Mat frame = std::move(queue.front());
+      const std::function<cv::Mat()> draw = std::move(queue.front());
       queue.pop_front();
       changed.notify_all();
       lock.unlock();
-      writer.write(frame);
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        if (!error) encode(draw());
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::chrono::duration<double> took = std::chrono::steady_clock::now() - t0;
       lock.lock();
+      busy_s += took.count();
     }
   }
   void finish() {
@@ -69,23 +89,31 @@ VideoWriter::~VideoWriter() {
 }
 
 void VideoWriter::write(const cv::Mat& bgr) {
+  write([frame = bgr.clone()] { return frame; });
+}
+
+void VideoWriter::write(std::function<cv::Mat()> draw) {
   if (!impl_->open) return;
-  cv::Mat frame;
-  if (bgr.size() == impl_->size) {
-    frame = bgr.clone();
-  } else {
-    cv::resize(bgr, frame, impl_->size);
-  }
   std::unique_lock<std::mutex> lock(impl_->mutex);
   impl_->changed.wait(lock, [&] { return impl_->queue.size() < 8; });
-  impl_->queue.push_back(std::move(frame));
+  impl_->queue.push_back(std::move(draw));
   impl_->changed.notify_all();
   ++frames_;
+}
+
+double VideoWriter::encoderSeconds() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->busy_s;
 }
 
 void VideoWriter::close() {
   if (!impl_->open) return;
   impl_->finish();
+  if (impl_->error) {
+    std::error_code ec;
+    std::filesystem::remove(impl_->temp_path, ec);
+    std::rethrow_exception(impl_->error);
+  }
   std::filesystem::rename(impl_->temp_path, impl_->path);
 }
 

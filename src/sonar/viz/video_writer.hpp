@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -20,7 +21,12 @@ class VideoWriter {
 
   /// Appends a frame; frames of another size are resized.
   void write(const cv::Mat& bgr);
+  /// Appends the frame `draw` returns, called later on the encoder's thread (so drawing, like
+  /// encoding, overlaps the caller's next step). `draw` must own what it reads.
+  void write(std::function<cv::Mat()> draw);
   int frames() const { return frames_; }
+  /// Time the encoder's thread spent drawing and encoding [s]; complete after close/discard.
+  double encoderSeconds() const;
   /// Finishes the file and moves it to its final path.
   void close();
   /// Drops the video (e.g. a successful episode under --video failures).
