@@ -8,6 +8,7 @@ add_executable(sonar
   tpm_commands.cpp
   map_commands.cpp
   perceive_commands.cpp
+  procthor_commands.cpp
   render_commands.cpp
   scene_commands.cpp)
 target_link_libraries(sonar PRIVATE sonar::eval sonar::perception sonar::mapping sonar::prediction sonar::viz sonar::sim CLI11::CLI11 sonar_warnings)

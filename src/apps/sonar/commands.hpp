@@ -14,6 +14,9 @@ using Action = std::function<int()>;
 /// Registers `sonar scene ...`; the chosen command stores its action.
 void addSceneCommands(CLI::App& app, Action& action);
 
+/// Registers `sonar scene import-procthor` under `scene`.
+void addProcthorImport(CLI::App& scene, Action& action);
+
 /// Registers `sonar render` and `sonar bench render`.
 void addRenderCommands(CLI::App& app, Action& action);
 

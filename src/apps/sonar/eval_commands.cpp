@@ -38,27 +38,63 @@ void addEvalCommands(CLI::App& app, Action& action) {
       app.add_subcommand("dataset", "ObjectNav episode datasets (Habitat v1 layout)");
   dataset->require_subcommand(1);
   struct MakeOptions {
-    std::string split, out;
+    std::string split, name, out;
+    std::vector<std::string> scenes;
+    int episodes_per_scene = 20;
   };
   auto mo = std::make_shared<MakeOptions>();
   CLI::App* make = dataset->add_subcommand(
-      "make", "Generate a split: DIR/scenes/*.json and DIR/<split>.json.gz");
-  make->add_option("--split", mo->split, "train, dev, val or val_mini")->required();
+      "make",
+      "Generate a split, or episodes for scene files: DIR/scenes/*.json and DIR/<name>.json.gz");
+  make->add_option("--split", mo->split, "train, dev, val or val_mini");
+  make->add_option("--scenes", mo->scenes, "Scene JSON files (instead of --split)");
+  make->add_option("--episodes-per-scene", mo->episodes_per_scene,
+                   "Episodes per scene with --scenes (default 20)");
+  make->add_option("--name", mo->name, "Dataset name with --scenes (the file DIR/<name>.json.gz)");
   make->add_option("--out", mo->out, "Output folder")->required();
   make->callback([mo, &action] {
     action = [mo] {
-      const eval::SplitSpec spec = eval::splitSpec(mo->split);
+      const bool scene_files = !mo->scenes.empty();
+      if (scene_files == !mo->split.empty())
+        throw core::InputError("--split", "", "give either --split or --scenes");
+      if (scene_files && mo->name.empty())
+        throw core::InputError("--name", "", "required with --scenes");
+      if (!scene_files && (!mo->name.empty() || mo->episodes_per_scene != 20))
+        throw core::InputError("--name", "", "--name and --episodes-per-scene need --scenes");
+      if (mo->episodes_per_scene <= 0)
+        throw core::InputError("--episodes-per-scene", "", "expected a positive number");
+      if (mo->name.find_first_of("/\\") != std::string::npos)
+        throw core::InputError("--name", "", "expected a plain name, not a path");
+      auto progress = [](int i, int n) {
+        std::cerr << "\rdataset: " << (i == n ? "done " : "") << i << "/" << n << std::flush;
+      };
       fs::create_directories(mo->out);
-      const auto ds = eval::makeSplit(spec, mo->out, {}, [](int i, int n) {
-        std::cerr << "\rdataset: house " << i << "/" << n << std::flush;
-      });
+      eval::EpisodeDataset ds;
+      std::size_t houses = 0;
+      if (scene_files) {
+        ds = eval::makeSceneSet(
+            mo->scenes, mo->name, mo->episodes_per_scene, mo->out, {},
+            [](const std::string& path, const std::string& reason) {
+              std::cerr << "\nskipped " << path << ": " << reason << "\n";
+            },
+            progress);
+        houses = ds.info["scenes"].size();
+      } else {
+        const eval::SplitSpec spec = eval::splitSpec(mo->split);
+        ds = eval::makeSplit(spec, mo->out, {}, progress);
+        houses = spec.house_seeds.size();
+      }
       std::cerr << "\n";
-      const std::string path = (fs::path(mo->out) / (mo->split + ".json.gz")).string();
+      const std::string name = scene_files ? mo->name : mo->split;
+      if (ds.episodes.empty())
+        throw core::InputError(scene_files ? "--scenes" : "--split", "",
+                               "no episodes could be made");
+      const std::string path = (fs::path(mo->out) / (name + ".json.gz")).string();
       eval::saveDataset(ds, path);
       std::size_t goals = 0;
       for (const auto& [key, list] : ds.goals_by_category) goals += list.size();
-      std::cout << "wrote " << path << ": " << ds.episodes.size() << " episodes in "
-                << spec.house_seeds.size() << " houses, " << goals << " goal objects\n";
+      std::cout << "wrote " << path << ": " << ds.episodes.size() << " episodes in " << houses
+                << " houses, " << goals << " goal objects\n";
       return 0;
     };
   });

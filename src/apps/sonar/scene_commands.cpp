@@ -83,6 +83,7 @@ void addSceneCommands(CLI::App& app, Action& action) {
   CLI::App* scene =
       app.add_subcommand("scene", "Procedural houses: generate, inspect, check, draw");
   scene->require_subcommand(1);
+  addProcthorImport(*scene, action);
 
   auto gen = std::make_shared<GenerateOptions>();
   CLI::App* generate = scene->add_subcommand("generate", "Generate a furnished house from a seed");
@@ -194,7 +195,7 @@ void addSceneCommands(CLI::App& app, Action& action) {
         }
         std::set<std::string> cats;
         for (const auto& o : house.objects) {
-          if (core::isGoalCategory(*core::labelId(o.category))) cats.insert(o.category);
+          if (core::isGoalCategory(core::labelId(o.category).value_or(-1))) cats.insert(o.category);
         }
         for (const auto& c : cats) ++houses_with[c];
         distinct_total += static_cast<int>(cats.size());
@@ -206,7 +207,7 @@ void addSceneCommands(CLI::App& app, Action& action) {
           ++rooms_of_type[type];
           std::set<std::string> in_room;
           for (const auto& o : house.objects) {
-            if (o.room_id == r.id && core::isGoalCategory(*core::labelId(o.category))) {
+            if (o.room_id == r.id && core::isGoalCategory(core::labelId(o.category).value_or(-1))) {
               in_room.insert(o.category);
             }
           }

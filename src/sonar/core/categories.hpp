@@ -24,6 +24,15 @@ std::vector<int> allLabelIds();
 /// Id of an object label, or nullopt when the name is unknown.
 std::optional<int> labelId(std::string_view name);
 
+/// Category of a scene object that has no label of ours (an imported house's garbage can):
+/// an obstacle the camera sees, with no semantic label, that no detector reports.
+inline constexpr std::string_view kUnlabelledCategory = "other";
+
+/// True for an object label or kUnlabelledCategory: the categories a scene object may have.
+inline bool isSceneCategory(std::string_view name) {
+  return name == kUnlabelledCategory || labelId(name).has_value();
+}
+
 /// Room type names in their fixed order (id = index; sim::RoomType uses the same order).
 const std::vector<std::string>& roomTypeNames();
 inline constexpr int kNumRoomTypeIds = 10;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace sonar::core {
@@ -37,5 +38,8 @@ class Rng {
 
 /// Mixes two 64-bit values into one seed (for per-episode / per-attempt seeds).
 std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b);
+
+/// A stable 64-bit hash of a string (FNV-1a), e.g. a seed from a scene name.
+std::uint64_t hashString(std::string_view text);
 
 }  // namespace sonar::core

@@ -10,6 +10,7 @@
 #include "sonar/core/rng.hpp"
 #include "sonar/sim/geodesic.hpp"
 #include "sonar/sim/house_generator.hpp"
+#include "sonar/sim/scene_check.hpp"
 #include "sonar/sim/scene_io.hpp"
 
 namespace sonar::eval {
@@ -150,6 +151,66 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
     ds.goals_by_category.insert(part.goals_by_category.begin(), part.goals_by_category.end());
     if (progress) progress(++index, static_cast<int>(split.house_seeds.size()));
   }
+  return ds;
+}
+
+EpisodeDataset makeSceneSet(const std::vector<std::string>& scene_paths, const std::string& name,
+                            int episodes_per_scene, const std::string& out_dir,
+                            const DatasetMakerConfig& config,
+                            const std::function<void(const std::string&, const std::string&)>&
+                                skipped,
+                            const std::function<void(int, int)>& progress) {
+  EpisodeDataset ds;
+  fs::create_directories(fs::path(out_dir) / "scenes");
+  std::vector<std::string> names;
+  int index = 0;
+  for (const auto& path : scene_paths) {
+    const int n = static_cast<int>(scene_paths.size());
+    auto done = [&] {
+      if (progress) progress(++index, n);
+    };
+    sim::Scene scene;
+    try {
+      scene = sim::loadScene(path);
+    } catch (const core::InputError& e) {
+      skipped(path, e.what());
+      done();
+      continue;
+    }
+    if (std::find(names.begin(), names.end(), scene.name) != names.end()) {
+      skipped(path, "another scene is also named '" + scene.name + "'");
+      done();
+      continue;
+    }
+    const sim::SceneCheckResult check =
+        sim::checkScene(scene, {config.navigability, sim::ViewPointConfig{}});
+    if (!check.valid) {
+      skipped(path, "fails sonar scene check: " + check.problems.front() +
+                        (check.problems.size() > 1
+                             ? " (and " + std::to_string(check.problems.size() - 1) + " more)"
+                             : ""));
+      done();
+      continue;
+    }
+    names.push_back(scene.name);
+    const std::string scene_id = "scenes/" + scene.name + ".json";
+    sim::saveScene(scene, (fs::path(out_dir) / scene_id).string());
+    EpisodeDataset part;
+    makeSceneEpisodes(scene, scene_id, episodes_per_scene,
+                      core::mixSeed(core::hashString(name), core::hashString(scene.name)),
+                      config, part);
+    ds.episodes.insert(ds.episodes.end(), part.episodes.begin(), part.episodes.end());
+    ds.goals_by_category.insert(part.goals_by_category.begin(), part.goals_by_category.end());
+    done();
+  }
+  ds.info = {{"split", name},
+             {"scenes", names},
+             {"episodes_per_scene", episodes_per_scene},
+             {"generator", "scene files"},
+             {"min_geodesic_m", config.min_geodesic_m},
+             {"max_geodesic_m", config.max_geodesic_m},
+             {"view_point_lattice_m",
+              config.view_points.stride_cells * config.navigability.cell_size_m}};
   return ds;
 }
 

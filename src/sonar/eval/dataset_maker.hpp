@@ -51,4 +51,16 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
                          const DatasetMakerConfig& config,
                          const std::function<void(int, int)>& progress = {});
 
+/// Episodes for any scene files (e.g. imported ProcTHOR houses) under the rules of the
+/// built-in splits: each valid scene is copied to `out_dir`/scenes/<name>.json and gets
+/// `episodes_per_scene` episodes seeded by its name. A scene that cannot be read, fails
+/// `sonar scene check` or repeats a name is skipped: `skipped(path, reason)` is called and the
+/// run goes on. Calls `progress(index, count)` after each file.
+EpisodeDataset makeSceneSet(const std::vector<std::string>& scene_paths, const std::string& name,
+                            int episodes_per_scene, const std::string& out_dir,
+                            const DatasetMakerConfig& config,
+                            const std::function<void(const std::string&, const std::string&)>&
+                                skipped,
+                            const std::function<void(int, int)>& progress = {});
+
 }  // namespace sonar::eval

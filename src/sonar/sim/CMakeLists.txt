@@ -1,8 +1,14 @@
 # The default furniture priors are compiled in, so the binary needs no data files.
 file(READ ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml SONAR_PRIORS_YAML)
 configure_file(embedded_priors.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp @ONLY)
+# So is the ProcTHOR asset and object type table (data/procthor/, Apache-2.0).
+file(READ ${PROJECT_SOURCE_DIR}/data/procthor/assets.tsv SONAR_PROCTHOR_ASSETS)
+file(READ ${PROJECT_SOURCE_DIR}/data/procthor/object_types.tsv SONAR_PROCTHOR_TYPES)
+configure_file(embedded_procthor.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_procthor.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml)
+  ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml
+  ${PROJECT_SOURCE_DIR}/data/procthor/assets.tsv
+  ${PROJECT_SOURCE_DIR}/data/procthor/object_types.tsv)
 
 find_package(embree 3 REQUIRED)
 
@@ -15,6 +21,7 @@ add_library(sonar_sim
   house_generator.cpp
   house_priors.cpp
   navigability.cpp
+  procthor_import.cpp
   renderer.cpp
   scene.cpp
   scene_check.cpp
@@ -23,7 +30,8 @@ add_library(sonar_sim
   simulator.cpp
   topdown.cpp
   view_points.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_procthor.cpp)
 add_library(sonar::sim ALIAS sonar_sim)
 target_link_libraries(sonar_sim
   PUBLIC sonar::core opencv_core

@@ -491,24 +491,7 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   auto add_fixture = [&](Wall& wall, OpeningType type, double start, double end, double bottom,
                          double top) {
     wall.openings.push_back({type, start, end, bottom, top});
-    const Eigen::Vector2d dir = (wall.end - wall.start).normalized();
-    const double mid = 0.5 * (start + end);
-    SceneObject fixture;
-    fixture.category = type == OpeningType::kDoor ? "door" : "window";
-    fixture.room_id = wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1];
-    const Eigen::Vector2d c = wall.start + mid * dir;
-    fixture.position = {c.x(), c.y(), 0.5 * (bottom + top)};
-    // Local x across the wall, y along it.
-    fixture.yaw_rad = core::wrapAngle(std::atan2(dir.y(), dir.x()) + 0.5 * M_PI);
-    // The pane (or door leaf) reaches 1 cm into the wall around its opening, so its edges are
-    // hidden in the wall rather than coplanar with the opening's reveals.
-    const double depth = type == OpeningType::kDoor ? 0.05 : 0.03;
-    fixture.size = {depth, std::round((end - start + 0.02) * 1e4) * 1e-4,
-                    std::round((top - bottom + 0.02) * 1e4) * 1e-4};
-    fixture.parts = {{Eigen::Vector3d::Zero(), fixture.size}};
-    fixture.color = type == OpeningType::kDoor ? std::array<int, 3>{120, 80, 50}
-                                               : std::array<int, 3>{170, 210, 235};
-    plan.fixtures.push_back(fixture);
+    plan.fixtures.push_back(openingFixture(wall, wall.openings.back()));
   };
   {
     Wall& wall =

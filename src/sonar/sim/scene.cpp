@@ -44,6 +44,27 @@ const std::vector<RoomType>& allRoomTypes() {
   return kTypes;
 }
 
+SceneObject openingFixture(const Wall& wall, const Opening& opening) {
+  const Eigen::Vector2d dir = (wall.end - wall.start).normalized();
+  const double mid = 0.5 * (opening.start + opening.end);
+  SceneObject fixture;
+  const bool door = opening.type == OpeningType::kDoor;
+  fixture.category = door ? "door" : "window";
+  fixture.room_id = wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1];
+  const Eigen::Vector2d c = wall.start + mid * dir;
+  fixture.position = {c.x(), c.y(), 0.5 * (opening.bottom + opening.top)};
+  // Local x across the wall, y along it.
+  fixture.yaw_rad = core::wrapAngle(std::atan2(dir.y(), dir.x()) + 0.5 * M_PI);
+  // The pane (or door leaf) reaches 1 cm into the wall around its opening, so its edges are
+  // hidden in the wall rather than coplanar with the opening's reveals.
+  const double depth = door ? 0.05 : 0.03;
+  fixture.size = {depth, std::round((opening.end - opening.start + 0.02) * 1e4) * 1e-4,
+                  std::round((opening.top - opening.bottom + 0.02) * 1e4) * 1e-4};
+  fixture.parts = {{Eigen::Vector3d::Zero(), fixture.size}};
+  fixture.color = door ? std::array<int, 3>{120, 80, 50} : std::array<int, 3>{170, 210, 235};
+  return fixture;
+}
+
 core::OrientedBox SceneObject::envelope() const {
   core::OrientedBox box;
   box.center = position;

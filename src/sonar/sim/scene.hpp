@@ -143,6 +143,11 @@ struct Scene {
   }
 };
 
+/// The closed door leaf or window pane filling an opening of a wall (category `door` or
+/// `window`, id 0, in the room on the wall's inner side): a thin box across the wall reaching
+/// 1 cm into the wall around the opening.
+SceneObject openingFixture(const Wall& wall, const Opening& opening);
+
 /// What a solid piece of the scene belongs to.
 enum class SolidKind { kWall, kObject };
 

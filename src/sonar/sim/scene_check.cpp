@@ -3,6 +3,8 @@
 #include <map>
 #include <set>
 
+#include "sonar/core/categories.hpp"
+
 namespace sonar::sim {
 
 std::vector<int> unreachableRooms(const Scene& scene, const NavGrid& grid) {
@@ -31,7 +33,8 @@ SceneCheckResult checkScene(const Scene& scene, const SceneCheckConfig& config) 
   const auto view_points = computeViewPoints(scene, grid, config.view_points);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     result.view_point_counts.push_back(static_cast<int>(view_points[i].size()));
-    if (view_points[i].empty()) {
+    // An unlabelled obstacle is never a goal nor detected: it needs no view point.
+    if (view_points[i].empty() && scene.objects[i].category != core::kUnlabelledCategory) {
       result.problems.push_back("object " + std::to_string(scene.objects[i].id) + " (" +
                                 scene.objects[i].category + ") has no view point");
     }

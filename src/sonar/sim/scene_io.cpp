@@ -94,7 +94,8 @@ SceneObject readObject(const JsonReader& r, const std::set<int>& room_ids) {
   if (object.id < 0) r.field("id").fail("expected a non-negative integer");
   const auto category = r.field("category");
   object.category = category.string();
-  if (!core::labelId(object.category)) category.fail("unknown category '" + object.category + "'");
+  if (!core::isSceneCategory(object.category))
+    category.fail("unknown category '" + object.category + "'");
   const auto room = r.field("room_id");
   object.room_id = room.integer();
   if (room_ids.count(object.room_id) == 0) room.fail("unknown room id");
