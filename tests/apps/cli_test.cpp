@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sonar/core/gzip_io.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -452,3 +454,84 @@ TEST(Cli, DemoWritesAVideoATrajectoryAndAReportThatChromiumRendersCleanly) {
 }
 
 }  // namespace
+
+TEST(Cli, ProcthorHouseImportsPassesCheckAndGivesEpisodesTheOracleSolves) {
+  const std::string dir = ::testing::TempDir() + "/cli_procthor";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string house = std::string(SONAR_SOURCE_DIR) + "/tests/data/procthor/procthor_train_1.json";
+  const std::string scene = dir + "/procthor_train_1.json";
+  const CliRun imp = run("scene import-procthor " + house + " --out " + scene);
+  ASSERT_EQ(imp.status, 0) << imp.err;
+  EXPECT_NE(imp.out.find("10 rooms"), std::string::npos) << imp.out;
+  const CliRun check = run("scene check " + scene);
+  EXPECT_EQ(check.status, 0) << check.out;
+  const auto info = nlohmann::json::parse(run("scene info " + scene).out);
+  EXPECT_EQ(info["rooms"], nlohmann::json({{"bathroom", 3}, {"bedroom", 3}, {"kitchen", 1},
+                                           {"living_room", 3}}));
+  // Episodes for it (and a file that is not a scene: skipped with its reason, not fatal).
+  std::ofstream(dir + "/broken.json") << "{\"format_version\": 1}";
+  const CliRun ds = run("dataset make --scenes " + scene + " " + dir +
+                        "/broken.json --episodes-per-scene 60 --name procthor --out " + dir +
+                        "/ds");
+  ASSERT_EQ(ds.status, 0) << ds.err;
+  EXPECT_NE(ds.out.find(": 60 episodes in 1 houses"), std::string::npos) << ds.out;
+  EXPECT_NE(ds.err.find("skipped " + dir + "/broken.json: "), std::string::npos) << ds.err;
+  const CliRun ev = run("eval --dataset " + dir + "/ds/procthor.json.gz --agent oracle --episodes 8"
+                        " --jobs 2 --no-progress --out " + dir + "/oracle");
+  ASSERT_EQ(ev.status, 0) << ev.err;
+  std::ifstream summary(dir + "/oracle/summary.json");
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(summary)["success"].get<double>(), 1.0);
+  EXPECT_EQ(run("dataset make --scenes " + scene + " --out " + dir + "/x").status, 2);
+}
+
+TEST(Cli, ProcthorImportRejectsMalformedHousesWithOneLine) {
+  const std::string dir = ::testing::TempDir() + "/cli_procthor_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ifstream in(std::string(SONAR_SOURCE_DIR) + "/tests/data/procthor/procthor_train_1.json");
+  const auto good = nlohmann::json::parse(in);
+  auto write = [&](const std::string& name, const nlohmann::json& j) {
+    std::ofstream(dir + "/" + name) << j.dump();
+    return dir + "/" + name;
+  };
+  auto no_rooms = good;
+  no_rooms.erase("rooms");
+  auto unknown = good;
+  unknown["objects"][1]["assetId"] = "Fridge_404";
+  const std::string out = dir + "/scene.json";
+  const CliRun r1 = run("scene import-procthor " + write("no_rooms.json", no_rooms) + " --out " + out);
+  EXPECT_EQ(r1.status, 2);
+  EXPECT_EQ(r1.err, "sonar: " + dir + "/no_rooms.json: rooms: missing field\n");
+  const CliRun r2 = run("scene import-procthor " + write("unknown.json", unknown) + " --out " + out);
+  EXPECT_EQ(r2.status, 2);
+  EXPECT_EQ(lines(r2.err), 1) << r2.err;
+  EXPECT_NE(r2.err.find("objects[1].assetId: unknown asset 'Fridge_404'"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));  // nothing written
+  const CliRun r3 =
+      run("scene import-procthor " + dir + "/unknown.json --lenient --out " + out);
+  EXPECT_EQ(r3.status, 0) << r3.err;
+  EXPECT_NE(r3.err.find("warning: " + dir + "/unknown.json: objects[1].assetId"),
+            std::string::npos)
+      << r3.err;
+  EXPECT_TRUE(fs::exists(out));
+
+  // A split file (gzipped JSON lines): --index picks a house, --all imports the good ones.
+  const std::string split = dir + "/train.jsonl.gz";
+  {
+    const std::string text = good.dump() + "\n" + no_rooms.dump() + "\n" + good.dump() + "\n";
+    std::ofstream(split, std::ios::binary) << sonar::core::gzipCompress(text);
+  }
+  const CliRun one = run("scene import-procthor " + split + " --index 2 --out " + dir + "/h2.json");
+  EXPECT_EQ(one.status, 0) << one.err;
+  EXPECT_NE(one.out.find("wrote " + dir + "/h2.json"), std::string::npos);
+  EXPECT_EQ(run("scene import-procthor " + split + " --out " + dir + "/h.json").status, 2);
+  EXPECT_EQ(run("scene import-procthor " + split + " --index 7 --out " + dir + "/h.json").status, 2);
+  const CliRun all = run("scene import-procthor " + split + " --all --out " + dir + "/all");
+  EXPECT_EQ(all.status, 0) << all.err;
+  EXPECT_TRUE(fs::exists(dir + "/all/train_0.json"));
+  EXPECT_FALSE(fs::exists(dir + "/all/train_1.json"));
+  EXPECT_TRUE(fs::exists(dir + "/all/train_2.json"));
+  EXPECT_NE(all.err.find("skipped: " + split + ":2: rooms: missing field"), std::string::npos)
+      << all.err;
+}

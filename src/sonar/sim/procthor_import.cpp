@@ -440,6 +440,7 @@ bool restOn(SceneObject& parent, const SceneObject& child) {
 }
 
 struct ObjectReader {
+  const std::string& source;
   const std::vector<Room>& rooms;
   const ProcthorImportOptions& options;
   std::vector<std::string>& warnings;
@@ -459,7 +460,7 @@ struct ObjectReader {
       category = procthorCategory(it->second.object_type);
       if (category.empty()) category = std::string(core::kUnlabelledCategory);
     } else if (options.lenient) {
-      warnings.push_back(asset_field.path() + ": unknown asset '" + asset_id +
+      warnings.push_back(source + ": " + asset_field.path() + ": unknown asset '" + asset_id +
                          "', imported as a 0.5 m wide obstacle");
       category = std::string(core::kUnlabelledCategory);
       box = {0.5, std::clamp(2.0 * p.y(), 0.1, 2.5), 0.5};
@@ -550,7 +551,7 @@ void keepVisible(Scene& scene, std::vector<std::string>& warnings) {
       continue;
     }
     if (unseen) {
-      warnings.push_back("object " + std::to_string(o.id) + " (" + o.category + " at " +
+      warnings.push_back(scene.name + ": object " + std::to_string(o.id) + " (" + o.category + " at " +
                          std::to_string(o.position.z()).substr(0, 4) +
                          " m) has no view point: imported as an unlabelled obstacle");
       o.category = std::string(core::kUnlabelledCategory);
@@ -561,7 +562,7 @@ void keepVisible(Scene& scene, std::vector<std::string>& warnings) {
     kept.push_back(o);
   }
   if (dropped > 0) {
-    warnings.push_back(std::to_string(dropped) +
+    warnings.push_back(scene.name + ": " + std::to_string(dropped) +
                        " objects on surfaces have no view point and were left out");
   }
   scene.objects = kept;
@@ -588,7 +589,7 @@ ProcthorImport importProcthorHouse(const nlohmann::json& json, const std::string
   std::vector<SceneObject> fixtures;
   readOpenings(house, rooms, scene.walls, fixtures);
   if (const auto objects = house.optionalField("objects")) {
-    ObjectReader reader{scene.rooms, options, out.warnings, scene.objects};
+    ObjectReader reader{source, scene.rooms, options, out.warnings, scene.objects};
     const std::size_t n = objects->arraySize();
     for (std::size_t i = 0; i < n; ++i) reader.read(objects->at(i), -1);
   }
