@@ -605,9 +605,12 @@ ProcthorImport importProcthorHouse(const nlohmann::json& json, const std::string
 void forEachProcthorHouse(const std::string& path,
                           const std::function<bool(const ProcthorHouse&)>& visit) {
   const std::string text = core::readMaybeGzipFile(path);
-  // A single house file parses as one object; a split file is one house per line.
-  const nlohmann::json whole = nlohmann::json::parse(text, nullptr, false);
-  if (!whole.is_discarded()) {
+  // A single house file parses as one object; a split file (.jsonl, or anything that does not
+  // parse whole) is one house per line.
+  const bool jsonl = path.find(".jsonl") != std::string::npos;
+  const nlohmann::json whole =
+      jsonl ? nlohmann::json() : nlohmann::json::parse(text, nullptr, false);
+  if (!jsonl && !whole.is_discarded()) {
     if (!whole.is_object()) throw core::InputError(path, "", "expected a ProcTHOR house object");
     visit({0, &whole, path, false});
     return;
