@@ -143,10 +143,13 @@ TEST(ProcthorImport, ConvertsYUpToZUp) {
 
 TEST(ProcthorImport, AnEmptyWallIsAnOpenConnection) {
   json house = handMadeHouse();
-  house["doors"] = json::array();
   house["walls"][1]["empty"] = true;
   house["walls"][2]["empty"] = true;
-  const Scene s = importProcthorHouse(house, "house.json", "open").scene;
+  const ProcthorImport imp = importProcthorHouse(house, "house.json", "open");
+  const Scene& s = imp.scene;
+  // The door of the open connection has no wall to sit in: left out, with a warning.
+  ASSERT_EQ(imp.warnings.size(), 1u);
+  EXPECT_EQ(imp.warnings[0], "house.json: doors[0]: no wall between its rooms carries it; left out");
   for (const auto& w : s.walls) {
     EXPECT_FALSE(std::abs(w.start.x() - 4.0) < 1e-6 && std::abs(w.end.x() - 4.0) < 1e-6);
   }

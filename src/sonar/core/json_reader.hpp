@@ -40,6 +40,7 @@ class JsonReader {
 
   [[noreturn]] void fail(const std::string& what) const;
   const std::string& path() const { return path_; }
+  const std::string& source() const { return source_; }
   const nlohmann::json& value() const { return *value_; }
 
  private:

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -298,8 +299,9 @@ Hole readHole(const JsonReader& r, const std::map<std::string, WallPlane>& plane
 }
 
 /// Puts a hole into the wall that carries it (collinear, covering it, between the door's
-/// rooms); returns that wall's index.
-std::size_t placeHole(std::vector<Wall>& walls, const Hole& h, OpeningType type, int room0,
+/// rooms); returns that wall's index, or nullopt when no wall does (the rooms are joined by an
+/// open connection there).
+std::optional<std::size_t> placeHole(std::vector<Wall>& walls, const Hole& h, OpeningType type, int room0,
                       int room1, const JsonReader& where) {
   for (std::size_t i = 0; i < walls.size(); ++i) {
     Wall& w = walls[i];
@@ -326,7 +328,7 @@ std::size_t placeHole(std::vector<Wall>& walls, const Hole& h, OpeningType type,
     w.openings.push_back(o);
     return i;
   }
-  where.fail("no wall between its rooms carries the hole");
+  return std::nullopt;
 }
 
 int roomIdOf(const RoomsRead& rooms, const JsonReader& r) {
@@ -339,7 +341,7 @@ int roomIdOf(const RoomsRead& rooms, const JsonReader& r) {
 /// Doors (open holes between rooms, a closed front door in exterior walls) and windows
 /// (holes with a pane).
 void readOpenings(const JsonReader& house, const RoomsRead& rooms, std::vector<Wall>& walls,
-                  std::vector<SceneObject>& fixtures) {
+                  std::vector<SceneObject>& fixtures, std::vector<std::string>& warnings) {
   const auto planes = readWallPlanes(house);
   for (const auto& [field, type] :
        {std::pair<const char*, OpeningType>{"doors", OpeningType::kDoor},
@@ -351,7 +353,12 @@ void readOpenings(const JsonReader& house, const RoomsRead& rooms, std::vector<W
       const JsonReader r = list->at(i);
       const int room0 = roomIdOf(rooms, r.field("room0"));
       const int room1 = roomIdOf(rooms, r.field("room1"));
-      const std::size_t w = placeHole(walls, readHole(r, planes), type, room0, room1, r);
+      const auto placed = placeHole(walls, readHole(r, planes), type, room0, room1, r);
+      if (!placed) {
+        warnings.push_back(r.source() + ": " + r.path() + ": no wall between its rooms carries it; left out");
+        continue;
+      }
+      const std::size_t w = *placed;
       const bool exterior = walls[w].rooms[0] < 0 || walls[w].rooms[1] < 0;
       // Interior doors stand open (as in ProcTHOR ObjectNav); exterior holes are closed.
       if (exterior || type == OpeningType::kWindow)
@@ -587,7 +594,7 @@ ProcthorImport importProcthorHouse(const nlohmann::json& json, const std::string
   scene.rooms = rooms.rooms;
   scene.walls = buildWalls(rooms, house, options);
   std::vector<SceneObject> fixtures;
-  readOpenings(house, rooms, scene.walls, fixtures);
+  readOpenings(house, rooms, scene.walls, fixtures, out.warnings);
   if (const auto objects = house.optionalField("objects")) {
     ObjectReader reader{source, scene.rooms, options, out.warnings, scene.objects};
     const std::size_t n = objects->arraySize();
