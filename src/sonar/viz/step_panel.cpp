@@ -113,24 +113,23 @@ PanelCapture capturePanel(const PanelInput& in) {
   }
   if (in.detections) cap.detections = *in.detections;
   if (!in.builder) return cap;
-
-  const auto& maps = in.builder->maps();
+  const auto& m = in.builder->maps();
+  const cv::Rect crop = squareCrop(*in.builder);
+  auto& out = cap.maps;
+  const auto& g = m.geometry;
+  out.geometry = core::GridGeometry(
+      g.origin() + Eigen::Vector2d(crop.x, crop.y) * g.resolution(), g.resolution(),
+      crop.height, crop.width);
+  auto cut = [&](const auto& layer) {
+    return layer.block(crop.y, crop.x, crop.height, crop.width).eval();
+  };
+  out.obstacle = cut(m.obstacle);
+  out.explored = cut(m.explored);
+  out.frontier = cut(m.frontier);
+  out.multi_label = cut(m.multi_label);
+  out.multi_confidence = cut(m.multi_confidence);
+  out.value = cut(m.value);
   cap.has_maps = true;
-  cap.geometry = maps.geometry;
-  cap.crop = squareCrop(*in.builder);
-  cap.occupancy = sampleTile(cap.crop, [&](int r, int c) { return occupancyColour(maps, r, c); });
-  cap.semantic = sampleTile(cap.crop, [&](int r, int c) {
-    const int l = maps.multi_label(r, c);
-    if (l == mapping::kNoLabel)
-      return maps.explored(r, c) ? cv::Vec3b(70, 70, 70) : cv::Vec3b(30, 30, 30);
-    const cv::Scalar col = labelColor(l);
-    const double a = 0.35 + 0.65 * maps.multi_confidence(r, c);
-    return cv::Vec3b(static_cast<uchar>(a * col[0]), static_cast<uchar>(a * col[1]),
-                     static_cast<uchar>(a * col[2]));
-  });
-  cap.value = sampleTile<uchar>(cap.crop, [&](int r, int c) {
-    return static_cast<uchar>(std::clamp(maps.value(r, c), 0.0f, 1.0f) * 255.0f);
-  });
   return cap;
 }
 
@@ -166,8 +165,9 @@ cv::Mat drawPanel(const PanelCapture& cap) {
   }
   if (!cap.has_maps) return panel;
 
-  const cv::Rect& crop = cap.crop;
-  const TileFrame f{cap.geometry, crop};
+  const auto& maps = cap.maps;
+  const cv::Rect crop(0, 0, maps.geometry.cols(), maps.geometry.rows());
+  const TileFrame f{maps.geometry, crop};
   const int y0 = kTopH;
   auto place = [&](const cv::Mat& tile, int k, const char* name) {
     tile.copyTo(panel(cv::Rect(k * kTile, y0, kTile, kTile)));
@@ -175,7 +175,9 @@ cv::Mat drawPanel(const PanelCapture& cap) {
   };
 
   // 1: occupancy, frontiers, trajectory, path, waypoint, goal.
-  cv::Mat occ = cap.occupancy.clone();
+  const cv::Mat occ_base =
+      sampleTile(crop, [&](int r, int c) { return occupancyColour(maps, r, c); });
+  cv::Mat occ = occ_base.clone();
   polyline(occ, f, in.trajectory_m, {200, 120, 40}, 1);
   polyline(occ, f, in.path_m, {0, 170, 0}, 2);
   if (in.goal_m) cv::drawMarker(occ, f(*in.goal_m), {0, 140, 255}, cv::MARKER_CROSS, 14, 2);
@@ -185,13 +187,26 @@ cv::Mat drawPanel(const PanelCapture& cap) {
   place(occ, 0, "map, path, frontiers");
 
   // 2: multi-object semantic map.
-  cv::Mat sem = cap.semantic.clone();
+  cv::Mat sem = sampleTile(crop, [&](int r, int c) {
+    const int l = maps.multi_label(r, c);
+    if (l == mapping::kNoLabel)
+      return maps.explored(r, c) ? cv::Vec3b(70, 70, 70) : cv::Vec3b(30, 30, 30);
+    const cv::Scalar col = labelColor(l);
+    const double a = 0.35 + 0.65 * maps.multi_confidence(r, c);
+    return cv::Vec3b(static_cast<uchar>(a * col[0]), static_cast<uchar>(a * col[1]),
+                     static_cast<uchar>(a * col[2]));
+  });
   drawAgent(sem, f, in.pose);
   place(sem, 1, "objects (SMap_multi)");
 
   // 3: value map (raw V; the smoothed one differs by a 3x3 blur).
   cv::Mat val;
-  cv::applyColorMap(cap.value, val, cv::COLORMAP_INFERNO);
+  cv::applyColorMap(sampleTile<uchar>(crop,
+                                      [&](int r, int c) {
+                                        return static_cast<uchar>(
+                                            std::clamp(maps.value(r, c), 0.0f, 1.0f) * 255.0f);
+                                      }),
+                    val, cv::COLORMAP_INFERNO);
   drawAgent(val, f, in.pose);
   place(val, 2, "value map V");
 
@@ -200,9 +215,8 @@ cv::Mat drawPanel(const PanelCapture& cap) {
   constexpr int kCoarse = kTile / 4;
   cv::Mat coarse(kCoarse, kCoarse, CV_8UC1, cv::Scalar(0)), dist;
   if (!in.predicted_m.empty()) {
-    const double s = static_cast<double>(crop.width) / kCoarse * cap.geometry.resolution();
-    const Eigen::Vector2d corner =
-        cap.geometry.origin() + Eigen::Vector2d(crop.x, crop.y) * cap.geometry.resolution();
+    const double s = static_cast<double>(crop.width) / kCoarse * maps.geometry.resolution();
+    const Eigen::Vector2d corner = maps.geometry.origin();
     const double extent = s * kCoarse;
     for (int r = 0; r < kCoarse; ++r) {
       for (int c = 0; c < kCoarse; ++c) {
@@ -222,7 +236,7 @@ cv::Mat drawPanel(const PanelCapture& cap) {
   place(tpm, 3, "TPM distance D");
 
   // 5: DAR scores on the frontier cells of the last choice, the chosen one marked.
-  cv::Mat dar = cap.occupancy * 0.5;
+  cv::Mat dar = occ_base * 0.5;
   if (!in.frontier_scores.empty()) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::size_t best = 0;

@@ -50,20 +50,18 @@ struct PanelInput {
 inline constexpr int kPanelWidth = 960;
 inline constexpr int kPanelHeight = 462;
 
-/// One step's panel data, owned: copies of the frame and the detections, and the map layers
-/// already sampled at tile resolution. Taking it is cheap (about 1 ms) and needs the builder;
-/// drawing it does not, so videos draw their panels on the encoder's thread.
+/// One step's panel data, owned: copies of the frame, the detections and the part of the map
+/// the tiles show. Taking it is a few copies (well under a millisecond) and needs the
+/// builder; drawing it does not, so videos draw their panels on the encoder's thread.
 struct PanelCapture {
   PanelInput overlay;  ///< Poses, paths, scores and caption; its pointers are null.
   core::ImageRgb8 rgb;
   core::ImageF32 depth;
   std::vector<core::Detection> detections;
   bool has_maps = false;
-  core::GridGeometry geometry;  ///< The map's, for placing positions on the tiles.
-  cv::Rect crop;                ///< Map cells shown by every tile (square).
-  cv::Mat occupancy;            ///< Tiles, BGR: obstacle/explored/frontier, multi-object;
-  cv::Mat semantic;
-  cv::Mat value;  ///< and the value map, 8-bit gray (0..1 -> 0..255).
+  /// The square crop of the mapped area every tile shows, as a map of its own (its geometry
+  /// places map-frame positions; only the layers the tiles use are filled).
+  mapping::FusionMaps maps;
 };
 
 /// Copies what drawPanel() needs out of `input` (whose pointers need only live this long).

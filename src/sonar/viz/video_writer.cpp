@@ -8,6 +8,10 @@
 #include <mutex>
 #include <thread>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -17,6 +21,11 @@ namespace sonar::viz {
 
 // Frames are drawn and encoded on a thread of their own, so both overlap the agent's next step;
 // the queue is bounded so a slow encoder slows the producer instead of growing memory.
+namespace {
+/// Frames waiting for the encoder: enough to ride out the steps where the agent is busy.
+constexpr std::size_t kQueueFrames = 16;
+}  // namespace
+
 struct VideoWriter::Impl {
   cv::VideoWriter writer;
   std::string path, temp_path;
@@ -40,6 +49,9 @@ struct VideoWriter::Impl {
     writer.write(resized);
   }
   void run() {
+    // The lowest priority: drawing and encoding take the CPU time the agent and the renderer
+    // leave idle instead of competing with them (on Linux, a thread's nice value is its own).
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
     std::unique_lock<std::mutex> lock(mutex);
     while (true) {
       changed.wait(lock, [&] { return done || !queue.empty(); });
@@ -95,7 +107,7 @@ void VideoWriter::write(const cv::Mat& bgr) {
 void VideoWriter::write(std::function<cv::Mat()> draw) {
   if (!impl_->open) return;
   std::unique_lock<std::mutex> lock(impl_->mutex);
-  impl_->changed.wait(lock, [&] { return impl_->queue.size() < 8; });
+  impl_->changed.wait(lock, [&] { return impl_->queue.size() < kQueueFrames; });
   impl_->queue.push_back(std::move(draw));
   impl_->changed.notify_all();
   ++frames_;
