@@ -20,6 +20,9 @@ set(SONAR_OPENCV_MODULES core imgproc imgcodecs videoio)
 include(${PROJECT_SOURCE_DIR}/cmake/SonarOpenCV.cmake)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+# cpp-httplib from Debian's libcpp-httplib-dev: a compiled library found through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 # Warnings are attached per target through this interface library, never globally.
 add_library(sonar_warnings INTERFACE)

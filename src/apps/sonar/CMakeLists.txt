@@ -8,8 +8,11 @@ add_executable(sonar
   tpm_commands.cpp
   map_commands.cpp
   perceive_commands.cpp
+  perception_config_io.cpp
+  perception_server.cpp
   render_commands.cpp
-  scene_commands.cpp)
+  scene_commands.cpp
+  yaml_settings.cpp)
 target_link_libraries(sonar PRIVATE sonar::eval sonar::perception sonar::mapping sonar::prediction sonar::viz sonar::sim CLI11::CLI11 sonar_warnings)
 target_compile_definitions(sonar PRIVATE SONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sonar PRIVATE opencv_imgproc yaml-cpp)
+target_link_libraries(sonar PRIVATE opencv_imgproc yaml-cpp PkgConfig::CPP_HTTPLIB)

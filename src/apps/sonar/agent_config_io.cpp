@@ -1,26 +1,15 @@
 #include "apps/sonar/agent_config_io.hpp"
 
-#include <algorithm>
-#include <functional>
-#include <variant>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
-#include "sonar/core/error.hpp"
+#include "apps/sonar/yaml_settings.hpp"
 
 namespace sonar::apps {
 
 namespace {
 
-using Field = std::variant<double*, int*, bool*>;
-struct Param {
-  std::string path;  // "dar.epsilon"
-  Field field;
-};
-
 /// The agent's tunables by key path; one table serves reading and echoing.
-std::vector<Param> params(policy::SonarAgentConfig& c) {
+std::vector<Setting> params(policy::SonarAgentConfig& c) {
   return {
       {"dar.epsilon", &c.dar.epsilon},
       {"lock.lock_confidence", &c.lock.lock_confidence},
@@ -73,58 +62,15 @@ std::vector<Param> params(policy::SonarAgentConfig& c) {
   };
 }
 
-void walk(const YAML::Node& node, const std::string& prefix, const std::string& file,
-          std::vector<Param>& table) {
-  if (!node.IsMap()) throw core::InputError(file, prefix, "expected a map of settings");
-  for (const auto& kv : node) {
-    const std::string key =
-        prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
-    if (kv.second.IsMap()) {
-      walk(kv.second, key, file, table);
-      continue;
-    }
-    auto it =
-        std::find_if(table.begin(), table.end(), [&](const Param& p) { return p.path == key; });
-    if (it == table.end()) throw core::InputError(file, key, "unknown setting");
-    try {
-      std::visit(
-          [&](auto* field) {
-            using T = std::remove_pointer_t<decltype(field)>;
-            *field = kv.second.as<T>();
-          },
-          it->field);
-    } catch (const YAML::Exception&) {
-      throw core::InputError(file, key, "value of the wrong type");
-    }
-  }
-}
-
 }  // namespace
 
 void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& config) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw core::InputError(path, "", "cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(path, "", std::string("not valid YAML: ") + e.what());
-  }
-  if (root.IsNull()) return;  // an empty file changes nothing
-  auto table = params(config);
-  walk(root, "", path, table);
+  applyYamlSettings(path, params(config));
 }
 
 nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   policy::SonarAgentConfig copy = config;
-  nlohmann::json out = nlohmann::json::object();
-  for (const Param& p : params(copy)) {
-    nlohmann::json* node = &out;
-    std::string rest = p.path;
-    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1))
-      node = &(*node)[rest.substr(0, dot)];
-    std::visit([&](auto* field) { (*node)[rest] = *field; }, p.field);
-  }
+  nlohmann::json out = settingsJson(params(copy));
   out["components_disabled"] = policy::disabledNames(config.components);
   out["exploration"] = config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
   return out;

@@ -1,10 +1,13 @@
 #include "apps/sonar/agent_factory.hpp"
 
 #include <memory>
+#include <optional>
 
 #include "apps/sonar/agent_config_io.hpp"
+#include "apps/sonar/perception_config_io.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/eval/oracle_agent.hpp"
+#include "sonar/perception/http_backends.hpp"
 #include "sonar/perception/simulated_detector.hpp"
 #include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/policy/random_agent.hpp"
@@ -14,11 +17,36 @@ namespace sonar::apps {
 
 perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
+namespace {
+
+/// The detector an agent uses: the HTTP client when a detector URL is set, else simulated.
+std::unique_ptr<perception::Detector> makeDetector(
+    const perception::SimulatedDetectorConfig& simulated,
+    const std::optional<PerceptionConfig>& http) {
+  if (http && !http->detector.service.url.empty())
+    return std::make_unique<perception::HttpDetector>(http->detector);
+  return std::make_unique<perception::SimulatedDetector>(simulated);
+}
+
+std::unique_ptr<perception::VlmScorer> makeVlm(const perception::RelatednessTable& relatedness,
+                                               const std::optional<PerceptionConfig>& http) {
+  if (http && !http->vlm.service.url.empty())
+    return std::make_unique<perception::HttpVlm>(http->vlm);
+  return std::make_unique<perception::SimulatedVlm>(relatedness);
+}
+
+}  // namespace
+
 void addAgentFlags(CLI::App& command, AgentOptions& o) {
   command.add_option("--detector", o.detector, "Simulated detector preset: default or clean");
   command.add_option("--tpm", o.tpm_checkpoint, "TPM checkpoint (default: models/tpm/tpm.pt)");
   command.add_option("--config", o.config_file,
                      "YAML overrides of the agent config (see configs/sonar.yaml)");
+  command.add_option("--perception", o.perception_url,
+                     "Detector and VLM services at this URL, e.g. http://127.0.0.1:8090 "
+                     "(docs/perception-protocol.md)");
+  command.add_option("--perception-config", o.perception_config,
+                     "YAML settings of the perception services (see configs/perception.yaml)");
 }
 
 void addRunFlags(CLI::App& command, RunFlags& f) {
@@ -62,6 +90,13 @@ eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   const perception::SimulatedDetectorConfig detector = perception::detectorPreset(o.detector);
+  const std::optional<PerceptionConfig> http =
+      perceptionConfig(o.perception_url, o.perception_config);
+  if (http && !http->detector.service.url.empty() && o.detector != "default") {
+    throw core::InputError("--detector", "",
+                           "selects a simulated preset; the detector service decides with "
+                           "--perception (see sonar serve-perception --detector)");
+  }
   const bool needs_tpm = config.exploration == policy::Exploration::kDar && config.components.tpm;
   const std::string checkpoint =
       o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
@@ -69,12 +104,11 @@ eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
   // copy (one libtorch thread each).
   if (needs_tpm) prediction::TargetPredictor check(checkpoint, 1);
   const auto relatedness = std::make_shared<perception::RelatednessTable>(defaultRelatedness());
-  return [config, detector, needs_tpm, checkpoint, relatedness](const eval::Privileged&) {
+  return [config, detector, needs_tpm, checkpoint, relatedness, http](const eval::Privileged&) {
     std::shared_ptr<const prediction::TargetPredictor> tpm;
     if (needs_tpm) tpm = std::make_shared<prediction::TargetPredictor>(checkpoint, 1);
-    return std::make_unique<policy::SonarAgent>(
-        config, std::make_unique<perception::SimulatedDetector>(detector),
-        std::make_unique<perception::SimulatedVlm>(*relatedness), tpm);
+    return std::make_unique<policy::SonarAgent>(config, makeDetector(detector, http),
+                                                makeVlm(*relatedness, http), tpm);
   };
 }
 

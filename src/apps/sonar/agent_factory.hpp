@@ -17,10 +17,13 @@ struct AgentOptions {
   std::string detector = "default";   ///< Simulated detector preset.
   std::string tpm_checkpoint;         ///< Empty: the committed models/tpm/tpm.pt.
   std::string config_file;            ///< YAML overrides of the agent config (may be empty).
+  std::string perception_url;         ///< Both perception services at this URL (may be empty).
+  std::string perception_config;      ///< YAML perception settings (may be empty).
 };
 
-/// Adds --detector, --tpm and --config (perception preset, TPM checkpoint, settings file) to a
-/// command, storing them in `options`.
+/// Adds --detector, --tpm, --config, --perception and --perception-config (perception preset,
+/// TPM checkpoint, settings file, HTTP perception services) to a command, storing them in
+/// `options`.
 void addAgentFlags(CLI::App& command, AgentOptions& options);
 
 /// The runner flags `sonar eval` and `sonar ablate` share.

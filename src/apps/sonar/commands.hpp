@@ -38,6 +38,8 @@ void addAgentCommands(CLI::App& app, Action& action);
 void addDemoCommand(CLI::App& app, Action& action);
 /// Registers `sonar bench step` under `bench`.
 void addStepBench(CLI::App& bench, Action& action);
+/// Registers `sonar serve-perception`.
+void addPerceptionServer(CLI::App& app, Action& action);
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
 

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   sonar::apps::addAgentCommands(app, action);
   sonar::apps::addDemoCommand(app, action);
   sonar::apps::addStepBench(*app.get_subcommand("bench"), action);
+  sonar::apps::addPerceptionServer(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

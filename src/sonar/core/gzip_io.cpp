@@ -10,11 +10,11 @@
 
 namespace sonar::core {
 
-std::string gzipCompress(const std::string& data) {
+std::string gzipCompress(const std::string& data, int level) {
   z_stream zs;
   std::memset(&zs, 0, sizeof(zs));
   // windowBits 15 + 16: gzip wrapper with a default header (mtime 0, no name).
-  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+  if (deflateInit2(&zs, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
     throw std::runtime_error("gzip: deflateInit2 failed");
   }
   zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));

@@ -5,8 +5,8 @@
 namespace sonar::core {
 
 /// Gzip-compresses bytes deterministically (no file name, mtime 0): the same input always
-/// gives the same output.
-std::string gzipCompress(const std::string& data);
+/// gives the same output. `level` is zlib's 1 (fastest) .. 9 (smallest).
+std::string gzipCompress(const std::string& data, int level = 6);
 
 /// Decompresses a gzip stream; throws InputError naming `source` when the data is not gzip or
 /// is truncated or corrupt.

@@ -1,7 +1,11 @@
 add_library(sonar_perception
+  base64.cpp
+  http_backends.cpp
+  http_transport.cpp
+  perception_protocol.cpp
   simulated_detector.cpp
   simulated_vlm.cpp)
 add_library(sonar::perception ALIAS sonar_perception)
 target_link_libraries(sonar_perception
   PUBLIC sonar::core
-  PRIVATE sonar_warnings)
+  PRIVATE PkgConfig::CPP_HTTPLIB opencv_imgcodecs opencv_imgproc opencv_core sonar_warnings)

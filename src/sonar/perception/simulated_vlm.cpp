@@ -94,6 +94,12 @@ double SimulatedVlm::evidenceLogit(const core::Observation& obs, int target) con
          config_.room_weight * room;
 }
 
+double SimulatedVlm::noisyLogit(const core::Observation& obs, int target) const {
+  core::Rng rng(core::mixSeed(
+      seed_, static_cast<std::uint64_t>(obs.step) * 131 + static_cast<std::uint64_t>(target)));
+  return evidenceLogit(obs, target) + config_.logit_noise_sd * rng.normal(0.0, 1.0);
+}
+
 VlmResult SimulatedVlm::score(const core::Observation& obs, int target) {
   const auto t0 = std::chrono::steady_clock::now();
   VlmResult result;
@@ -103,9 +109,7 @@ VlmResult SimulatedVlm::score(const core::Observation& obs, int target) {
     result.error = "simulated VLM needs the frame's ground truth and a known target";
     return result;
   }
-  core::Rng rng(core::mixSeed(
-      seed_, static_cast<std::uint64_t>(obs.step) * 131 + static_cast<std::uint64_t>(target)));
-  const double logit = evidenceLogit(obs, target) + config_.logit_noise_sd * rng.normal(0.0, 1.0);
+  const double logit = noisyLogit(obs, target);
   result.score = 1.0 / (1.0 + std::exp(-logit));
   result.latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -44,6 +44,10 @@ class SimulatedVlm : public VlmScorer {
 
   /// The logit before noise, for tests and statistics.
   double evidenceLogit(const core::Observation& observation, int target_label) const;
+  /// The seeded noisy logit whose sigmoid score() returns (for `sonar serve-perception`, which
+  /// sends it as log-odds so the score crosses the chat protocol bit for bit). Needs the frame's
+  /// ground truth and a known target, like score().
+  double noisyLogit(const core::Observation& observation, int target_label) const;
 
  private:
   /// Label and room-type pixel counts of a frame, computed once per frame for all targets.

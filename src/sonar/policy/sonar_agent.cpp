@@ -108,12 +108,14 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   // Without the value map nothing reads V, so the VLM is not asked. A missing score is 0, which
   // leaves V unchanged (Eq. V-update with S = 0).
   double score = 0.0;
+  bool vlm_failed = false;
   if (config_.components.vm && config_.exploration == Exploration::kDar) {
     const perception::VlmResult r = vlm_->score(obs, target_);
     if (r.status == core::PerceptionStatus::kOk) {
       score = r.score;
     } else {
       ++perception_failures_;
+      vlm_failed = true;
     }
   }
   trace_.perception_ms = msSince(t0);
@@ -123,6 +125,8 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   trace_.mapping_ms = msSince(t0);
   sci_sum_ += trace_.map.sci;
   trace_.weights = darWeights(trace_.map.sci, config_.components);
+  // Degraded mode: without this frame's VLM score, DAR trusts the TPM alone (when it has one).
+  if (vlm_failed && config_.components.tpm) trace_.weights = {1.0, 0.0};
 
   const core::Action action = decide(obs, det);
   trace_.action = action;
