@@ -33,8 +33,9 @@ sonar_test(eval_test
   LIBS sonar::eval)
 
 sonar_test(perception_test
-  SOURCES perception/perception_test.cpp
-  LIBS sonar::perception sonar::sim)
+  SOURCES perception/perception_test.cpp perception/perception_protocol_test.cpp
+          perception/protocol_fuzz_test.cpp perception/http_backends_test.cpp
+  LIBS sonar::perception sonar::sim PkgConfig::CPP_HTTPLIB)
 
 sonar_test(mapping_test
   SOURCES mapping/fusion_map_builder_test.cpp
