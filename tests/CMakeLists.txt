@@ -24,7 +24,7 @@ sonar_test(sim_test
   LIBS sonar::sim)
 
 sonar_test(cli_test
-  SOURCES apps/cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/perception_cli_test.cpp
   LIBS sonar::sim)
 add_dependencies(cli_test sonar)
 

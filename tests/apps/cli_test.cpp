@@ -14,43 +14,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "apps/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun run(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  // ctest runs test cases in parallel: each call gets its own stderr file.
-  static int calls = 0;
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string err_path =
-      dir + "/stderr_" + info->name() + "_" + std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(SONAR_BINARY) + " " + args + " 2>" + err_path;
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  return r;
-}
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using sonar::test::CliRun;
+using sonar::test::countLines;
+using sonar::test::lines;
+using sonar::test::run;
 
 TEST(Cli, UnknownFlagExitsTwoWithOneLine) {
   const CliRun r = run("scene generate --seed 1 --out /tmp/x.json --colour blue");
@@ -161,14 +134,6 @@ TEST(Cli, BenchRenderReportsFramesPerSecond) {
 }  // namespace
 
 namespace {
-
-std::size_t countLines(const std::string& path) {
-  std::ifstream in(path);
-  std::size_t n = 0;
-  std::string line;
-  while (std::getline(in, line)) ++n;
-  return n;
-}
 
 TEST(Cli, DatasetMakeValAndValMini) {
   const std::string dir = ::testing::TempDir() + "/cli_datasets";

@@ -73,14 +73,12 @@ std::optional<PerceptionConfig> perceptionConfig(const std::string& url, const s
   if (url.empty() && file.empty()) return std::nullopt;
   PerceptionConfig c;
   c.detector.frame.synonyms = perception::defaultSynonyms();
-  if (!file.empty()) {
-    applyYamlSettings(file, settings(c));
-    check(c, file);
-  }
+  if (!file.empty()) applyYamlSettings(file, settings(c));
   if (!url.empty()) {
     perception::parseServiceUrl(url, "--perception");
     c.detector.service.url = c.vlm.service.url = url;
   }
+  check(c, file.empty() ? "--perception" : file);
   c.vlm.frame = c.detector.frame;
   return c;
 }
