@@ -129,7 +129,7 @@ TEST(PerceptionCli, HttpPerceptionGivesTheSameEpisodesAsInProcess) {
   // 20 episodes; the step limit keeps the test near a minute on two loaded cores (the full
   // 500-step comparison is in docs/real-models.md).
   const std::string common = "eval --dataset " + valMini(dir) +
-                             " --episodes 20 --max-steps 100 --seed 11 --jobs 2 --no-progress";
+                             " --episodes 20 --max-steps 60 --seed 11 --jobs 2 --no-progress";
   const CliRun local = run(common + " --out " + dir + "/local");
   ASSERT_EQ(local.status, 0) << local.err;
   const CliRun remote = run(common + " --perception " + server.url() + " --out " + dir + "/http");

@@ -2,6 +2,8 @@
 // services (docs/perception-protocol.md), so the HTTP clients are tested end to end and
 // perception can run in another process or on another machine.
 
+#include <malloc.h>
+
 #include <iostream>
 #include <memory>
 
@@ -37,23 +39,25 @@ const char kNeedsSimulation[] =
     "(docs/perception-protocol.md)";
 
 /// The observation the simulated backends read, rebuilt from the simulation fields.
-core::Observation frameOf(const SimulationFields& sim) {
+/// Moves the images (a frame is a few MB, handled on every request).
+core::Observation frameOf(SimulationFields&& sim) {
   core::Observation obs;
   obs.step = sim.step;
-  obs.depth = sim.depth;
-  obs.ground_truth.object_id = sim.object_id;
-  obs.ground_truth.object_label = sim.object_label;
-  obs.ground_truth.room_type = sim.room_type;
+  obs.depth = std::move(sim.depth);
+  obs.ground_truth.object_id = std::move(sim.object_id);
+  obs.ground_truth.object_label = std::move(sim.object_label);
+  obs.ground_truth.room_type = std::move(sim.room_type);
   return obs;
 }
 
 /// The simulated detections of a request's frame; the detector is stateless given the seed, so
 /// /detect and /segment recompute the same list.
 perception::DetectionResult simulatedDetections(const perception::SimulatedDetectorConfig& preset,
-                                                const SimulationFields& sim) {
+                                                SimulationFields&& sim) {
   perception::SimulatedDetector detector(preset);
   detector.reset(sim.seed);
-  return detector.detect(frameOf(sim), sim.prompt_labels);
+  const std::vector<int> prompts = sim.prompt_labels;
+  return detector.detect(frameOf(std::move(sim)), prompts);
 }
 
 bool hasDetectorFields(const std::optional<SimulationFields>& sim) {
@@ -61,16 +65,16 @@ bool hasDetectorFields(const std::optional<SimulationFields>& sim) {
 }
 
 Reply detect(const std::string& body, const perception::SimulatedDetectorConfig& preset) {
-  const auto req = perception::parseDetectRequest(body);
+  auto req = perception::parseDetectRequest(body);
   if (!req.ok()) return error(400, req.error);
   if (!hasDetectorFields(req.value->sim)) return error(422, kNeedsSimulation);
-  const SimulationFields& sim = *req.value->sim;
-  if (sim.prompt_labels.size() != req.value->phrases.size())
+  const std::vector<int> prompts = req.value->sim->prompt_labels;
+  if (prompts.size() != req.value->phrases.size())
     return error(400, "sim.prompt_labels: expected one label id per category");
   std::vector<perception::BoxDetection> boxes;
-  for (const core::Detection& d : simulatedDetections(preset, sim).detections) {
-    const auto at = std::find(sim.prompt_labels.begin(), sim.prompt_labels.end(), d.label);
-    boxes.push_back({static_cast<int>(at - sim.prompt_labels.begin()), d.confidence, d.box});
+  for (const core::Detection& d : simulatedDetections(preset, std::move(*req.value->sim)).detections) {
+    const auto at = std::find(prompts.begin(), prompts.end(), d.label);
+    boxes.push_back({static_cast<int>(at - prompts.begin()), d.confidence, d.box});
   }
   return {200, perception::detectResponseJson(boxes, req.value->phrases)};
 }
@@ -80,10 +84,10 @@ bool sameBox(const core::BoxPx& a, const core::BoxPx& b) {
 }
 
 Reply segment(const std::string& body, const perception::SimulatedDetectorConfig& preset) {
-  const auto req = perception::parseSegmentRequest(body);
+  auto req = perception::parseSegmentRequest(body);
   if (!req.ok()) return error(400, req.error);
   if (!hasDetectorFields(req.value->sim)) return error(422, kNeedsSimulation);
-  auto detections = simulatedDetections(preset, *req.value->sim).detections;
+  auto detections = simulatedDetections(preset, std::move(*req.value->sim)).detections;
   std::vector<bool> used(detections.size(), false);
   std::vector<core::Image<std::uint8_t>> masks;
   for (const core::BoxPx& box : req.value->boxes) {
@@ -102,17 +106,18 @@ Reply segment(const std::string& body, const perception::SimulatedDetectorConfig
 }
 
 Reply chat(const std::string& body, const perception::RelatednessTable& table) {
-  const auto req = perception::parseChatRequest(body);
+  auto req = perception::parseChatRequest(body);
   if (!req.ok()) return error(400, req.error);
-  const auto& sim = req.value->sim;
+  auto& sim = req.value->sim;
   if (!sim || sim->object_label.empty() || sim->room_type.empty() || sim->target_label < 0)
     return error(422, kNeedsSimulation);
   perception::SimulatedVlm vlm(table);
   vlm.reset(sim->seed);
-  const core::Observation obs = frameOf(*sim);
-  const perception::VlmResult r = vlm.score(obs, sim->target_label);
+  const int target = sim->target_label;
+  const core::Observation obs = frameOf(std::move(*sim));
+  const perception::VlmResult r = vlm.score(obs, target);
   if (r.status != core::PerceptionStatus::kOk) return error(422, r.error);
-  return {200, perception::chatResponseJson(req.value->model, vlm.noisyLogit(obs, sim->target_label))};
+  return {200, perception::chatResponseJson(req.value->model, vlm.noisyLogit(obs, target))};
 }
 
 void route(httplib::Server& server, const char* path, std::function<Reply(const std::string&)> f) {
@@ -131,6 +136,10 @@ struct ServeOptions {
 int serve(const ServeOptions& o) {
   if (o.port < 0 || o.port > 65535)
     throw core::InputError("--port", "", "expected 0..65535, got " + std::to_string(o.port));
+  // Each request allocates a few MB of frame buffers on one of the server's threads: keep that
+  // memory in the heap instead of mapping and unmapping it every time (page faults dominated).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const perception::SimulatedDetectorConfig preset = perception::detectorPreset(o.detector);
   const auto table = std::make_shared<perception::RelatednessTable>(defaultRelatedness());
   httplib::Server server;

@@ -96,10 +96,14 @@ std::string packImage(const core::Image<T>& image) {
 template <typename T>
 core::Image<T> unpackImage(const json& value, const std::string& what, int width, int height) {
   const std::string raw = core::gzipDecompress(decodeBase64(value, what), what);
-  core::Image<T> image(width, height, 1);
-  if (raw.size() != image.data.size() * sizeof(T))
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (raw.size() != pixels * sizeof(T))
     throw Reject(what + ": expected " + std::to_string(width) + " x " + std::to_string(height) +
                  " 32-bit pixels");
+  core::Image<T> image;
+  image.width = width;
+  image.height = height;
+  image.data.resize(pixels);
   std::memcpy(image.data.data(), raw.data(), raw.size());
   return image;
 }
