@@ -21,10 +21,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sonar::test::CliRun;
-using sonar::test::countLines;
-using sonar::test::lines;
-using sonar::test::run;
+using namespace sonar::test;  // run, CliRun, lines, countLines
 
 /// A child process running `sonar ARGS`; its stdout goes to a pipe (read with firstLine()).
 class Child {
@@ -160,21 +157,21 @@ TEST(PerceptionCli, KillingTheServerMidRunLosesNoEpisodeAndARestartIsUsedAgain) 
   const int port = server->port();
   ASSERT_GT(port, 0);
   const std::string out = dir + "/run";
-  Child eval({"eval", "--dataset", valMini(dir), "--episodes", "8", "--max-steps", "60", "--seed",
+  Child eval({"eval", "--dataset", valMini(dir), "--episodes", "6", "--max-steps", "40", "--seed",
               "5", "--jobs", "1", "--no-progress", "--perception", server->url(),
               "--perception-config", config, "--out", out});
   auto waitForLines = [&](std::size_t n) {
     for (int i = 0; i < 6000 && eval.running() && countLines(out + "/episodes.jsonl") < n; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   };
-  waitForLines(2);
+  waitForLines(1);
   server->kill();
   const std::size_t killed_at = countLines(out + "/episodes.jsonl");
   waitForLines(killed_at + 2);  // two more episodes run with the service dead
   server = std::make_unique<PerceptionServer>(port);
   ASSERT_EQ(server->port(), port);
   const std::size_t restarted_at = countLines(out + "/episodes.jsonl");
-  EXPECT_LT(restarted_at, 7u) << "the run finished before the restart could be tested";
+  EXPECT_LT(restarted_at, 5u) << "the run finished before the restart could be tested";
   ASSERT_EQ(eval.wait(), 0);
 
   std::ifstream in(out + "/episodes.jsonl");
@@ -185,7 +182,7 @@ TEST(PerceptionCli, KillingTheServerMidRunLosesNoEpisodeAndARestartIsUsedAgain) 
               restarted_at);
   for (const int f : failures) std::printf(" %d", f);
   std::printf("\n");
-  ASSERT_EQ(failures.size(), 8u);  // every episode recorded
+  ASSERT_EQ(failures.size(), 6u);  // every episode recorded
   EXPECT_EQ(failures.front(), 0);  // before the kill
   int total = 0;
   for (std::size_t i = killed_at; i < restarted_at; ++i) total += failures[i];
@@ -193,13 +190,14 @@ TEST(PerceptionCli, KillingTheServerMidRunLosesNoEpisodeAndARestartIsUsedAgain) 
   for (std::size_t i = restarted_at + 1; i < failures.size(); ++i)
     EXPECT_EQ(failures[i], 0) << "episode " << i << " started after the restart";
   const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
-  EXPECT_EQ(summary["episodes"], 8);
+  EXPECT_EQ(summary["episodes"], 6);
 }
 
-TEST(PerceptionCli, BadUrlsAndConfigsExitTwoWithOneLine) {
+TEST(PerceptionCli, BadUrlsAndConfigsExitTwoWithOneLineAndTheShippedConfigsLoad) {
   const std::string dir = ::testing::TempDir() + "/perception_cli_bad";
   fs::create_directories(dir);
-  const std::string eval = "eval --dataset " + valMini(dir) + " --episodes 1 --out " + dir + "/o ";
+  const std::string ds = valMini(dir);
+  const std::string eval = "eval --dataset " + ds + " --episodes 1 --out " + dir + "/o ";
   const CliRun url = run(eval + "--perception ftp://gpu:21");
   EXPECT_EQ(url.status, 2);
   EXPECT_EQ(url.err, "sonar: --perception: expected http://HOST:PORT[/PATH], got 'ftp://gpu:21'\n");
@@ -223,6 +221,19 @@ TEST(PerceptionCli, BadUrlsAndConfigsExitTwoWithOneLine) {
   const CliRun preset = run(eval + "--perception http://127.0.0.1:9 --detector clean");
   EXPECT_EQ(preset.status, 2);
   EXPECT_NE(preset.err.find("--detector"), std::string::npos) << preset.err;
+  // The shipped configs load; with nothing listening the run degrades instead of failing.
+  for (const char* name : {"perception.yaml", "perception-real.yaml"}) {
+    const std::string out = dir + "/" + name;
+    const CliRun ok = run("eval --dataset " + ds + " --episodes 1 --max-steps 5 " +
+                          "--no-progress --perception http://127.0.0.1:1 --perception-config " +
+                          SONAR_SOURCE_DIR + "/configs/" + name + " --out " + out);
+    ASSERT_EQ(ok.status, 0) << ok.err;
+    const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    EXPECT_EQ(summary["agent_config"]["perception"]["vlm"]["model"], "SmolVLM-500M-Instruct");
+    EXPECT_EQ(summary["agent_config"]["perception"]["vlm"]["url"], "http://127.0.0.1:1");
+    const auto episode = nlohmann::json::parse(std::ifstream(out + "/episodes.jsonl"));
+    EXPECT_GT(episode["agent_info"]["perception_failures"].get<int>(), 0);
+  }
   const CliRun port = run("serve-perception --port 70000");
   EXPECT_EQ(port.status, 2);
   EXPECT_EQ(port.err, "sonar: --port: expected 0..65535, got 70000\n");

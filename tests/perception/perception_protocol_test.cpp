@@ -51,9 +51,9 @@ TEST(MaskRle, RoundTripsAndRejectsRunsNotCoveringTheBox) {
     EXPECT_EQ(back->data, mask.data);
   }
   EXPECT_EQ(maskToRle(core::Image<std::uint8_t>(3, 1, 1, 1)), (std::vector<int>{0, 3}));
-  EXPECT_FALSE(maskFromRle({1, 2}, 2, 2).has_value());      // 3 of 4 pixels
-  EXPECT_FALSE(maskFromRle({5}, 2, 2).has_value());         // too many
-  EXPECT_FALSE(maskFromRle({-1, 5}, 2, 2).has_value());     // negative run
+  EXPECT_FALSE(maskFromRle({1, 2}, 2, 2).has_value());   // 3 of 4 pixels
+  EXPECT_FALSE(maskFromRle({5}, 2, 2).has_value());      // too many
+  EXPECT_FALSE(maskFromRle({-1, 5}, 2, 2).has_value());  // negative run
 }
 
 TEST(ChatProtocol, SimulatedLogitsSurviveTheTripBitForBit) {
@@ -73,8 +73,8 @@ json chatWith(const json& top_logprobs, const std::string& answer) {
   json choice = {{"message", {{"role", "assistant"}, {"content", answer}}}};
   if (!top_logprobs.is_null()) {
     choice["logprobs"] = {
-        {"content", json::array({{{"token", answer}, {"logprob", -0.1}, {"top_logprobs",
-                                                                         top_logprobs}}})}};
+        {"content",
+         json::array({{{"token", answer}, {"logprob", -0.1}, {"top_logprobs", top_logprobs}}})}};
   }
   return {{"choices", json::array({choice})}};
 }
@@ -89,8 +89,8 @@ TEST(ChatProtocol, ScoreIsTheShareOfYesOverYesAndNo) {
   EXPECT_NEAR(s.value->score, 0.7 / 0.9, 1e-12);
   EXPECT_TRUE(s.value->from_logprobs);
   // Only one answer among the alternatives: certain.
-  const json only_no = json::array({{{"token", "no"}, {"logprob", -0.01}},
-                                    {{"token", "The"}, {"logprob", -5.0}}});
+  const json only_no =
+      json::array({{{"token", "no"}, {"logprob", -0.01}}, {{"token", "The"}, {"logprob", -5.0}}});
   EXPECT_EQ(parseChatResponse(chatWith(only_no, "no").dump()).value->score, 0.0);
 }
 
@@ -132,7 +132,8 @@ TEST(ChatProtocol, RequestIsOpenAiChatWithOneYesNoToken) {
   EXPECT_EQ(j["top_logprobs"], 5);
   EXPECT_FALSE(j.contains("sonar_sim"));
   const json& content = j["messages"][0]["content"];
-  EXPECT_EQ(content[0]["image_url"]["url"], "data:image/jpeg;base64," + base64Encode(req.image_jpeg));
+  EXPECT_EQ(content[0]["image_url"]["url"],
+            "data:image/jpeg;base64," + base64Encode(req.image_jpeg));
   EXPECT_EQ(content[1]["text"], req.prompt);
   const auto back = parseChatRequest(j.dump());
   ASSERT_TRUE(back.ok()) << back.error;
@@ -229,9 +230,13 @@ TEST(Synonyms, AskCategoriesByTheirCommonNamesAndRejectAmbiguity) {
   EXPECT_EQ(categoryPhrase(*core::labelId("chest_of_drawers"), {}), "chest of drawers");
   EXPECT_EQ(categoryPhrase(*core::labelId("sofa"), synonyms), "sofa");
   EXPECT_NO_THROW(checkSynonyms(synonyms, "f.yaml: synonyms"));
-  EXPECT_EQ(test::errorOf([] { checkSynonyms({{"sofaa", "couch"}}, "f.yaml: synonyms"); }),
+  EXPECT_EQ(test::errorOf([] {
+              checkSynonyms({{"sofaa", "couch"}}, "f.yaml: synonyms");
+            }),
             "f.yaml: synonyms: sofaa: unknown category");
-  EXPECT_EQ(test::errorOf([] { checkSynonyms({{"stool", "chair"}}, "f.yaml: synonyms"); }),
+  EXPECT_EQ(test::errorOf([] {
+              checkSynonyms({{"stool", "chair"}}, "f.yaml: synonyms");
+            }),
             "f.yaml: synonyms: stool: 'chair' would ask for two categories");
 }
 

@@ -60,10 +60,28 @@ std::vector<std::string> seedCorpus() {
 }
 
 std::string mutate(std::string s, core::Rng& rng) {
-  static const char* kTokens[] = {"{",    "}",    "[",     "]",   "\"",  ":",       ",",
-                                  "-1",   "0",    "1e309", "null", "true", "\"\\u0000\"",
-                                  "1.5",  "[]",   "{}",    "\"yes\"", "-0", "18446744073709551616",
-                                  "\\",   "=",    "\"AAAA\""};
+  static const char* kTokens[] = {"{",
+                                  "}",
+                                  "[",
+                                  "]",
+                                  "\"",
+                                  ":",
+                                  ",",
+                                  "-1",
+                                  "0",
+                                  "1e309",
+                                  "null",
+                                  "true",
+                                  "\"\\u0000\"",
+                                  "1.5",
+                                  "[]",
+                                  "{}",
+                                  "\"yes\"",
+                                  "-0",
+                                  "18446744073709551616",
+                                  "\\",
+                                  "=",
+                                  "\"AAAA\""};
   const int edits = rng.uniformInt(1, 4);
   for (int e = 0; e < edits; ++e) {
     const int n = static_cast<int>(s.size());
@@ -76,12 +94,11 @@ std::string mutate(std::string s, core::Rng& rng) {
         s.insert(s.begin() + at, static_cast<char>(rng.uniformInt(0, 255)));
         break;
       case 2:  // delete a range
-        s.erase(static_cast<std::size_t>(at),
-                static_cast<std::size_t>(rng.uniformInt(1, 16)));
+        s.erase(static_cast<std::size_t>(at), static_cast<std::size_t>(rng.uniformInt(1, 16)));
         break;
       case 3: {  // duplicate a range
-        const std::string piece = s.substr(static_cast<std::size_t>(at),
-                                           static_cast<std::size_t>(rng.uniformInt(1, 64)));
+        const std::string piece =
+            s.substr(static_cast<std::size_t>(at), static_cast<std::size_t>(rng.uniformInt(1, 64)));
         s.insert(static_cast<std::size_t>(rng.uniformInt(0, n)), piece);
         break;
       }
@@ -148,7 +165,8 @@ TEST(ProtocolFuzz, MutatedMessagesNeverCrashAnyParser) {
   const auto t0 = std::chrono::steady_clock::now();
   long accepted = 0;
   for (long i = 0; i < inputs; ++i) {
-    std::string input = corpus[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(corpus.size()) - 1))];
+    std::string input =
+        corpus[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(corpus.size()) - 1))];
     input = mutate(std::move(input), rng);
     accepted += parseAll(input) > 0;
     if (::testing::Test::HasFailure()) {

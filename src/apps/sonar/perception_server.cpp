@@ -72,7 +72,8 @@ Reply detect(const std::string& body, const perception::SimulatedDetectorConfig&
   if (prompts.size() != req.value->phrases.size())
     return error(400, "sim.prompt_labels: expected one label id per category");
   std::vector<perception::BoxDetection> boxes;
-  for (const core::Detection& d : simulatedDetections(preset, std::move(*req.value->sim)).detections) {
+  for (const core::Detection& d :
+       simulatedDetections(preset, std::move(*req.value->sim)).detections) {
     const auto at = std::find(prompts.begin(), prompts.end(), d.label);
     boxes.push_back({static_cast<int>(at - prompts.begin()), d.confidence, d.box});
   }

@@ -49,16 +49,15 @@ HttpTransport::~HttpTransport() = default;
 
 HttpReply HttpTransport::attempt(const std::string& path, const std::string& body) {
   const auto t0 = Clock::now();
-  const httplib::Result res = client_->Post((url_.path_prefix + path).c_str(), body,
-                                            "application/json");
+  const httplib::Result res =
+      client_->Post((url_.path_prefix + path).c_str(), body, "application/json");
   HttpReply reply;
   if (!res) {
-    const double elapsed_ms =
-        std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    const bool timed_out = res.error() == httplib::Error::ConnectionTimeout ||
-                           elapsed_ms >= 0.9 * config_.timeout_ms;
-    reply.status = timed_out ? core::PerceptionStatus::kTimeout
-                             : core::PerceptionStatus::kUnavailable;
+    const double elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const bool timed_out =
+        res.error() == httplib::Error::ConnectionTimeout || elapsed_ms >= 0.9 * config_.timeout_ms;
+    reply.status =
+        timed_out ? core::PerceptionStatus::kTimeout : core::PerceptionStatus::kUnavailable;
     reply.error = config_.url + path + ": " + httplib::to_string(res.error());
     return reply;
   }
@@ -79,7 +78,8 @@ HttpReply HttpTransport::post(const std::string& path, const std::string& body) 
   }
   HttpReply reply;
   for (int k = 0; k <= config_.retries; ++k) {
-    if (k > 0) std::this_thread::sleep_for(std::chrono::milliseconds(config_.backoff_ms << (k - 1)));
+    if (k > 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(config_.backoff_ms << (k - 1)));
     reply = attempt(path, body);
     // A reply the service meant (200 or a 4xx) is final; only transport trouble is retried.
     if (reply.status == core::PerceptionStatus::kOk ||

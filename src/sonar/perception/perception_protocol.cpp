@@ -165,16 +165,13 @@ json imageJson(const std::string& jpeg, int width, int height) {
   return {{"image", base64Encode(jpeg)}, {"width", width}, {"height", height}};
 }
 
-struct ImageFields {
-  std::string jpeg;
-  int width = 0, height = 0;
-};
-ImageFields parseImage(const json& j) {
-  ImageFields f;
-  f.jpeg = decodeBase64(member(j, "image"), "image");
-  f.width = static_cast<int>(integer(member(j, "width"), "width", 1, kMaxImageSide));
-  f.height = static_cast<int>(integer(member(j, "height"), "height", 1, kMaxImageSide));
-  return f;
+/// Reads the fields /detect and /segment requests share: the frame and the simulation fields.
+template <typename Request>
+void parseFrame(const json& j, Request& r) {
+  r.image_jpeg = decodeBase64(member(j, "image"), "image");
+  r.width = static_cast<int>(integer(member(j, "width"), "width", 1, kMaxImageSide));
+  r.height = static_cast<int>(integer(member(j, "height"), "height", 1, kMaxImageSide));
+  r.sim = optionalSim(j, "sim");
 }
 
 json boxJson(const core::BoxPx& b) { return json::array({b.x0, b.y0, b.x1, b.y1}); }
@@ -208,8 +205,10 @@ core::BoxPx parseResponseBox(const json& value, int width, int height) {
 std::string normalisedAnswer(const std::string& token) {
   std::string t;
   for (unsigned char ch : token) {
-    if (std::isalpha(ch)) t.push_back(static_cast<char>(std::tolower(ch)));
-    else if (!t.empty()) break;  // the first word only
+    if (std::isalpha(ch))
+      t.push_back(static_cast<char>(std::tolower(ch)));
+    else if (!t.empty())
+      break;  // the first word only
   }
   return t;
 }
@@ -293,31 +292,25 @@ std::string segmentRequestJson(const SegmentRequest& r) {
 
 std::string chatRequestJson(const ChatRequest& r) {
   json content = json::array();
-  content.push_back({{"type", "image_url"},
-                     {"image_url", {{"url", kJpegDataUrl + base64Encode(r.image_jpeg)}}}});
+  content.push_back(
+      {{"type", "image_url"}, {"image_url", {{"url", kJpegDataUrl + base64Encode(r.image_jpeg)}}}});
   content.push_back({{"type", "text"}, {"text", r.prompt}});
-  json j = {{"model", r.model},
-            {"messages", json::array({{{"role", "user"}, {"content", content}}})},
-            {"max_tokens", 1},
-            {"temperature", 0.0},
-            {"logprobs", true},
-            {"top_logprobs", r.top_logprobs}};
+  json j = {
+      {"model", r.model}, {"messages", json::array({{{"role", "user"}, {"content", content}}})},
+      {"max_tokens", 1},  {"temperature", 0.0},
+      {"logprobs", true}, {"top_logprobs", r.top_logprobs}};
   return withField(j.dump(), "sonar_sim", r.sim_json);
 }
 
 Parsed<DetectRequest> parseDetectRequest(const std::string& body) {
   return guarded<DetectRequest>(body, [](const json& j) {
     DetectRequest r;
-    ImageFields image = parseImage(j);
-    r.image_jpeg = std::move(image.jpeg);
-    r.width = image.width;
-    r.height = image.height;
+    parseFrame(j, r);
     for (const json& p : array(member(j, "categories"), "categories"))
       r.phrases.push_back(text(p, "categories[]"));
     if (j.contains("box_threshold")) r.box_threshold = number(j["box_threshold"], "box_threshold");
     if (j.contains("text_threshold"))
       r.text_threshold = number(j["text_threshold"], "text_threshold");
-    r.sim = optionalSim(j, "sim");
     return r;
   });
 }
@@ -325,13 +318,9 @@ Parsed<DetectRequest> parseDetectRequest(const std::string& body) {
 Parsed<SegmentRequest> parseSegmentRequest(const std::string& body) {
   return guarded<SegmentRequest>(body, [](const json& j) {
     SegmentRequest r;
-    ImageFields image = parseImage(j);
-    r.image_jpeg = std::move(image.jpeg);
-    r.width = image.width;
-    r.height = image.height;
+    parseFrame(j, r);
     for (const json& b : array(member(j, "boxes"), "boxes"))
       r.boxes.push_back(parsePixelBox(b, r.width, r.height));
-    r.sim = optionalSim(j, "sim");
     return r;
   });
 }
@@ -420,8 +409,8 @@ Parsed<std::vector<core::Image<std::uint8_t>>> parseSegmentResponse(
 std::string chatResponseJson(const std::string& model, double logit) {
   const auto [logprob_yes, logprob_no] = logprobsForLogit(logit);
   const bool yes = logprob_yes >= logprob_no;
-  const json top = json::array({{{"token", "Yes"}, {"logprob", logprob_yes}},
-                                {{"token", "No"}, {"logprob", logprob_no}}});
+  const json top = json::array(
+      {{{"token", "Yes"}, {"logprob", logprob_yes}}, {{"token", "No"}, {"logprob", logprob_no}}});
   const json token = {{"token", yes ? "Yes" : "No"},
                       {"logprob", yes ? logprob_yes : logprob_no},
                       {"top_logprobs", top}};
@@ -429,9 +418,7 @@ std::string chatResponseJson(const std::string& model, double logit) {
                        {"message", {{"role", "assistant"}, {"content", yes ? "Yes" : "No"}}},
                        {"logprobs", {{"content", json::array({token})}}},
                        {"finish_reason", "length"}};
-  return json({{"object", "chat.completion"},
-               {"model", model},
-               {"choices", json::array({choice})}})
+  return json({{"object", "chat.completion"}, {"model", model}, {"choices", json::array({choice})}})
       .dump();
 }
 
@@ -475,8 +462,8 @@ std::vector<int> maskToRle(const core::Image<std::uint8_t>& mask) {
   return runs;
 }
 
-std::optional<core::Image<std::uint8_t>> maskFromRle(const std::vector<long long>& runs,
-                                                     int width, int height) {
+std::optional<core::Image<std::uint8_t>> maskFromRle(const std::vector<long long>& runs, int width,
+                                                     int height) {
   const long long area = static_cast<long long>(width) * height;
   long long total = 0;
   for (const long long r : runs) {

@@ -33,7 +33,7 @@ struct SimulationFields {
   std::uint64_t seed = 0;  ///< The seed the client's reset() received.
   int step = 0;            ///< Observation::step.
   core::ImageI32 object_id, object_label, room_type;
-  core::ImageF32 depth;           ///< [m]
+  core::ImageF32 depth;            ///< [m]
   std::vector<int> prompt_labels;  ///< Detector: label id of each caption phrase, same order.
   int target_label = -1;           ///< VLM: the target's label id.
 };
@@ -53,7 +53,7 @@ struct SegmentRequest {
   std::string image_jpeg;
   int width = 0, height = 0;
   std::vector<core::BoxPx> boxes;
-  std::string sim_json;                 ///< As in DetectRequest.
+  std::string sim_json;  ///< As in DetectRequest.
   std::optional<SimulationFields> sim;
 };
 
