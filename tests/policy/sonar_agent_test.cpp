@@ -132,6 +132,58 @@ TEST(SonarAgent, DisablingVmNeverAsksTheVlmAndKeepsTheValueMapEmpty) {
   EXPECT_GT(full->mapBuilder().maps().value.maxCoeff(), 0.0f);
 }
 
+/// A VLM service that times out on odd steps (degraded mode) and is the simulated VLM otherwise.
+class FlakyVlm : public perception::VlmScorer {
+ public:
+  FlakyVlm()
+      : inner_(perception::RelatednessTable::fromLabelGivenRoom(
+            sim::labelGivenRoomType(sim::defaultHousePriors()))) {}
+  void reset(std::uint64_t seed) override { inner_.reset(seed); }
+  perception::VlmResult score(const core::Observation& obs, int target) override {
+    if (obs.step % 2 == 0) return inner_.score(obs, target);
+    perception::VlmResult r;
+    r.status = core::PerceptionStatus::kTimeout;
+    return r;
+  }
+  std::string name() const override { return "flaky"; }
+
+ private:
+  perception::SimulatedVlm inner_;
+};
+
+TEST(SonarAgent, AFailedVlmCallLeavesDarToTheTpmForThatStep) {
+  const sim::Scene room = bathroomWithToilet();
+  SonarAgent agent(
+      {}, std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("default")),
+      std::make_unique<FlakyVlm>(),
+      std::make_shared<prediction::TargetPredictor>(
+          std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt", 1));
+  sim::Simulator sim({});
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const int goal = *core::labelId("toilet");
+  const core::Observation* obs = &sim.reset(std::make_shared<const sim::Scene>(room), start, goal);
+  agent.reset(goal, 7);
+  int failed = 0, trusted_vlm = 0;
+  for (int step = 0; step < 30; ++step) {
+    const core::Action a = agent.act(*obs);
+    const StepTrace& t = agent.lastStep();
+    if (obs->step % 2 == 1) {
+      ++failed;
+      EXPECT_DOUBLE_EQ(t.weights.w_pred, 1.0) << "step " << obs->step;
+      EXPECT_DOUBLE_EQ(t.weights.w_vlm, 0.0) << "step " << obs->step;
+    } else {
+      const DarWeights w = darWeights(t.map.sci, Components{});
+      EXPECT_DOUBLE_EQ(t.weights.w_vlm, w.w_vlm) << "step " << obs->step;
+      trusted_vlm += t.weights.w_vlm > 0.0;
+    }
+    if (a == core::Action::kStop) break;
+    obs = &sim.step(a);
+  }
+  EXPECT_GT(trusted_vlm, 0);  // the steps with a score do weigh the VLM
+  EXPECT_EQ(agent.episodeInfo()["perception_failures"], failed);
+}
+
 TEST(LocalPlanner, TurnsTowardTheWaypointAndChecksTheCorridor) {
   planning::GreedyLocalPlanner lp;
   core::ImageF32 far(640, 480, 1, 4.0f), wall(640, 480, 1, 0.5f);  // 0.5 = clipped: very near
