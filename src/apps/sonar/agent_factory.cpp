@@ -78,6 +78,9 @@ policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
 }
 
 eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
+  // Checked for every agent, so a bad URL or file fails even where perception is not used.
+  const std::optional<PerceptionConfig> http =
+      perceptionConfig(o.perception_url, o.perception_config);
   if (!o.disabled.empty() && o.agent != "sonar")
     throw core::InputError("--disable", "", "only the sonar agent has components to disable");
   if (o.agent == "random")
@@ -90,8 +93,6 @@ eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   const perception::SimulatedDetectorConfig detector = perception::detectorPreset(o.detector);
-  const std::optional<PerceptionConfig> http =
-      perceptionConfig(o.perception_url, o.perception_config);
   if (http && !http->detector.service.url.empty() && o.detector != "default") {
     throw core::InputError("--detector", "",
                            "selects a simulated preset; the detector service decides with "

@@ -1,7 +1,7 @@
 #include "sonar/perception/http_backends.hpp"
 
 #include <chrono>
-#include <set>
+#include <string_view>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -181,8 +181,10 @@ VlmResult HttpVlm::fetch(const core::Observation& obs, int target_label) {
   req.model = config_.model;
   req.prompt = config_.prompt;
   const std::string phrase = categoryPhrase(target_label, config_.frame.synonyms);
-  for (std::size_t at; (at = req.prompt.find("{target}")) != std::string::npos;)
-    req.prompt.replace(at, 8, phrase);
+  constexpr std::string_view kSlot = "{target}";
+  for (std::size_t at = 0; (at = req.prompt.find(kSlot, at)) != std::string::npos;
+       at += phrase.size())
+    req.prompt.replace(at, kSlot.size(), phrase);
   req.top_logprobs = config_.top_logprobs;
   req.image_jpeg = obs.rgb.empty() ? "" : encodeJpeg(obs.rgb, config_.frame.jpeg_quality);
   if (req.image_jpeg.empty())
