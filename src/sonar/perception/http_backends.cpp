@@ -22,6 +22,7 @@ double msSince(Clock::time_point t0) {
 
 /// The frame as JPEG bytes (OpenCV wants BGR); empty when encoding fails.
 std::string encodeJpeg(const core::ImageRgb8& rgb, int quality) {
+  if (rgb.empty() || rgb.channels != 3) return {};
   const cv::Mat view(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
   cv::Mat bgr;
   cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
@@ -105,12 +106,10 @@ DetectionResult HttpDetector::detect(const core::Observation& obs,
   return result;
 }
 
-DetectionResult HttpDetector::fetch(const core::Observation& obs, const std::vector<int>& labels) {
-  using core::PerceptionStatus;
+DetectRequest HttpDetector::detectRequest(const core::Observation& obs,
+                                          const std::vector<int>& labels) const {
   DetectRequest req;
-  req.image_jpeg = obs.rgb.empty() ? "" : encodeJpeg(obs.rgb, config_.frame.jpeg_quality);
-  if (req.image_jpeg.empty())
-    return failure<DetectionResult>(PerceptionStatus::kUnavailable, "no RGB frame to send");
+  req.image_jpeg = encodeJpeg(obs.rgb, config_.frame.jpeg_quality);
   req.width = obs.rgb.width;
   req.height = obs.rgb.height;
   for (const int l : labels) req.phrases.push_back(categoryPhrase(l, config_.frame.synonyms));
@@ -124,33 +123,46 @@ DetectionResult HttpDetector::fetch(const core::Observation& obs, const std::vec
     sim.prompt_labels = labels;
     req.sim_json = simulationJson(sim);
   }
-  HttpReply reply = transport_.post("/detect", detectRequestJson(req));
+  return req;
+}
+
+DetectionResult HttpDetector::fetch(const core::Observation& obs, const std::vector<int>& labels) {
+  using core::PerceptionStatus;
+  DetectRequest req = detectRequest(obs, labels);
+  if (req.image_jpeg.empty())
+    return failure<DetectionResult>(PerceptionStatus::kUnavailable, "no RGB frame to send");
+  const HttpReply reply = transport_.post("/detect", detectRequestJson(req));
   if (reply.status != PerceptionStatus::kOk)
     return failure<DetectionResult>(reply.status, reply.error);
   const auto boxes = parseDetectResponse(reply.body, req.phrases, req.width, req.height);
   if (!boxes.ok())
     return failure<DetectionResult>(PerceptionStatus::kBadResponse, "/detect: " + boxes.error);
   if (boxes.value->empty()) return {};
-
   SegmentRequest seg;
   seg.image_jpeg = std::move(req.image_jpeg);
   seg.width = req.width;
   seg.height = req.height;
   for (const auto& b : *boxes.value) seg.boxes.push_back(b.box);
   seg.sim_json = std::move(req.sim_json);
-  reply = transport_.post("/segment", segmentRequestJson(seg));
+  return segment(seg, *boxes.value, labels);
+}
+
+DetectionResult HttpDetector::segment(const SegmentRequest& seg,
+                                      const std::vector<BoxDetection>& boxes,
+                                      const std::vector<int>& labels) {
+  using core::PerceptionStatus;
+  const HttpReply reply = transport_.post("/segment", segmentRequestJson(seg));
   if (reply.status != PerceptionStatus::kOk)
     return failure<DetectionResult>(reply.status, reply.error);
   auto masks = parseSegmentResponse(reply.body, seg.boxes);
   if (!masks.ok())
     return failure<DetectionResult>(PerceptionStatus::kBadResponse, "/segment: " + masks.error);
-
   DetectionResult result;
-  for (std::size_t i = 0; i < seg.boxes.size(); ++i) {
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
     core::Detection d;
-    d.label = labels[static_cast<std::size_t>((*boxes.value)[i].phrase)];
-    d.confidence = (*boxes.value)[i].score;
-    d.box = seg.boxes[i];
+    d.label = labels[static_cast<std::size_t>(boxes[i].phrase)];
+    d.confidence = boxes[i].score;
+    d.box = boxes[i].box;
     d.mask = std::move((*masks.value)[i]);
     result.detections.push_back(std::move(d));
   }
@@ -186,7 +198,7 @@ VlmResult HttpVlm::fetch(const core::Observation& obs, int target_label) {
        at += phrase.size())
     req.prompt.replace(at, kSlot.size(), phrase);
   req.top_logprobs = config_.top_logprobs;
-  req.image_jpeg = obs.rgb.empty() ? "" : encodeJpeg(obs.rgb, config_.frame.jpeg_quality);
+  req.image_jpeg = encodeJpeg(obs.rgb, config_.frame.jpeg_quality);
   if (req.image_jpeg.empty())
     return failure<VlmResult>(PerceptionStatus::kUnavailable, "no RGB frame to send");
   if (config_.frame.simulation_fields && !obs.ground_truth.object_label.empty()) {

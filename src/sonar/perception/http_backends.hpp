@@ -7,6 +7,7 @@
 
 #include "sonar/perception/detector.hpp"
 #include "sonar/perception/http_transport.hpp"
+#include "sonar/perception/perception_protocol.hpp"
 
 namespace sonar::perception {
 
@@ -48,6 +49,11 @@ class HttpDetector : public Detector {
 
  private:
   DetectionResult fetch(const core::Observation& observation, const std::vector<int>& labels);
+  DetectRequest detectRequest(const core::Observation& observation,
+                              const std::vector<int>& labels) const;
+  /// Masks for the boxes /detect returned, as detections of `labels` (indexed by phrase).
+  DetectionResult segment(const SegmentRequest& request, const std::vector<BoxDetection>& boxes,
+                          const std::vector<int>& labels);
 
   HttpDetectorConfig config_;
   HttpTransport transport_;
