@@ -146,6 +146,9 @@ int serve(const ServeOptions& o) {
   httplib::Server server;
   server.set_payload_max_length(std::size_t{64} << 20);
   server.set_tcp_nodelay(true);
+  // One thread per kept-alive client connection: room for many evaluation workers (each agent
+  // holds one connection per service).
+  server.new_task_queue = [] { return new httplib::ThreadPool(32); };
   route(server, "/detect", [preset](const std::string& b) { return detect(b, preset); });
   route(server, "/segment", [preset](const std::string& b) { return segment(b, preset); });
   route(server, "/v1/chat/completions", [table](const std::string& b) { return chat(b, *table); });
