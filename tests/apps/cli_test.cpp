@@ -446,6 +446,13 @@ TEST(Cli, ProcthorHouseImportsPassesCheckAndGivesEpisodesTheOracleSolves) {
   ASSERT_EQ(ev.status, 0) << ev.err;
   std::ifstream summary(dir + "/oracle/summary.json");
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(summary)["success"].get<double>(), 1.0);
+  // The SONAR agent runs in the imported house too (its `other` objects are seen, never
+  // detected; they once crashed the simulated detector).
+  const CliRun agent = run("eval --dataset " + dir + "/ds/procthor.json.gz --agent sonar"
+                           " --episodes 2 --max-steps 80 --jobs 2 --no-progress --out " + dir +
+                           "/sonar");
+  ASSERT_EQ(agent.status, 0) << agent.err;
+  EXPECT_EQ(countLines(dir + "/sonar/episodes.jsonl"), 2u);
   EXPECT_EQ(run("dataset make --scenes " + scene + " --out " + dir + "/x").status, 2);
 }
 

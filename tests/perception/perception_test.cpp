@@ -75,6 +75,26 @@ TEST(SimulatedDetector, CleanPresetIsExactlyTheGroundTruth) {
   }
 }
 
+TEST(SimulatedDetector, NeverReportsAnObjectWithoutALabel) {
+  // Every object of house 1 as an unlabelled `other` obstacle (as imported houses have them):
+  // seen by the camera, never detected.
+  sim::Scene scene = house();
+  for (auto& o : scene.objects) o.category = std::string(core::kUnlabelledCategory);
+  SimulatedDetector clean(detectorPreset("clean")), noisy(detectorPreset("default"));
+  noisy.reset(3);
+  for (const auto& pose : poses()) {
+    const core::Observation obs = render(scene, pose);
+    int object_pixels = 0;
+    for (int id : obs.ground_truth.object_id.data) object_pixels += id >= 0;
+    ASSERT_GT(object_pixels, 0);
+    EXPECT_TRUE(clean.detect(obs, core::allLabelIds()).detections.empty());
+    for (const auto& d : noisy.detect(obs, core::allLabelIds()).detections) {
+      EXPECT_GE(d.label, 0);  // only hallucinations, each with a real label
+      EXPECT_LT(d.label, static_cast<int>(core::objectLabels().size()));
+    }
+  }
+}
+
 TEST(SimulatedDetector, DefaultPresetIsSeededAndOnlyReportsPrompts) {
   SimulatedDetector a(detectorPreset("default")), b(detectorPreset("default"));
   const core::Observation obs = render(house(), poses()[0], 7);

@@ -131,7 +131,8 @@ DetectionResult SimulatedDetector::detect(const core::Observation& obs,
   core::Rng rng(core::mixSeed(seed_, static_cast<std::uint64_t>(obs.step)));
   const double image_pixels = static_cast<double>(w) * h;
   for (auto& in : instances) {
-    if (in.pixels < config_.min_pixels) continue;
+    // Too small to detect, or an object without a label (an imported house's `other`).
+    if (in.pixels < config_.min_pixels || in.label < 0) continue;
     int label = in.label;
     double confidence = 1.0;
     int dilation = 0, dx = 0, dy = 0;
