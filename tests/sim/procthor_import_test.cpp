@@ -29,13 +29,12 @@ json wallPlane(const std::string& id, const std::string& room, double x0, double
 /// wall, a bed (rotated 90 degrees) with a pillow on it, and a toilet.
 json handMadeHouse() {
   json house;
-  house["rooms"] = {
-      {{"id", "room|1"},
-       {"roomType", "Bedroom"},
-       {"floorPolygon", {pt(0, 0, 0), pt(0, 0, 3), pt(4, 0, 3), pt(4, 0, 0)}}},
-      {{"id", "room|2"},
-       {"roomType", "Bathroom"},
-       {"floorPolygon", {pt(4, 0, 0), pt(4, 0, 3), pt(6, 0, 3), pt(6, 0, 0)}}}};
+  house["rooms"] = {{{"id", "room|1"},
+                     {"roomType", "Bedroom"},
+                     {"floorPolygon", {pt(0, 0, 0), pt(0, 0, 3), pt(4, 0, 3), pt(4, 0, 0)}}},
+                    {{"id", "room|2"},
+                     {"roomType", "Bathroom"},
+                     {"floorPolygon", {pt(4, 0, 0), pt(4, 0, 3), pt(6, 0, 3), pt(6, 0, 0)}}}};
   house["walls"] = {wallPlane("wall|1|0|0|4|0", "room|1", 4, 0, 0, 0),
                     wallPlane("wall|1|4|0|4|3", "room|1", 4, 0, 4, 3),
                     wallPlane("wall|2|4|0|4|3", "room|2", 4, 0, 4, 3),
@@ -52,14 +51,14 @@ json handMadeHouse() {
                        {"room1", "room|1"},
                        {"wall0", "wall|1|0|0|4|0"},
                        {"holePolygon", {pt(0.5, 0.8, 0), pt(1.5, 1.8, 0)}}}};
-  json pillow = {{"assetId", "pillow_1"}, {"position", pt(1.0, 0.75, 1.5)},
-                 {"rotation", pt(0, 90, 0)}};
-  house["objects"] = {{{"assetId", "Bed_13"},
-                       {"position", pt(1.2, 0.42, 1.5)},
-                       {"rotation", pt(0, 90, 0)},
-                       {"children", {pillow}}},
-                      {{"assetId", "Toilet_2"}, {"position", pt(5.5, 0.47, 1.5)},
-                       {"rotation", pt(0, 270, 0)}}};
+  json pillow = {
+      {"assetId", "pillow_1"}, {"position", pt(1.0, 0.75, 1.5)}, {"rotation", pt(0, 90, 0)}};
+  house["objects"] = {
+      {{"assetId", "Bed_13"},
+       {"position", pt(1.2, 0.42, 1.5)},
+       {"rotation", pt(0, 90, 0)},
+       {"children", {pillow}}},
+      {{"assetId", "Toilet_2"}, {"position", pt(5.5, 0.47, 1.5)}, {"rotation", pt(0, 270, 0)}}};
   return house;
 }
 
@@ -149,7 +148,8 @@ TEST(ProcthorImport, AnEmptyWallIsAnOpenConnection) {
   const Scene& s = imp.scene;
   // The door of the open connection has no wall to sit in: left out, with a warning.
   ASSERT_EQ(imp.warnings.size(), 1u);
-  EXPECT_EQ(imp.warnings[0], "house.json: doors[0]: no wall between its rooms carries it; left out");
+  EXPECT_EQ(imp.warnings[0],
+            "house.json: doors[0]: no wall between its rooms carries it; left out");
   for (const auto& w : s.walls) {
     EXPECT_FALSE(std::abs(w.start.x() - 4.0) < 1e-6 && std::abs(w.end.x() - 4.0) < 1e-6);
   }
@@ -163,28 +163,33 @@ TEST(ProcthorImport, MalformedHousesNameTheField) {
             "h.json: rooms: missing field");
   house = handMadeHouse();
   house["rooms"][1]["floorPolygon"] = {pt(4, 0, 0), pt(4, 0, 3)};
-  EXPECT_NE(test::errorOf([&] { importProcthorHouse(house, "h.json", "x"); })
-                .find("h.json: rooms[1].floorPolygon: "),
+  EXPECT_NE(test::errorOf([&] {
+              importProcthorHouse(house, "h.json", "x");
+            }).find("h.json: rooms[1].floorPolygon: "),
             std::string::npos);
   house = handMadeHouse();  // a bow tie
   house["rooms"][1]["floorPolygon"] = {pt(4, 0, 0), pt(6, 0, 3), pt(6, 0, 0), pt(4, 0, 3)};
-  EXPECT_NE(test::errorOf([&] { importProcthorHouse(house, "h.json", "x"); })
-                .find("rooms[1].floorPolygon: expected a simple polygon"),
+  EXPECT_NE(test::errorOf([&] {
+              importProcthorHouse(house, "h.json", "x");
+            }).find("rooms[1].floorPolygon: expected a simple polygon"),
             std::string::npos);
   house = handMadeHouse();
   house["rooms"][0]["roomType"] = "Garage";
-  EXPECT_NE(test::errorOf([&] { importProcthorHouse(house, "h.json", "x"); })
-                .find("rooms[0].roomType: unknown room type 'Garage'"),
+  EXPECT_NE(test::errorOf([&] {
+              importProcthorHouse(house, "h.json", "x");
+            }).find("rooms[0].roomType: unknown room type 'Garage'"),
             std::string::npos);
   house = handMadeHouse();
   house["objects"][1]["assetId"] = "Toilet_9999";
-  EXPECT_NE(test::errorOf([&] { importProcthorHouse(house, "h.json", "x"); })
-                .find("h.json: objects[1].assetId: unknown asset 'Toilet_9999'"),
+  EXPECT_NE(test::errorOf([&] {
+              importProcthorHouse(house, "h.json", "x");
+            }).find("h.json: objects[1].assetId: unknown asset 'Toilet_9999'"),
             std::string::npos);
   house = handMadeHouse();
   house["doors"][0]["wall0"] = "wall|9";
-  EXPECT_NE(test::errorOf([&] { importProcthorHouse(house, "h.json", "x"); })
-                .find("doors[0].wall0: unknown wall"),
+  EXPECT_NE(test::errorOf([&] {
+              importProcthorHouse(house, "h.json", "x");
+            }).find("doors[0].wall0: unknown wall"),
             std::string::npos);
 }
 

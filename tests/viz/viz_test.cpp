@@ -87,8 +87,9 @@ TEST(VideoWriter, DrawsDeferredFramesInOrderAndReportsTheirFailure) {
     VideoWriter w(path, 320, 240, 10.0);
     // Grey levels 0, 40, ..., 200, drawn on the encoder's thread (one of another size).
     for (int i = 0; i < 6; ++i) {
-      w.write([i] { return cv::Mat(i == 3 ? 120 : 240, i == 3 ? 160 : 320, CV_8UC3,
-                                   cv::Scalar::all(40 * i)); });
+      w.write([i] {
+        return cv::Mat(i == 3 ? 120 : 240, i == 3 ? 160 : 320, CV_8UC3, cv::Scalar::all(40 * i));
+      });
     }
     w.close();
     EXPECT_GE(w.encoderSeconds(), 0.0);

@@ -28,9 +28,9 @@ std::string importOne(const sim::ProcthorHouse& house, const std::string& name,
       sim::importProcthorHouse(*house.json, house.source, name, options);
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   sim::saveScene(result.scene, out);
-  return "wrote " + out + ": " + std::to_string(result.scene.rooms.size()) +
-                     " rooms, " + std::to_string(result.scene.walls.size()) + " walls, " +
-                     std::to_string(result.scene.objects.size()) + " objects";
+  return "wrote " + out + ": " + std::to_string(result.scene.rooms.size()) + " rooms, " +
+         std::to_string(result.scene.walls.size()) + " walls, " +
+         std::to_string(result.scene.objects.size()) + " objects";
 }
 
 int runImport(const ImportOptions& o) {
@@ -41,8 +41,7 @@ int runImport(const ImportOptions& o) {
     sim::forEachProcthorHouse(o.input, [&](const sim::ProcthorHouse& house) {
       const std::string name = sim::procthorSceneName(o.input, house);
       try {
-        std::cout << importOne(house, name, (fs::path(o.out) / (name + ".json")).string(),
-                               o.import)
+        std::cout << importOne(house, name, (fs::path(o.out) / (name + ".json")).string(), o.import)
                   << "\n";
         ++written;
       } catch (const core::InputError& e) {

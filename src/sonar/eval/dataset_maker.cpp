@@ -154,12 +154,11 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
   return ds;
 }
 
-EpisodeDataset makeSceneSet(const std::vector<std::string>& scene_paths, const std::string& name,
-                            int episodes_per_scene, const std::string& out_dir,
-                            const DatasetMakerConfig& config,
-                            const std::function<void(const std::string&, const std::string&)>&
-                                skipped,
-                            const std::function<void(int, int)>& progress) {
+EpisodeDataset makeSceneSet(
+    const std::vector<std::string>& scene_paths, const std::string& name, int episodes_per_scene,
+    const std::string& out_dir, const DatasetMakerConfig& config,
+    const std::function<void(const std::string&, const std::string&)>& skipped,
+    const std::function<void(int, int)>& progress) {
   EpisodeDataset ds;
   fs::create_directories(fs::path(out_dir) / "scenes");
   std::vector<std::string> names;
@@ -197,20 +196,20 @@ EpisodeDataset makeSceneSet(const std::vector<std::string>& scene_paths, const s
     sim::saveScene(scene, (fs::path(out_dir) / scene_id).string());
     EpisodeDataset part;
     makeSceneEpisodes(scene, scene_id, episodes_per_scene,
-                      core::mixSeed(core::hashString(name), core::hashString(scene.name)),
-                      config, part);
+                      core::mixSeed(core::hashString(name), core::hashString(scene.name)), config,
+                      part);
     ds.episodes.insert(ds.episodes.end(), part.episodes.begin(), part.episodes.end());
     ds.goals_by_category.insert(part.goals_by_category.begin(), part.goals_by_category.end());
     done();
   }
-  ds.info = {{"split", name},
-             {"scenes", names},
-             {"episodes_per_scene", episodes_per_scene},
-             {"generator", "scene files"},
-             {"min_geodesic_m", config.min_geodesic_m},
-             {"max_geodesic_m", config.max_geodesic_m},
-             {"view_point_lattice_m",
-              config.view_points.stride_cells * config.navigability.cell_size_m}};
+  ds.info = {
+      {"split", name},
+      {"scenes", names},
+      {"episodes_per_scene", episodes_per_scene},
+      {"generator", "scene files"},
+      {"min_geodesic_m", config.min_geodesic_m},
+      {"max_geodesic_m", config.max_geodesic_m},
+      {"view_point_lattice_m", config.view_points.stride_cells * config.navigability.cell_size_m}};
   return ds;
 }
 

@@ -160,7 +160,7 @@ RoomsRead readRooms(const JsonReader& house) {
 // back into straight walls between the same two rooms.
 
 struct Segment {
-  Vec2 a, b;                      ///< a < b lexicographically (after tidy).
+  Vec2 a, b;                         ///< a < b lexicographically (after tidy).
   std::array<int, 2> rooms{-1, -1};  ///< Left and right of a -> b.
 };
 
@@ -174,8 +174,10 @@ std::pair<long long, long long> key(const Vec2& p) {
 
 std::vector<Segment> elementarySegments(const std::vector<Room>& rooms, const JsonReader& where) {
   std::vector<Vec2> vertices;
-  for (const auto& room : rooms) vertices.insert(vertices.end(), room.polygon.begin(), room.polygon.end());
-  std::map<std::pair<std::pair<long long, long long>, std::pair<long long, long long>>, Segment> by_key;
+  for (const auto& room : rooms)
+    vertices.insert(vertices.end(), room.polygon.begin(), room.polygon.end());
+  std::map<std::pair<std::pair<long long, long long>, std::pair<long long, long long>>, Segment>
+      by_key;
   for (const auto& room : rooms) {
     const std::size_t n = room.polygon.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -195,7 +197,7 @@ std::vector<Segment> elementarySegments(const std::vector<Room>& rooms, const Js
         // The room is on the left of p -> q (its polygon is counter-clockwise).
         const bool forward = lexLess(p, q);
         Segment s{forward ? p : q, forward ? q : p, {-1, -1}};
-        auto [it, fresh] = by_key.emplace(std::make_pair(key(s.a), key(s.b)), s);
+        const auto it = by_key.emplace(std::make_pair(key(s.a), key(s.b)), s).first;
         int& side = it->second.rooms[forward ? 0 : 1];
         if (side >= 0) {
           where.fail("rooms " + std::to_string(side) + " and " + std::to_string(room.id) +
@@ -228,8 +230,8 @@ std::vector<Segment> mergeSegments(std::vector<Segment> segs) {
       const Vec2 us = (s.b - s.a).normalized(), ut = (t.b - t.a).normalized();
       if (us.dot(ut) < 1.0 - 1e-9) continue;  // not collinear in the same direction
       // Both run a -> b in the same direction, so one ends where the other starts.
-      Segment joined = key(s.b) == key(t.a) ? Segment{s.a, t.b, s.rooms}
-                                            : Segment{t.a, s.b, s.rooms};
+      Segment joined =
+          key(s.b) == key(t.a) ? Segment{s.a, t.b, s.rooms} : Segment{t.a, s.b, s.rooms};
       const std::size_t lo = std::min(ids[0], ids[1]), hi = std::max(ids[0], ids[1]);
       segs[lo] = joined;
       segs.erase(segs.begin() + static_cast<std::ptrdiff_t>(hi));
@@ -264,7 +266,8 @@ std::map<std::string, WallPlane> readWallPlanes(const JsonReader& house) {
     WallPlane plane;
     plane.start = floorPoint(poly.at(0));
     plane.end = floorPoint(poly.at(1));
-    for (std::size_t k = 0; k < m; ++k) plane.height = std::max(plane.height, point3(poly.at(k)).y());
+    for (std::size_t k = 0; k < m; ++k)
+      plane.height = std::max(plane.height, point3(poly.at(k)).y());
     if ((plane.end - plane.start).norm() < 1e-3) poly.fail("expected distinct end points");
     if (const auto empty = w.optionalField("empty")) {
       if (!empty->value().is_boolean()) empty->fail("expected true or false");
@@ -294,15 +297,16 @@ Hole readHole(const JsonReader& r, const std::map<std::string, WallPlane>& plane
   h.b = it->second.start + std::max(lo.x(), hi.x()) * u;
   h.bottom = std::min(lo.y(), hi.y());
   h.top = std::max(lo.y(), hi.y());
-  if (h.top - h.bottom < 0.05 || (h.b - h.a).norm() < 0.05) poly.fail("expected a hole of at least 5 cm");
+  if (h.top - h.bottom < 0.05 || (h.b - h.a).norm() < 0.05)
+    poly.fail("expected a hole of at least 5 cm");
   return h;
 }
 
 /// Puts a hole into the wall that carries it (collinear, covering it, between the door's
 /// rooms); returns that wall's index, or nullopt when no wall does (the rooms are joined by an
 /// open connection there).
-std::optional<std::size_t> placeHole(std::vector<Wall>& walls, const Hole& h, OpeningType type, int room0,
-                      int room1, const JsonReader& where) {
+std::optional<std::size_t> placeHole(std::vector<Wall>& walls, const Hole& h, OpeningType type,
+                                     int room0, int room1, const JsonReader& where) {
   for (std::size_t i = 0; i < walls.size(); ++i) {
     Wall& w = walls[i];
     const bool rooms_match = (w.rooms[0] == room0 || w.rooms[1] == room0) &&
@@ -355,7 +359,8 @@ void readOpenings(const JsonReader& house, const RoomsRead& rooms, std::vector<W
       const int room1 = roomIdOf(rooms, r.field("room1"));
       const auto placed = placeHole(walls, readHole(r, planes), type, room0, room1, r);
       if (!placed) {
-        warnings.push_back(r.source() + ": " + r.path() + ": no wall between its rooms carries it; left out");
+        warnings.push_back(r.source() + ": " + r.path() +
+                           ": no wall between its rooms carries it; left out");
         continue;
       }
       const std::size_t w = *placed;
@@ -433,8 +438,8 @@ bool restOn(SceneObject& parent, const SceneObject& child) {
   const double child_bottom = child.position.z() - 0.5 * child.size.z();
   if (child_bottom >= parent_top - 0.03) return true;
   if (!isSeat(parent.category)) return false;
-  const double seat = std::clamp(child_bottom - parent_bottom, 0.15 * parent.size.z(),
-                                 0.8 * parent.size.z());
+  const double seat =
+      std::clamp(child_bottom - parent_bottom, 0.15 * parent.size.z(), 0.8 * parent.size.z());
   const Eigen::Vector3d size = parent.size;
   // The lowest resting child sets the seat height.
   if (parent.parts.size() == 2 && parent.parts[0].size.z() <= seat + 1e-9) return true;
@@ -458,7 +463,8 @@ struct ObjectReader {
     const JsonReader asset_field = r.field("assetId");
     const std::string asset_id = asset_field.string();
     const Eigen::Vector3d p = point3(r.field("position"));
-    const double rot_deg = r.optionalField("rotation") ? r.field("rotation").field("y").number() : 0.0;
+    const double rot_deg =
+        r.optionalField("rotation") ? r.field("rotation").field("y").number() : 0.0;
     std::string category;
     Eigen::Vector3d box;
     const auto it = assets().find(asset_id);
@@ -472,7 +478,8 @@ struct ObjectReader {
       category = std::string(core::kUnlabelledCategory);
       box = {0.5, std::clamp(2.0 * p.y(), 0.1, 2.5), 0.5};
     } else {
-      asset_field.fail("unknown asset '" + asset_id + "' (use --lenient to import it as an obstacle)");
+      asset_field.fail("unknown asset '" + asset_id +
+                       "' (use --lenient to import it as an obstacle)");
     }
     const bool large_enough = support < 0 || box.maxCoeff() >= options.min_child_size_m;
     int id = support;
@@ -520,9 +527,9 @@ void clearWalls(const std::vector<Wall>& walls, std::vector<SceneObject>& object
         double s_lo = 1e9, s_hi = -1e9, d_lo = 1e9, d_hi = -1e9;
         for (int cx = -1; cx <= 1; cx += 2) {
           for (int cy = -1; cy <= 1; cy += 2) {
-            const Vec2 c = o.position.head<2>() +
-                           Eigen::Rotation2Dd(o.yaw_rad) *
-                               Vec2(0.5 * cx * o.size.x(), 0.5 * cy * o.size.y());
+            const Vec2 c =
+                o.position.head<2>() +
+                Eigen::Rotation2Dd(o.yaw_rad) * Vec2(0.5 * cx * o.size.x(), 0.5 * cy * o.size.y());
             s_lo = std::min(s_lo, u.dot(c - w.start)), s_hi = std::max(s_hi, u.dot(c - w.start));
             d_lo = std::min(d_lo, n.dot(c - w.start)), d_hi = std::max(d_hi, n.dot(c - w.start));
           }
@@ -558,8 +565,8 @@ void keepVisible(Scene& scene, std::vector<std::string>& warnings) {
       continue;
     }
     if (unseen) {
-      warnings.push_back(scene.name + ": object " + std::to_string(o.id) + " (" + o.category + " at " +
-                         std::to_string(o.position.z()).substr(0, 4) +
+      warnings.push_back(scene.name + ": object " + std::to_string(o.id) + " (" + o.category +
+                         " at " + std::to_string(o.position.z()).substr(0, 4) +
                          " m) has no view point: imported as an unlabelled obstacle");
       o.category = std::string(core::kUnlabelledCategory);
     }

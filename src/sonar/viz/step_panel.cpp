@@ -117,9 +117,8 @@ PanelCapture capturePanel(const PanelInput& in) {
   const cv::Rect crop = squareCrop(*in.builder);
   auto& out = cap.maps;
   const auto& g = m.geometry;
-  out.geometry = core::GridGeometry(
-      g.origin() + Eigen::Vector2d(crop.x, crop.y) * g.resolution(), g.resolution(),
-      crop.height, crop.width);
+  out.geometry = core::GridGeometry(g.origin() + Eigen::Vector2d(crop.x, crop.y) * g.resolution(),
+                                    g.resolution(), crop.height, crop.width);
   auto cut = [&](const auto& layer) {
     return layer.block(crop.y, crop.x, crop.height, crop.width).eval();
   };

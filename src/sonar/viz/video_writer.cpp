@@ -35,7 +35,7 @@ struct VideoWriter::Impl {
   std::condition_variable changed;
   std::deque<std::function<cv::Mat()>> queue;
   bool done = false;
-  double busy_s = 0.0;  ///< Encoder thread's drawing and encoding time.
+  double busy_s = 0.0;       ///< Encoder thread's drawing and encoding time.
   std::exception_ptr error;  ///< The first failure of a draw or write, rethrown by close().
   std::thread encoder;
 
