@@ -45,5 +45,7 @@ void addStepBench(CLI::App& bench, Action& action);
 void addPerceptionServer(CLI::App& app, Action& action);
 /// Prints JSON to stdout and, when `out_path` is non-empty, writes it there atomically.
 void emitJson(const nlohmann::json& json, const std::string& out_path);
+/// Throws core::InputError naming `flag` when the folder of `path` does not exist.
+void requireParentDir(const std::string& path, const std::string& flag);
 
 }  // namespace sonar::apps

@@ -55,9 +55,7 @@ int runImport(const ImportOptions& o) {
     if (written == 0) throw core::InputError(o.input, "", "no house could be imported");
     return 0;
   }
-  const fs::path parent = fs::path(o.out).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent))
-    throw core::InputError("--out", "", "folder '" + parent.string() + "' does not exist");
+  requireParentDir(o.out, "--out");
   const std::size_t wanted = o.index.value_or(0);
   bool found = false;
   sim::forEachProcthorHouse(o.input, [&](const sim::ProcthorHouse& house) {

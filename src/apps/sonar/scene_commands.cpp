@@ -26,6 +26,13 @@ namespace sonar::apps {
 
 namespace fs = std::filesystem;
 
+void requireParentDir(const std::string& path, const std::string& flag) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent)) {
+    throw core::InputError(flag, "", "folder '" + parent.string() + "' does not exist");
+  }
+}
+
 void emitJson(const nlohmann::json& json, const std::string& out_path) {
   const std::string text = json.dump(2) + "\n";
   std::cout << text;
@@ -49,13 +56,6 @@ std::unique_ptr<sim::HousePriors> loadPriors(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return std::make_unique<sim::HousePriors>(sim::parseHousePriors(text.str(), path));
-}
-
-void requireParentDir(const std::string& path, const std::string& flag) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent)) {
-    throw core::InputError(flag, "", "folder '" + parent.string() + "' does not exist");
-  }
 }
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {

@@ -344,9 +344,9 @@ int roomIdOf(const RoomsRead& rooms, const JsonReader& r) {
 
 /// Doors (open holes between rooms, a closed front door in exterior walls) and windows
 /// (holes with a pane).
-void readOpenings(const JsonReader& house, const RoomsRead& rooms, std::vector<Wall>& walls,
+void readOpenings(const JsonReader& house, const RoomsRead& rooms,
+                  const std::map<std::string, WallPlane>& planes, std::vector<Wall>& walls,
                   std::vector<SceneObject>& fixtures, std::vector<std::string>& warnings) {
-  const auto planes = readWallPlanes(house);
   for (const auto& [field, type] :
        {std::pair<const char*, OpeningType>{"doors", OpeningType::kDoor},
         {"windows", OpeningType::kWindow}}) {
@@ -372,9 +372,8 @@ void readOpenings(const JsonReader& house, const RoomsRead& rooms, std::vector<W
   }
 }
 
-std::vector<Wall> buildWalls(const RoomsRead& rooms, const JsonReader& house,
-                             const ProcthorImportOptions& options) {
-  const auto planes = readWallPlanes(house);
+std::vector<Wall> buildWalls(const RoomsRead& rooms, const std::map<std::string, WallPlane>& planes,
+                             const JsonReader& house, const ProcthorImportOptions& options) {
   double height = 0.0;
   for (const auto& [id, plane] : planes) height = std::max(height, plane.height);
   if (height <= 0.5) height = 2.7;  // no wall planes given
@@ -525,14 +524,9 @@ void clearWalls(const std::vector<Wall>& walls, std::vector<SceneObject>& object
       for (const auto& w : walls) {
         const Vec2 u = (w.end - w.start).normalized(), n(-u.y(), u.x());
         double s_lo = 1e9, s_hi = -1e9, d_lo = 1e9, d_hi = -1e9;
-        for (int cx = -1; cx <= 1; cx += 2) {
-          for (int cy = -1; cy <= 1; cy += 2) {
-            const Vec2 c =
-                o.position.head<2>() +
-                Eigen::Rotation2Dd(o.yaw_rad) * Vec2(0.5 * cx * o.size.x(), 0.5 * cy * o.size.y());
-            s_lo = std::min(s_lo, u.dot(c - w.start)), s_hi = std::max(s_hi, u.dot(c - w.start));
-            d_lo = std::min(d_lo, n.dot(c - w.start)), d_hi = std::max(d_hi, n.dot(c - w.start));
-          }
+        for (const Vec2& c : o.envelope().footprint()) {
+          s_lo = std::min(s_lo, u.dot(c - w.start)), s_hi = std::max(s_hi, u.dot(c - w.start));
+          d_lo = std::min(d_lo, n.dot(c - w.start)), d_hi = std::max(d_hi, n.dot(c - w.start));
         }
         const double half = 0.5 * w.thickness + 1e-3;
         if (s_hi <= 0.0 || s_lo >= w.length() || d_hi <= -half || d_lo >= half) continue;
@@ -599,9 +593,10 @@ ProcthorImport importProcthorHouse(const nlohmann::json& json, const std::string
   scene.generator.name = "procthor-import";
   const RoomsRead rooms = readRooms(house);
   scene.rooms = rooms.rooms;
-  scene.walls = buildWalls(rooms, house, options);
+  const auto planes = readWallPlanes(house);
+  scene.walls = buildWalls(rooms, planes, house, options);
   std::vector<SceneObject> fixtures;
-  readOpenings(house, rooms, scene.walls, fixtures, out.warnings);
+  readOpenings(house, rooms, planes, scene.walls, fixtures, out.warnings);
   if (const auto objects = house.optionalField("objects")) {
     ObjectReader reader{source, scene.rooms, options, out.warnings, scene.objects};
     const std::size_t n = objects->arraySize();
