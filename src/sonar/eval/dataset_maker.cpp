@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
@@ -162,45 +163,40 @@ EpisodeDataset makeSceneSet(
   EpisodeDataset ds;
   fs::create_directories(fs::path(out_dir) / "scenes");
   std::vector<std::string> names;
-  int index = 0;
-  for (const auto& path : scene_paths) {
-    const int n = static_cast<int>(scene_paths.size());
-    auto done = [&] {
-      if (progress) progress(++index, n);
-    };
-    sim::Scene scene;
+  // Why a scene file cannot be used, or nullopt when it can (then `scene` holds it).
+  auto unusable = [&](const std::string& path, sim::Scene& scene) -> std::optional<std::string> {
     try {
       scene = sim::loadScene(path);
     } catch (const core::InputError& e) {
-      skipped(path, e.what());
-      done();
-      continue;
+      return std::string(e.what());
     }
-    if (std::find(names.begin(), names.end(), scene.name) != names.end()) {
-      skipped(path, "another scene is also named '" + scene.name + "'");
-      done();
-      continue;
-    }
+    if (std::find(names.begin(), names.end(), scene.name) != names.end())
+      return "another scene is also named '" + scene.name + "'";
     const sim::SceneCheckResult check =
         sim::checkScene(scene, {config.navigability, sim::ViewPointConfig{}});
-    if (!check.valid) {
-      skipped(path, "fails sonar scene check: " + check.problems.front() +
-                        (check.problems.size() > 1
-                             ? " (and " + std::to_string(check.problems.size() - 1) + " more)"
-                             : ""));
-      done();
-      continue;
+    if (check.valid) return std::nullopt;
+    return "fails sonar scene check: " + check.problems.front() +
+           (check.problems.size() > 1
+                ? " (and " + std::to_string(check.problems.size() - 1) + " more)"
+                : "");
+  };
+  int index = 0;
+  for (const auto& path : scene_paths) {
+    sim::Scene scene;
+    if (const auto reason = unusable(path, scene)) {
+      skipped(path, *reason);
+    } else {
+      names.push_back(scene.name);
+      const std::string scene_id = "scenes/" + scene.name + ".json";
+      sim::saveScene(scene, (fs::path(out_dir) / scene_id).string());
+      EpisodeDataset part;
+      makeSceneEpisodes(scene, scene_id, episodes_per_scene,
+                        core::mixSeed(core::hashString(name), core::hashString(scene.name)), config,
+                        part);
+      ds.episodes.insert(ds.episodes.end(), part.episodes.begin(), part.episodes.end());
+      ds.goals_by_category.insert(part.goals_by_category.begin(), part.goals_by_category.end());
     }
-    names.push_back(scene.name);
-    const std::string scene_id = "scenes/" + scene.name + ".json";
-    sim::saveScene(scene, (fs::path(out_dir) / scene_id).string());
-    EpisodeDataset part;
-    makeSceneEpisodes(scene, scene_id, episodes_per_scene,
-                      core::mixSeed(core::hashString(name), core::hashString(scene.name)), config,
-                      part);
-    ds.episodes.insert(ds.episodes.end(), part.episodes.begin(), part.episodes.end());
-    ds.goals_by_category.insert(part.goals_by_category.begin(), part.goals_by_category.end());
-    done();
+    if (progress) progress(++index, static_cast<int>(scene_paths.size()));
   }
   ds.info = {
       {"split", name},
