@@ -5,6 +5,7 @@ blacklist_radius_m: 0.5
 closest_point_max_distance_m: 1.0
 dar:
   epsilon: 0.5
+endgame_min_confidence: 0.0
 false_lock_misses: 3
 goal_failures_to_blacklist: 2
 goal_reached_m: 0.5
@@ -22,6 +23,7 @@ local_planner:
 lock:
   lock_confidence: 0.7
   neighbourhood_radius_m: 0.3
+  trigger_radius_m: 0.5
 map:
   depth_stride_px: 2
   min_frontier_cells: 5

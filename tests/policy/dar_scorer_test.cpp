@@ -122,8 +122,13 @@ struct LockWorld {
     m.multi_label(c.row, c.col) = static_cast<std::int16_t>(label);
     m.multi_confidence(c.row, c.col) = conf;
   }
-  std::optional<TargetLock> lock(const Components& c) const {
-    return TargetLocker({}, c).find(m, kTarget, {0, 0}, {127, 127}, {});
+  /// Both maps hold the target here.
+  void fused(const core::CellIndex& c, float target_conf, float multi_conf) {
+    target(c, target_conf);
+    multi(c, kTarget, multi_conf);
+  }
+  std::optional<TargetLock> lock(const Components& c, const TargetLockerConfig& config = {}) const {
+    return TargetLocker(config, c).find(m, kTarget, {0, 0}, {127, 127}, {});
   }
 };
 
@@ -132,8 +137,7 @@ TEST(TargetLocker, EachLocalizationSwitchUsesExactlyItsMap) {
   w.target(w.t, 0.95f);
   w.multi(w.t, LockWorld::kOther, 0.99f);    // only the single-target map has the target here
   w.multi(w.mm, LockWorld::kTarget, 0.98f);  // only the multi-object map has it here
-  w.target(w.o, 0.75f);
-  w.multi(w.o, LockWorld::kTarget, 0.72f);  // both, with lower confidences
+  w.fused(w.o, 0.75f, 0.72f);  // both, with lower confidences
   Components full, no_stl, no_mol;
   no_stl.stl = false;
   no_mol.mol = false;
@@ -151,8 +155,7 @@ TEST(TargetLocker, EachLocalizationSwitchUsesExactlyItsMap) {
 
 TEST(TargetLocker, NoLockBelowTheThresholdOrInRejectedCells) {
   LockWorld w;
-  w.target(w.o, 0.69f);
-  w.multi(w.o, LockWorld::kTarget, 0.69f);
+  w.fused(w.o, 0.69f, 0.69f);
   EXPECT_FALSE(w.lock({}));  // CMap_target must exceed 0.7
   w.target(w.o, 0.71f);
   EXPECT_TRUE(w.lock({}));
@@ -161,17 +164,53 @@ TEST(TargetLocker, NoLockBelowTheThresholdOrInRejectedCells) {
   EXPECT_FALSE(TargetLocker({}, {}).find(w.m, LockWorld::kTarget, {0, 0}, {127, 127}, rejected));
 }
 
+TEST(TargetLocker, TheMultiObjectMapVetoesATriggerInsteadOfSendingTheLockElsewhere) {
+  LockWorld w;
+  // A confident single-target trigger on what the multi-object map holds to be a chair, and a
+  // weak fused cell 4 m away that meets no lock condition.
+  w.target(w.t, 0.95f);
+  w.multi(w.t, LockWorld::kOther, 0.99f);
+  w.fused(w.o, 0.4f, 0.4f);
+  EXPECT_FALSE(w.lock({}));  // no CMap_fusion near the trigger: no lock
+  TargetLockerConfig anywhere;
+  anywhere.trigger_radius_m = -1.0;
+  const auto far = w.lock({}, anywhere);
+  ASSERT_TRUE(far);
+  EXPECT_EQ(far->peak, w.o);  // the whole-map reading sends the agent to the weak cell
+  // A fused cell 0.4 m from the trigger, itself below the threshold, is the trigger's peak.
+  const core::CellIndex beside{w.t.row, w.t.col + 8};
+  w.fused(beside, 0.5f, 0.6f);
+  const auto near = w.lock({});
+  ASSERT_TRUE(near);
+  EXPECT_EQ(near->peak, beside);
+  EXPECT_NEAR(near->confidence, 0.55, 1e-6);
+}
+
+TEST(TargetLocker, TheBestEvidenceNeedsNoTriggerButRespectsItsFloorAndRejections) {
+  LockWorld w;
+  w.fused(w.o, 0.45f, 0.55f);
+  w.fused(w.mm, 0.3f, 0.3f);
+  const TargetLocker locker({}, {});
+  EXPECT_FALSE(locker.find(w.m, LockWorld::kTarget, {0, 0}, {127, 127}, {}));
+  const auto best = locker.findBest(w.m, LockWorld::kTarget, {0, 0}, {127, 127}, {}, 0.0);
+  ASSERT_TRUE(best);
+  EXPECT_EQ(best->peak, w.o);
+  EXPECT_NEAR(best->confidence, 0.5, 1e-6);
+  EXPECT_FALSE(locker.findBest(w.m, LockWorld::kTarget, {0, 0}, {127, 127}, {}, 0.6));
+  std::vector<std::uint8_t> rejected(128 * 128, 0);
+  rejected[w.o.row * 128 + w.o.col] = 1;
+  const auto next = locker.findBest(w.m, LockWorld::kTarget, {0, 0}, {127, 127}, rejected, 0.0);
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->peak, w.mm);
+}
+
 TEST(TargetLocker, CentreIsTheWeightedMeanOfTheNeighbourhood) {
   LockWorld w;
   // A 3-cell bar; the peak at the left end, the others within 0.3 m; one far cell ignored.
-  w.target({50, 50}, 0.9f);
-  w.multi({50, 50}, LockWorld::kTarget, 0.9f);
-  w.target({50, 52}, 0.8f);
-  w.multi({50, 52}, LockWorld::kTarget, 0.8f);
-  w.target({50, 54}, 0.8f);
-  w.multi({50, 54}, LockWorld::kTarget, 0.8f);
-  w.target({90, 90}, 0.75f);
-  w.multi({90, 90}, LockWorld::kTarget, 0.75f);
+  w.fused({50, 50}, 0.9f, 0.9f);
+  w.fused({50, 52}, 0.8f, 0.8f);
+  w.fused({50, 54}, 0.8f, 0.8f);
+  w.fused({90, 90}, 0.75f, 0.75f);
   const auto l = w.lock({});
   ASSERT_TRUE(l);
   EXPECT_EQ(l->peak, (core::CellIndex{50, 50}));

@@ -133,9 +133,7 @@ std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start)
   return dist;
 }
 
-Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> inflate(
-    const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& mask,
-    double radius_cells) {
+Mask inflate(const Mask& mask, double radius_cells) {
   const int r = static_cast<int>(std::floor(radius_cells));
   std::vector<std::pair<int, int>> disc;
   for (int dr = -r; dr <= r; ++dr) {

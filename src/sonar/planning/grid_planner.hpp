@@ -50,11 +50,12 @@ PlanResult planAStar(const CostGrid& grid, const core::CellIndex& start,
 /// row-major. An empty vector when the start is blocked.
 std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start);
 
+/// A row-major 0/1 cell mask.
+using Mask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 /// Marks every cell within `radius_cells` (Euclidean, in cells) of a set cell: obstacle
 /// inflation by the body radius.
-Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> inflate(
-    const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& mask,
-    double radius_cells);
+Mask inflate(const Mask& mask, double radius_cells);
 
 /// True when the straight segment between two cell centres crosses no blocked cell.
 bool lineOfSight(const CostGrid& grid, const core::CellIndex& a, const core::CellIndex& b);

@@ -23,8 +23,7 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
   const Eigen::Vector2d origin = g.origin() + Eigen::Vector2d(c0 * k, r0 * k) * g.resolution();
   nav.grid.geometry = core::GridGeometry(origin, res, r1 - r0 + 1, c1 - c0 + 1);
   const int rows = nav.grid.geometry.rows(), cols = nav.grid.geometry.cols();
-  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> occupied =
-      decltype(occupied)::Zero(rows, cols);
+  planning::Mask occupied = planning::Mask::Zero(rows, cols);
   nav.explored = decltype(nav.explored)::Zero(rows, cols);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {

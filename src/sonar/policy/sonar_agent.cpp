@@ -75,7 +75,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   rejected_.assign(static_cast<std::size_t>(builder_.maps().geometry.size()), 0);
   no_frontier_steps_ = 0;
   second_chance_used_ = false;
-  locks_ = false_locks_ = frontier_choices_ = plan_failures_ = blacklisted_ = 0;
+  locks_ = endgame_locks_ = false_locks_ = frontier_choices_ = plan_failures_ = blacklisted_ = 0;
   first_lock_step_ = -1;
   perception_failures_ = 0;
   sci_sum_ = 0.0;
@@ -85,6 +85,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
 
 nlohmann::json SonarAgent::episodeInfo() const {
   return {{"locks", locks_},
+          {"endgame_locks", endgame_locks_},
           {"false_locks", false_locks_},
           {"first_lock_step", first_lock_step_},
           {"frontier_choices", frontier_choices_},
@@ -161,27 +162,29 @@ void SonarAgent::rejectLock(const char* why) {
   goal_.reset();
 }
 
+void SonarAgent::adoptLock(TargetLock found) {
+  const bool moved = !lock_ || (found.centre_m - lock_->centre_m).norm() > 1.0;
+  if (!lock_) {
+    ++locks_;
+    lock_step_ = step_;
+    if (first_lock_step_ < 0) first_lock_step_ = step_;
+    goal_.reset();
+  }
+  if (moved) {
+    lock_confirmed_ = false;
+    lock_misses_ = 0;
+    lock_best_cost_ = std::numeric_limits<float>::infinity();
+    lock_best_step_ = step_;
+  }
+  lock_ = std::move(found);
+}
+
 void SonarAgent::updateLock(const core::Observation& obs, const perception::DetectionResult& det,
                             const core::Pose2& pose) {
   lock_seen_now_ = false;
   const auto [lo, hi] = builder_.touchedBounds();
-  auto found = locker_.find(builder_.maps(), target_, lo, hi, rejected_);
-  if (found) {
-    const bool moved = !lock_ || (found->centre_m - lock_->centre_m).norm() > 1.0;
-    if (!lock_) {
-      ++locks_;
-      lock_step_ = step_;
-      if (first_lock_step_ < 0) first_lock_step_ = step_;
-      goal_.reset();
-    }
-    if (moved) {
-      lock_confirmed_ = false;
-      lock_misses_ = 0;
-      lock_best_cost_ = std::numeric_limits<float>::infinity();
-      lock_best_step_ = step_;
-    }
-    lock_ = std::move(found);
-  }
+  if (auto found = locker_.find(builder_.maps(), target_, lo, hi, rejected_))
+    adoptLock(std::move(*found));
   if (!lock_) return;
 
   // Verification: near the lock, the target must show up in the frame where the lock is.
@@ -465,6 +468,21 @@ core::Action SonarAgent::decide(const core::Observation& obs,
   if (!second_chance_used_ && false_locks_ > 0) {
     second_chance_used_ = true;
     std::fill(rejected_.begin(), rejected_.end(), 0);
+  }
+  // Nor any lock: the best remaining evidence of the target, below the lock threshold, is
+  // approached and verified like a lock (a stop still needs the target in the frame there).
+  if (!lock_ && config_.endgame_min_confidence >= 0.0) {
+    const auto [lo, hi] = builder_.touchedBounds();
+    if (auto best = locker_.findBest(builder_.maps(), target_, lo, hi, rejected_,
+                                     config_.endgame_min_confidence)) {
+      adoptLock(std::move(*best));
+      ++endgame_locks_;
+      no_frontier_steps_ = 0;
+      updateLock(obs, det, pose);
+      if (lock_) {
+        if (const auto action = approachLock(obs, pose, reach)) return *action;
+      }
+    }
   }
   // Turn in place a while in case the map changes.
   if (++no_frontier_steps_ > config_.no_frontier_patience_steps) return stop("no_frontier");

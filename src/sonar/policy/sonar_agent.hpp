@@ -49,6 +49,9 @@ struct SonarAgentConfig {
   int no_progress_steps = 30;           ///< No approach to the goal in this many steps: a failure.
   int max_approach_steps = 150;         ///< A lock not reached in this many steps is rejected.
   int no_frontier_patience_steps = 12;  ///< Turn in place this long before giving up (STOP).
+  /// With nothing left to explore and no lock, the best remaining CMap_fusion cell at least this
+  /// confident is approached and verified like a lock before giving up; negative: never.
+  double endgame_min_confidence = 0.0;
 
   double stop_distance_m = 0.8;  ///< STOP when the lock's cells are this close and in view.
   double closest_point_max_distance_m = 1.0;  ///< At the closest reachable point, stop only
@@ -127,6 +130,8 @@ class SonarAgent : public Agent {
   void updateLock(const core::Observation& obs, const perception::DetectionResult& det,
                   const core::Pose2& pose);
   void rejectLock(const char* why);
+  /// Takes `found` as the lock (a new one, or the current one moved or refined).
+  void adoptLock(TargetLock found);
   bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach);
   bool goalIsStale() const;
   std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
@@ -169,7 +174,7 @@ class SonarAgent : public Agent {
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).
-  int locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0, blacklisted_ = 0;
+  int locks_ = 0, endgame_locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0, blacklisted_ = 0;
   int first_lock_step_ = -1, perception_failures_ = 0;
   double sci_sum_ = 0.0;
   std::map<std::string, int> reject_reasons_;

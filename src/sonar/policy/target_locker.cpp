@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sonar/planning/grid_planner.hpp"
+
 namespace sonar::policy {
 
 bool TargetLocker::triggers(const mapping::FusionMaps& m, int target, int r, int c) const {
@@ -27,14 +29,27 @@ std::optional<TargetLock> TargetLocker::find(const mapping::FusionMaps& m, int t
                                              const std::vector<std::uint8_t>& rejected) const {
   const core::GridGeometry& g = m.geometry;
   auto is_rejected = [&](int r, int c) {
-    return !rejected.empty() && rejected[static_cast<std::size_t>(r) * g.cols() + c] != 0;
+    return !rejected.empty() && rejected[static_cast<std::size_t>(g.linear({r, c}))] != 0;
   };
+  const int r0 = std::max(0, lo.row), r1 = std::min(g.rows() - 1, hi.row);
+  const int c0 = std::max(0, lo.col), c1 = std::min(g.cols() - 1, hi.col);
+  if (r1 < r0 || c1 < c0) return std::nullopt;
+  planning::Mask near = planning::Mask::Zero(r1 - r0 + 1, c1 - c0 + 1);
   bool triggered = false;
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      if (is_rejected(r, c) || !triggers(m, target, r, c)) continue;
+      near(r - r0, c - c0) = 1;
+      triggered = true;
+    }
+  }
+  if (!triggered) return std::nullopt;
+  const bool anywhere = config_.trigger_radius_m < 0.0;
+  if (!anywhere) near = planning::inflate(near, config_.trigger_radius_m / g.resolution());
   TargetLock lock;
-  for (int r = std::max(0, lo.row); r <= std::min(g.rows() - 1, hi.row); ++r) {
-    for (int c = std::max(0, lo.col); c <= std::min(g.cols() - 1, hi.col); ++c) {
-      if (is_rejected(r, c)) continue;
-      triggered = triggered || triggers(m, target, r, c);
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      if (is_rejected(r, c) || !(anywhere || near(r - r0, c - c0))) continue;
       const float f = fusion(m, target, r, c);
       if (f > lock.confidence) {
         lock.confidence = f;
@@ -42,14 +57,42 @@ std::optional<TargetLock> TargetLocker::find(const mapping::FusionMaps& m, int t
       }
     }
   }
-  if (!triggered || lock.confidence <= 0.0) return std::nullopt;
+  if (lock.confidence <= 0.0) return std::nullopt;
+  return withCentre(std::move(lock), m, target, rejected);
+}
+
+std::optional<TargetLock> TargetLocker::findBest(const mapping::FusionMaps& m, int target,
+                                                 const core::CellIndex& lo,
+                                                 const core::CellIndex& hi,
+                                                 const std::vector<std::uint8_t>& rejected,
+                                                 double min_confidence) const {
+  const core::GridGeometry& g = m.geometry;
+  TargetLock lock;
+  for (int r = std::max(0, lo.row); r <= std::min(g.rows() - 1, hi.row); ++r) {
+    for (int c = std::max(0, lo.col); c <= std::min(g.cols() - 1, hi.col); ++c) {
+      if (!rejected.empty() && rejected[static_cast<std::size_t>(g.linear({r, c}))]) continue;
+      const float f = fusion(m, target, r, c);
+      if (f > lock.confidence) {
+        lock.confidence = f;
+        lock.peak = {r, c};
+      }
+    }
+  }
+  if (lock.confidence <= 0.0 || lock.confidence < min_confidence) return std::nullopt;
+  return withCentre(std::move(lock), m, target, rejected);
+}
+
+TargetLock TargetLocker::withCentre(TargetLock lock, const mapping::FusionMaps& m, int target,
+                                    const std::vector<std::uint8_t>& rejected) const {
   // Centre of the peak's neighbourhood, weighted by CMap_fusion.
+  const core::GridGeometry& g = m.geometry;
   const int radius = static_cast<int>(std::ceil(config_.neighbourhood_radius_m / g.resolution()));
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double weight = 0.0;
   for (int r = lock.peak.row - radius; r <= lock.peak.row + radius; ++r) {
     for (int c = lock.peak.col - radius; c <= lock.peak.col + radius; ++c) {
-      if (!g.contains({r, c}) || is_rejected(r, c)) continue;
+      if (!g.contains({r, c})) continue;
+      if (!rejected.empty() && rejected[static_cast<std::size_t>(g.linear({r, c}))]) continue;
       const Eigen::Vector2d p = g.position({r, c});
       if ((p - g.position(lock.peak)).norm() > config_.neighbourhood_radius_m) continue;
       const float f = fusion(m, target, r, c);

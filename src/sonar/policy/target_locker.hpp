@@ -13,6 +13,9 @@ namespace sonar::policy {
 struct TargetLockerConfig {
   double lock_confidence = 0.7;         ///< A cell with CMap_target > this locks (paper §3.4.6).
   double neighbourhood_radius_m = 0.3;  ///< Cells around the CMap_fusion peak for the centre.
+  /// The CMap_fusion peak is taken among cells this close to a cell meeting the lock condition
+  /// (the object that triggered the lock), not anywhere on the map; negative: anywhere.
+  double trigger_radius_m = 0.5;
 };
 
 /// A locked target: the CMap_fusion peak, the confidence-weighted centre of its neighbourhood
@@ -29,8 +32,11 @@ struct TargetLock {
 /// and CMap_multi over cells where SMap_target is set and SMap_multi holds the target label.
 /// Without STL (MOL only) the multi-object map alone: condition SMap_multi = target with
 /// CMap_multi > lock_confidence, CMap_fusion = CMap_multi there. Without MOL (STL only):
-/// CMap_fusion = CMap_target over SMap_target. Cells where `rejected` is nonzero (row-major
-/// over the map geometry; may be empty) take no part: they belong to locks found false.
+/// CMap_fusion = CMap_target over SMap_target. The peak is the CMap_fusion maximum within
+/// trigger_radius_m of the cells meeting the condition: where the multi-object map holds another
+/// label over all of them (CMap_fusion 0 around the trigger), it vetoes the lock instead of
+/// sending the agent to the best fused cell elsewhere. Cells where `rejected` is nonzero
+/// (row-major over the map geometry; may be empty) take no part: they belong to locks found false.
 class TargetLocker {
  public:
   TargetLocker(const TargetLockerConfig& config, const Components& components)
@@ -40,11 +46,20 @@ class TargetLocker {
   std::optional<TargetLock> find(const mapping::FusionMaps& maps, int target_label,
                                  const core::CellIndex& lo, const core::CellIndex& hi,
                                  const std::vector<std::uint8_t>& rejected) const;
+  /// The CMap_fusion maximum over the mapped box, whether or not the lock condition holds, if it
+  /// is at least `min_confidence`: the best remaining evidence, for when nothing is left to explore.
+  std::optional<TargetLock> findBest(const mapping::FusionMaps& maps, int target_label,
+                                     const core::CellIndex& lo, const core::CellIndex& hi,
+                                     const std::vector<std::uint8_t>& rejected,
+                                     double min_confidence) const;
   /// CMap_fusion at a cell under the configured components (0 where a cell is no candidate).
   float fusion(const mapping::FusionMaps& maps, int target_label, int row, int col) const;
 
  private:
   bool triggers(const mapping::FusionMaps& maps, int target_label, int row, int col) const;
+  /// Fills in the confidence-weighted centre of the peak's neighbourhood and its cells.
+  TargetLock withCentre(TargetLock lock, const mapping::FusionMaps& maps, int target_label,
+                        const std::vector<std::uint8_t>& rejected) const;
 
   TargetLockerConfig config_;
   Components components_;
