@@ -137,7 +137,7 @@ TEST(TargetLocker, EachLocalizationSwitchUsesExactlyItsMap) {
   w.target(w.t, 0.95f);
   w.multi(w.t, LockWorld::kOther, 0.99f);    // only the single-target map has the target here
   w.multi(w.mm, LockWorld::kTarget, 0.98f);  // only the multi-object map has it here
-  w.fused(w.o, 0.75f, 0.72f);  // both, with lower confidences
+  w.fused(w.o, 0.75f, 0.72f);                // both, with lower confidences
   Components full, no_stl, no_mol;
   no_stl.stl = false;
   no_mol.mol = false;

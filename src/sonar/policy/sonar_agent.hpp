@@ -174,7 +174,8 @@ class SonarAgent : public Agent {
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).
-  int locks_ = 0, endgame_locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0, blacklisted_ = 0;
+  int locks_ = 0, endgame_locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0,
+      blacklisted_ = 0;
   int first_lock_step_ = -1, perception_failures_ = 0;
   double sci_sum_ = 0.0;
   std::map<std::string, int> reject_reasons_;

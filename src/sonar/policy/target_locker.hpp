@@ -47,7 +47,8 @@ class TargetLocker {
                                  const core::CellIndex& lo, const core::CellIndex& hi,
                                  const std::vector<std::uint8_t>& rejected) const;
   /// The CMap_fusion maximum over the mapped box, whether or not the lock condition holds, if it
-  /// is at least `min_confidence`: the best remaining evidence, for when nothing is left to explore.
+  /// is at least `min_confidence`: the best remaining evidence, for when nothing is left to
+  /// explore.
   std::optional<TargetLock> findBest(const mapping::FusionMaps& maps, int target_label,
                                      const core::CellIndex& lo, const core::CellIndex& hi,
                                      const std::vector<std::uint8_t>& rejected,
@@ -57,6 +58,11 @@ class TargetLocker {
 
  private:
   bool triggers(const mapping::FusionMaps& maps, int target_label, int row, int col) const;
+  /// The CMap_fusion peak over the box, near the cells meeting the condition if `need_trigger`.
+  std::optional<TargetLock> search(const mapping::FusionMaps& maps, int target_label,
+                                   const core::CellIndex& lo, const core::CellIndex& hi,
+                                   const std::vector<std::uint8_t>& rejected,
+                                   bool need_trigger) const;
   /// Fills in the confidence-weighted centre of the peak's neighbourhood and its cells.
   TargetLock withCentre(TargetLock lock, const mapping::FusionMaps& maps, int target_label,
                         const std::vector<std::uint8_t>& rejected) const;
