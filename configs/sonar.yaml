@@ -37,6 +37,10 @@ map:
   semantic_depth_min_bin_fraction: 0.01
   value_max_range_m: 5.0
 max_approach_steps: 150
+narrow:
+  cells_per_planning_cell: 1
+  clearance_margin_m: 0.0
+  enabled: true
 navigation:
   body_radius_m: 0.18
   cells_per_planning_cell: 2

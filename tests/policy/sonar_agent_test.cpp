@@ -104,6 +104,36 @@ TEST(SonarAgent, TurnsRoundForAnObjectBehindItAndGoesRoundAnObstacle) {
   EXPECT_LE(o.view_point_distance_m, 0.1);
 }
 
+/// The 8 m x 5 m bathroom cut in two at x = 4 m by two tall cabinets that leave a 0.55 m gap:
+/// the body (0.36 m) fits, the 10 cm planning cells and their inflation close it.
+sim::Scene bathroomBehindAGap() {
+  sim::Scene room = bathroomWithToilet();
+  room.objects.push_back(sim::test::boxObject(2, "cabinet", {4.0, 1.1, 1.0}, {0.4, 2.2, 2.0}));
+  room.objects.push_back(sim::test::boxObject(3, "cabinet", {4.0, 3.875, 1.0}, {0.4, 2.25, 2.0}));
+  return room;
+}
+
+TEST(SonarAgent, SqueezesThroughAGapTheUsualPlanningMapCloses) {
+  const sim::Scene room = bathroomBehindAGap();
+  const sim::NavGrid grid = sim::buildNavGrid(room, {});
+  // The simulator lets the body through: both halves are one navigable component.
+  ASSERT_TRUE(grid.inMainComponent(grid.geometry.index({1.0, 2.0})));
+  ASSERT_TRUE(grid.inMainComponent(grid.geometry.index({6.0, 2.5})));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  SonarAgentConfig usual;
+  usual.narrow.enabled = false;
+  auto stuck = makeAgent(usual);
+  const Outcome o = run(*stuck, room, start, "toilet", 300);
+  EXPECT_EQ(stuck->episodeInfo()["stop_reason"], "no_frontier");
+  EXPECT_GT(o.view_point_distance_m, 2.0);
+  auto agent = makeAgent({});
+  const Outcome n = run(*agent, room, start, "toilet", 300);
+  EXPECT_GE(agent->episodeInfo()["narrow_passage_step"].get<int>(), 0);
+  EXPECT_TRUE(n.stopped);
+  EXPECT_LE(n.view_point_distance_m, 0.1);
+}
+
 TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {
   const sim::Scene room = bathroomWithToilet();
   core::Pose2 start;

@@ -25,6 +25,12 @@ double bearingTo(const core::Pose2& pose, const Eigen::Vector2d& p_m) {
   return core::wrapAngle(std::atan2(d.y(), d.x()) - pose.yaw_rad);
 }
 
+planning::GreedyLocalPlannerConfig narrowLocalPlanner(const SonarAgentConfig& c) {
+  planning::GreedyLocalPlannerConfig out = c.local_planner;
+  out.clearance_margin_m = c.narrow.clearance_margin_m;
+  return out;
+}
+
 double nearestDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& points) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& q : points) best = std::min(best, (p - q).norm());
@@ -44,7 +50,10 @@ SonarAgent::SonarAgent(const SonarAgentConfig& config,
       builder_(config.map),
       locker_(config.lock, config.components),
       dar_(config.dar),
-      local_(config.local_planner) {
+      local_(config.local_planner),
+      narrow_local_(narrowLocalPlanner(config)),
+      narrow_navigation_(config.navigation) {
+  narrow_navigation_.cells_per_planning_cell = config.narrow.cells_per_planning_cell;
   assert(detector_ && vlm_);
   assert(predictor_ || !config_.components.tpm || config_.exploration != Exploration::kDar);
 }
@@ -62,6 +71,9 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   vlm_->reset(core::mixSeed(seed, 2));
   builder_.reset(goal_category);
   local_.reset();
+  narrow_local_.reset();
+  narrow_ = false;
+  narrow_step_ = -1;
   trace_ = {};
   last_choice_ = {};
   last_detection_ = {};
@@ -91,6 +103,7 @@ nlohmann::json SonarAgent::episodeInfo() const {
           {"frontier_choices", frontier_choices_},
           {"plan_failures", plan_failures_},
           {"blacklisted_goals", blacklisted_},
+          {"narrow_passage_step", narrow_step_},
           {"sci_mean", step_ > 0 ? sci_sum_ / step_ : 0.0},
           {"perception_failures", perception_failures_},
           {"lock_rejections", reject_reasons_},
@@ -351,7 +364,11 @@ core::Action SonarAgent::followPath(const core::Observation& obs, const core::Po
   in.waypoint_m = wp_m;
   in.depth = obs.depth.empty() ? nullptr : &obs.depth;
   in.collided = obs.collided;
-  return local_.next(in);
+  return narrow_ ? narrow_local_.next(in) : local_.next(in);
+}
+
+const NavigationMapConfig& SonarAgent::navigationConfig() const {
+  return narrow_ ? narrow_navigation_ : config_.navigation;
 }
 
 std::optional<core::Action> SonarAgent::approachLock(const core::Observation& obs,
@@ -413,7 +430,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
                                 const perception::DetectionResult& det) {
   const core::Pose2 pose = mapping::FusionMapBuilder::agentPose(obs);
   auto t0 = Clock::now();
-  nav_ = buildNavigationMap(builder_, visited_m_, config_.navigation);
+  nav_ = buildNavigationMap(builder_, visited_m_, navigationConfig());
   const core::CellIndex agent_cell = nav_.cell(pose.position_m);
   const std::vector<float> reach = planning::costField(nav_.grid, agent_cell);
   trace_.planning_ms += msSince(t0);
@@ -464,6 +481,14 @@ core::Action SonarAgent::decide(const core::Observation& obs,
     }
   }
   goal_.reset();
+  // Nothing reachable on the usual map: plan on the narrow-passage map from the next step (the
+  // turn in place below is what the agent does meanwhile anyway).
+  if (!narrow_ && config_.narrow.enabled) {
+    narrow_ = true;
+    narrow_step_ = step_;
+    no_frontier_steps_ = 0;
+    return core::Action::kTurnLeft;
+  }
   // Nothing left to explore: locks found false get one more chance (verification can err).
   if (!second_chance_used_ && false_locks_ > 0) {
     second_chance_used_ = true;

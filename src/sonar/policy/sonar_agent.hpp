@@ -29,11 +29,22 @@ enum class Exploration {
   kNearestFrontier,  ///< Baseline: the frontier cell with the smallest path cost.
 };
 
+/// When the usual planning map leaves no frontier reachable, the agent tries once more on a
+/// finer, tighter one before giving up: a gap that the 10 cm cells and their inflation close
+/// (a 0.5 m squeeze between a bed and a wardrobe) can still fit the body. Kept for the rest of
+/// the episode once switched on.
+struct NarrowPassageConfig {
+  bool enabled = true;
+  int cells_per_planning_cell = 1;  ///< 1 x 5 cm planning cells.
+  double clearance_margin_m = 0.0;  ///< The local planner's depth check beyond the body.
+};
+
 /// Everything tunable in the agent. Distances in the map frame [m], counts in steps.
 struct SonarAgentConfig {
   mapping::FusionMapConfig map;
   NavigationMapConfig navigation;
   planning::GreedyLocalPlannerConfig local_planner;
+  NarrowPassageConfig narrow;
   DarConfig dar;
   TargetLockerConfig lock;
   Components components;
@@ -141,6 +152,7 @@ class SonarAgent : public Agent {
   core::Action followPath(const core::Observation& obs, const core::Pose2& pose,
                           const Eigen::Vector2d& goal_m, bool* failed);
   core::Action stop(const std::string& reason);
+  const NavigationMapConfig& navigationConfig() const;
 
   SonarAgentConfig config_;
   std::unique_ptr<perception::Detector> detector_;
@@ -150,6 +162,7 @@ class SonarAgent : public Agent {
   TargetLocker locker_;
   DarScorer dar_;
   planning::GreedyLocalPlanner local_;
+  planning::GreedyLocalPlanner narrow_local_;  // the local planner of the narrow mode
 
   // Episode state.
   int target_ = -1;
@@ -171,6 +184,9 @@ class SonarAgent : public Agent {
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   int no_frontier_steps_ = 0;
   bool second_chance_used_ = false;
+  bool narrow_ = false;     // planning on the narrow-passage map (NarrowPassageConfig)
+  int narrow_step_ = -1;    // when it was switched on
+  NavigationMapConfig narrow_navigation_;
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).
