@@ -236,6 +236,28 @@ TEST(LocalPlanner, TurnsTowardTheWaypointAndChecksTheCorridor) {
   EXPECT_NE(lp.next(in), core::Action::kMoveForward);  // recover: never walk into it again
 }
 
+TEST(LocalPlanner, AfterAnEscapeFindsNoHeadingItTrustsTheMapUnlessItJustCollided) {
+  planning::GreedyLocalPlanner lp;
+  const core::ImageF32 wall(640, 480, 1, 0.5f);  // every heading reads blocked
+  planning::LocalPlannerInput in;
+  in.depth = &wall;
+  in.waypoint_m = {2.0, 0.0};  // straight ahead at yaw 0
+  int turns = 0;
+  core::Action a = core::Action::kStop;
+  for (int step = 0; step < 40; ++step) {
+    a = lp.next(in);
+    if (a == core::Action::kMoveForward) break;
+    ASSERT_NE(a, core::Action::kStop);
+    ++turns;
+    in.pose.yaw_rad += core::degToRad(a == core::Action::kTurnLeft ? 30.0 : -30.0);
+  }
+  EXPECT_EQ(a, core::Action::kMoveForward);
+  EXPECT_GE(turns, planning::GreedyLocalPlannerConfig{}.max_escape_turns);  // it tried first
+  EXPECT_NEAR(std::abs(core::wrapAngle(in.pose.yaw_rad)), 0.0, 1e-9);     // toward the waypoint
+  in.collided = true;  // that step hit something: never straight into it again
+  EXPECT_NE(lp.next(in), core::Action::kMoveForward);
+}
+
 TEST(NavigationMap, ObstaclesAreInflatedByTheBodyAndVisitedCellsStayFree) {
   mapping::FusionMapBuilder b;
   b.reset(0);

@@ -56,7 +56,7 @@ core::Action GreedyLocalPlanner::next(const LocalPlannerInput& in) {
     // toward the waypoint, turning the same way until then (at most half a turn).
     if (clear && !in.collided &&
         std::abs(bearing) <= core::degToRad(config_.escape_tolerance_deg)) {
-      escape_turns_ = 0;
+      escape_turns_ = failed_escapes_ = 0;
       return core::Action::kMoveForward;
     }
     if (escape_turns_ < config_.max_escape_turns) {
@@ -64,10 +64,18 @@ core::Action GreedyLocalPlanner::next(const LocalPlannerInput& in) {
       return escape;
     }
     escape_turns_ = 0;
+    ++failed_escapes_;
   }
   if (std::abs(bearing) > core::degToRad(config_.turn_tolerance_deg))
     return bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
-  if (clear && !in.collided) return core::Action::kMoveForward;
+  if (clear && !in.collided) {
+    failed_escapes_ = 0;
+    return core::Action::kMoveForward;
+  }
+  if (failed_escapes_ > 0 && !in.collided) {
+    failed_escapes_ = 0;
+    return core::Action::kMoveForward;  // trust the map (see the class comment)
+  }
   // Facing the waypoint but the step is not free: turn to the waypoint's side (or, straight
   // ahead, the side with more free depth).
   if (std::abs(bearing) > 1e-3) {

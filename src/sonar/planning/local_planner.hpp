@@ -44,13 +44,18 @@ struct GreedyLocalPlannerConfig {
 /// The documented substitute for iPlanner: turn toward the waypoint in 30° steps, then step
 /// forward if the current depth shows the corridor the body sweeps clear. If it is blocked (or
 /// the last step collided) it turns toward the waypoint's side until a heading within
-/// escape_tolerance_deg of the waypoint is clear, then steps. Deterministic.
+/// escape_tolerance_deg of the waypoint is clear, then steps. After an escape that found no
+/// such heading, a blocked step toward the waypoint is taken anyway unless the last step
+/// collided: depth is clipped at its minimum range (0.5 m), so "blocked" means only "something
+/// within 0.5 m ahead", and the map the path was planned on saw that place from farther away
+/// (a bump costs a step, the simulator does not slide). Deterministic.
 class GreedyLocalPlanner : public LocalPlanner {
  public:
   explicit GreedyLocalPlanner(const GreedyLocalPlannerConfig& config = {});
   void reset() override {
     escape_left_ = true;
     escape_turns_ = 0;
+    failed_escapes_ = 0;
   }
   core::Action next(const LocalPlannerInput& input) override;
 
@@ -65,7 +70,8 @@ class GreedyLocalPlanner : public LocalPlanner {
   GreedyLocalPlannerConfig config_;
   core::CameraIntrinsics k_;
   bool escape_left_ = true;
-  int escape_turns_ = 0;  // > 0 while recovering from a blocked step
+  int escape_turns_ = 0;    // > 0 while recovering from a blocked step
+  int failed_escapes_ = 0;  // escapes in a row that ended without a step
 };
 
 }  // namespace sonar::planning

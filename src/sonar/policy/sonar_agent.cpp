@@ -322,6 +322,13 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
   goal.chosen_step = step_;
   goal.best_cost = cost[best];
   goal.best_cost_step = step_;
+  // The same goal again (the interval re-choice keeps landing there): its progress clock and
+  // failures carry over, or an agent that cannot get closer would never give it up.
+  if (goal_ && (goal_->position_m - goal.position_m).norm() <= config_.blacklist_radius_m) {
+    goal.best_cost = std::min(goal.best_cost, goal_->best_cost);
+    goal.best_cost_step = goal_->best_cost_step;
+    goal.failures = goal_->failures;
+  }
   goal_ = goal;
   ++frontier_choices_;
   return true;
