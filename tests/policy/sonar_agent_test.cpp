@@ -253,7 +253,7 @@ TEST(LocalPlanner, AfterAnEscapeFindsNoHeadingItTrustsTheMapUnlessItJustCollided
   }
   EXPECT_EQ(a, core::Action::kMoveForward);
   EXPECT_GE(turns, planning::GreedyLocalPlannerConfig{}.max_escape_turns);  // it tried first
-  EXPECT_NEAR(std::abs(core::wrapAngle(in.pose.yaw_rad)), 0.0, 1e-9);     // toward the waypoint
+  EXPECT_NEAR(std::abs(core::wrapAngle(in.pose.yaw_rad)), 0.0, 1e-9);       // toward the waypoint
   in.collided = true;  // that step hit something: never straight into it again
   EXPECT_NE(lp.next(in), core::Action::kMoveForward);
 }

@@ -162,7 +162,8 @@ class SonarAgent : public Agent {
   TargetLocker locker_;
   DarScorer dar_;
   planning::GreedyLocalPlanner local_;
-  planning::GreedyLocalPlanner narrow_local_;  // the local planner of the narrow mode
+  planning::GreedyLocalPlanner narrow_local_;  // the narrow-passage mode's local planner ...
+  NavigationMapConfig narrow_navigation_;      // ... and planning map
 
   // Episode state.
   int target_ = -1;
@@ -184,9 +185,8 @@ class SonarAgent : public Agent {
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   int no_frontier_steps_ = 0;
   bool second_chance_used_ = false;
-  bool narrow_ = false;     // planning on the narrow-passage map (NarrowPassageConfig)
-  int narrow_step_ = -1;    // when it was switched on
-  NavigationMapConfig narrow_navigation_;
+  bool narrow_ = false;   // planning on the narrow-passage map (NarrowPassageConfig)
+  int narrow_step_ = -1;  // when it was switched on
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).
