@@ -72,7 +72,6 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   builder_.reset(goal_category);
   local_.reset();
   narrow_local_.reset();
-  narrow_ = false;
   narrow_step_ = -1;
   trace_ = {};
   last_choice_ = {};
@@ -371,11 +370,11 @@ core::Action SonarAgent::followPath(const core::Observation& obs, const core::Po
   in.waypoint_m = wp_m;
   in.depth = obs.depth.empty() ? nullptr : &obs.depth;
   in.collided = obs.collided;
-  return narrow_ ? narrow_local_.next(in) : local_.next(in);
+  return narrow() ? narrow_local_.next(in) : local_.next(in);
 }
 
 const NavigationMapConfig& SonarAgent::navigationConfig() const {
-  return narrow_ ? narrow_navigation_ : config_.navigation;
+  return narrow() ? narrow_navigation_ : config_.navigation;
 }
 
 std::optional<core::Action> SonarAgent::approachLock(const core::Observation& obs,
@@ -490,8 +489,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
   goal_.reset();
   // Nothing reachable on the usual map: plan on the narrow-passage map from the next step (the
   // turn in place below is what the agent does meanwhile anyway).
-  if (!narrow_ && config_.narrow.enabled) {
-    narrow_ = true;
+  if (!narrow() && config_.narrow.enabled) {
     narrow_step_ = step_;
     no_frontier_steps_ = 0;
     return core::Action::kTurnLeft;

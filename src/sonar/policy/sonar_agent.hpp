@@ -153,6 +153,7 @@ class SonarAgent : public Agent {
                           const Eigen::Vector2d& goal_m, bool* failed);
   core::Action stop(const std::string& reason);
   const NavigationMapConfig& navigationConfig() const;
+  bool narrow() const { return narrow_step_ >= 0; }  // planning in the narrow-passage mode
 
   SonarAgentConfig config_;
   std::unique_ptr<perception::Detector> detector_;
@@ -185,8 +186,7 @@ class SonarAgent : public Agent {
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   int no_frontier_steps_ = 0;
   bool second_chance_used_ = false;
-  bool narrow_ = false;   // planning on the narrow-passage map (NarrowPassageConfig)
-  int narrow_step_ = -1;  // when it was switched on
+  int narrow_step_ = -1;  // when the narrow-passage mode was switched on; -1: not (yet)
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).
