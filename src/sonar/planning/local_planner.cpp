@@ -68,13 +68,10 @@ core::Action GreedyLocalPlanner::next(const LocalPlannerInput& in) {
   }
   if (std::abs(bearing) > core::degToRad(config_.turn_tolerance_deg))
     return bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
-  if (clear && !in.collided) {
+  // Blocked but the last escape found nothing: trust the map (see the class comment).
+  if (!in.collided && (clear || failed_escapes_ > 0)) {
     failed_escapes_ = 0;
     return core::Action::kMoveForward;
-  }
-  if (failed_escapes_ > 0 && !in.collided) {
-    failed_escapes_ = 0;
-    return core::Action::kMoveForward;  // trust the map (see the class comment)
   }
   // Facing the waypoint but the step is not free: turn to the waypoint's side (or, straight
   // ahead, the side with more free depth).
