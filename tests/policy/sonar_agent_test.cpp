@@ -119,8 +119,10 @@ TEST(SonarAgent, SqueezesThroughAGapTheUsualPlanningMapCloses) {
   // The simulator lets the body through: both halves are one navigable component.
   ASSERT_TRUE(grid.inMainComponent(grid.geometry.index({1.0, 2.0})));
   ASSERT_TRUE(grid.inMainComponent(grid.geometry.index({6.0, 2.5})));
+  // In the gap's mouth the look-around explores all of this half before the toilet beyond is
+  // locked on: no frontier is left to reach on the usual map.
   core::Pose2 start;
-  start.position_m = {1.0, 2.0};
+  start.position_m = {2.5, 2.475};
   SonarAgentConfig usual;
   usual.narrow.enabled = false;
   auto stuck = makeAgent(usual);
@@ -130,6 +132,28 @@ TEST(SonarAgent, SqueezesThroughAGapTheUsualPlanningMapCloses) {
   auto agent = makeAgent({});
   const Outcome n = run(*agent, room, start, "toilet", 300);
   EXPECT_GE(agent->episodeInfo()["narrow_passage_step"].get<int>(), 0);
+  EXPECT_EQ(agent->episodeInfo()["narrow_lock_approaches"].get<int>(), 0);
+  EXPECT_TRUE(n.stopped);
+  EXPECT_LE(n.view_point_distance_m, 0.1);
+}
+
+TEST(SonarAgent, ApproachesALockOnTheNarrowPassageMapWhenTheUsualOneCannotGetNear) {
+  // From the far end of this half the toilet beyond the gap is locked on while frontiers of this
+  // half are still left: the lock, not a lack of frontiers, is what needs the finer map, and the
+  // nearest point of the usual one is over 3 m from the toilet.
+  const sim::Scene room = bathroomBehindAGap();
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  SonarAgentConfig usual;
+  usual.narrow.enabled = false;
+  auto far = makeAgent(usual);
+  const Outcome o = run(*far, room, start, "toilet", 300);
+  EXPECT_GE(far->episodeInfo()["lock_rejections"].value("no reachable point near the lock", 0), 1);
+  EXPECT_GT(o.view_point_distance_m, 0.1);
+  auto agent = makeAgent({});
+  const Outcome n = run(*agent, room, start, "toilet", 300);
+  EXPECT_EQ(agent->episodeInfo()["narrow_lock_approaches"].get<int>(), 1);
+  EXPECT_LT(agent->episodeInfo()["narrow_passage_step"].get<int>(), 0);  // not for the episode
   EXPECT_TRUE(n.stopped);
   EXPECT_LE(n.view_point_distance_m, 0.1);
 }

@@ -73,6 +73,8 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   local_.reset();
   narrow_local_.reset();
   narrow_step_ = -1;
+  narrow_lock_ = false;
+  narrow_lock_approaches_ = 0;
   trace_ = {};
   last_choice_ = {};
   last_detection_ = {};
@@ -103,6 +105,7 @@ nlohmann::json SonarAgent::episodeInfo() const {
           {"plan_failures", plan_failures_},
           {"blacklisted_goals", blacklisted_},
           {"narrow_passage_step", narrow_step_},
+          {"narrow_lock_approaches", narrow_lock_approaches_},
           {"sci_mean", step_ > 0 ? sci_sum_ / step_ : 0.0},
           {"perception_failures", perception_failures_},
           {"lock_rejections", reject_reasons_},
@@ -169,6 +172,7 @@ void SonarAgent::rejectLock(const char* why) {
   }
   ++false_locks_;
   lock_.reset();
+  narrow_lock_ = false;
   lock_confirmed_ = false;
   lock_misses_ = 0;
   goal_.reset();
@@ -183,6 +187,7 @@ void SonarAgent::adoptLock(TargetLock found) {
     goal_.reset();
   }
   if (moved) {
+    narrow_lock_ = false;
     lock_confirmed_ = false;
     lock_misses_ = 0;
     lock_best_cost_ = std::numeric_limits<float>::infinity();
@@ -373,6 +378,15 @@ core::Action SonarAgent::followPath(const core::Observation& obs, const core::Po
   return narrow() ? narrow_local_.next(in) : local_.next(in);
 }
 
+bool SonarAgent::approachOnNarrowMap() {
+  if (narrow() || !config_.narrow.enabled) return false;
+  narrow_lock_ = true;
+  ++narrow_lock_approaches_;
+  lock_best_cost_ = std::numeric_limits<float>::infinity();  // path costs of another map
+  lock_best_step_ = step_;
+  return true;
+}
+
 const NavigationMapConfig& SonarAgent::navigationConfig() const {
   return narrow() ? narrow_navigation_ : config_.navigation;
 }
@@ -386,6 +400,7 @@ std::optional<core::Action> SonarAgent::approachLock(const core::Observation& ob
   if (distance <= config_.stop_distance_m && lock_seen_now_) return stop("target_reached");
   const auto goal = lockGoal(reach);
   if (!goal) {
+    if (approachOnNarrowMap()) return core::Action::kTurnLeft;  // the map is rebuilt next step
     rejectLock("no reachable point near the lock");
     return std::nullopt;
   }
@@ -407,11 +422,13 @@ std::optional<core::Action> SonarAgent::approachLock(const core::Observation& ob
   if ((*goal - pose.position_m).norm() <= 1.5 * nav_.grid.geometry.resolution()) {
     // As close as the map lets the body get: stop on a confirmed lock in view if that is near
     // enough to be a view point, else face the lock so that verification decides.
+    const double bearing = bearingTo(pose, lock_->centre_m);
+    const core::Action face = bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
     if (distance > config_.closest_point_max_distance_m) {
+      if (approachOnNarrowMap()) return face;  // the finer map is built next step
       rejectLock("no navigable point near enough");
       return std::nullopt;
     }
-    const double bearing = bearingTo(pose, lock_->centre_m);
     if (lock_seen_now_) return stop("closest_reachable_point");
     if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) &&
         ++lock_misses_ >= config_.false_lock_misses) {
@@ -419,7 +436,7 @@ std::optional<core::Action> SonarAgent::approachLock(const core::Observation& ob
       rejectLock("not visible from the closest point");
       return std::nullopt;
     }
-    return bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
+    return face;
   }
   bool failed = false;
   const auto t0 = Clock::now();

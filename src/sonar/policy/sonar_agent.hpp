@@ -153,7 +153,11 @@ class SonarAgent : public Agent {
                           const Eigen::Vector2d& goal_m, bool* failed);
   core::Action stop(const std::string& reason);
   const NavigationMapConfig& navigationConfig() const;
-  bool narrow() const { return narrow_step_ >= 0; }  // planning in the narrow-passage mode
+  /// Planning in the narrow-passage mode: for the rest of the episode, or for the current lock.
+  bool narrow() const { return narrow_step_ >= 0 || narrow_lock_; }
+  /// Before a lock is given up because the usual planning map lets the body nowhere near it:
+  /// true if the lock now gets the narrow-passage map instead (its progress clock restarts).
+  bool approachOnNarrowMap();
 
   SonarAgentConfig config_;
   std::unique_ptr<perception::Detector> detector_;
@@ -186,13 +190,14 @@ class SonarAgent : public Agent {
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   int no_frontier_steps_ = 0;
   bool second_chance_used_ = false;
-  int narrow_step_ = -1;  // when the narrow-passage mode was switched on; -1: not (yet)
+  int narrow_step_ = -1;      // when the narrow-passage mode was switched on; -1: not (yet)
+  bool narrow_lock_ = false;  // the current lock is approached on the narrow-passage map
   std::vector<core::Action> spin_;
 
   // Episode statistics (episodeInfo()).
   int locks_ = 0, endgame_locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0,
       blacklisted_ = 0;
-  int first_lock_step_ = -1, perception_failures_ = 0;
+  int first_lock_step_ = -1, perception_failures_ = 0, narrow_lock_approaches_ = 0;
   double sci_sum_ = 0.0;
   std::map<std::string, int> reject_reasons_;
   std::string stop_reason_;
