@@ -52,6 +52,7 @@ navigation:
 no_frontier_patience_steps: 12
 no_progress_steps: 30
 rechoose_interval_steps: 20
+rechoose_keeps_weights: false
 reject_radius_m: 0.75
 still_frontier_m: 0.3
 stop_distance_m: 0.8

@@ -158,6 +158,62 @@ TEST(SonarAgent, ApproachesALockOnTheNarrowPassageMapWhenTheUsualOneCannotGetNea
   EXPECT_LE(n.view_point_distance_m, 0.1);
 }
 
+/// Per frontier choice: the DAR weights it used and those of its frame's SCI.
+struct ChoiceWeights {
+  double used = 0.0, frame = 0.0;  // w_pred
+  double previous = -1.0;          // w_pred of the choice before; -1 for the first
+};
+
+std::vector<ChoiceWeights> frontierChoices(const SonarAgentConfig& config, int steps) {
+  // A 14 m x 10 m living room with furniture in one corner (SCI varies with the view) and no
+  // bed in it: the agent explores for the whole run.
+  sim::Scene room = sim::test::boxRoom(14.0, 10.0);
+  room.rooms[0].type = sim::RoomType::kLivingRoom;
+  room.objects.push_back(sim::test::boxObject(1, "sofa", {2.0, 1.0, 0.4}, {1.8, 0.8, 0.8}));
+  room.objects.push_back(sim::test::boxObject(2, "table", {2.0, 2.5, 0.35}, {1.0, 0.6, 0.7}));
+  room.objects.push_back(sim::test::boxObject(3, "tv_monitor", {0.3, 2.5, 0.8}, {0.2, 1.0, 0.6}));
+  room.objects.push_back(sim::test::boxObject(4, "cabinet", {7.0, 5.0, 1.0}, {2.0, 0.5, 2.0}));
+  auto agent = makeAgent(config);
+  sim::Simulator sim({});
+  core::Pose2 start;
+  start.position_m = {3.5, 2.0};
+  const int goal = *core::labelId("bed");
+  const core::Observation* obs = &sim.reset(std::make_shared<const sim::Scene>(room), start, goal);
+  agent->reset(goal, 3);
+  std::vector<ChoiceWeights> out;
+  int last = -1;
+  for (int step = 0; step < steps; ++step) {
+    const core::Action a = agent->act(*obs);
+    if (a == core::Action::kStop) break;
+    const FrontierChoice& c = agent->lastChoice();
+    if (c.step == step && c.step != last) {
+      out.push_back({c.weights.w_pred, agent->lastStep().weights.w_pred,
+                     out.empty() ? -1.0 : out.back().used});
+      last = c.step;
+    }
+    obs = &sim.step(a);
+  }
+  return out;
+}
+
+TEST(SonarAgent, AnIntervalReChoiceCanKeepTheWeightsItsGoalWasChosenWith) {
+  // By default every choice weighs DAR with the SCI of its own frame (paper §3.4 item 3).
+  const auto usual = frontierChoices({}, 150);
+  ASSERT_GE(usual.size(), 3u);
+  for (const ChoiceWeights& c : usual) EXPECT_DOUBLE_EQ(c.used, c.frame);
+  // With rechoose_keeps_weights an interval re-choice uses the weights of the goal it replaces.
+  SonarAgentConfig keep;
+  keep.rechoose_keeps_weights = true;
+  const auto kept = frontierChoices(keep, 150);
+  ASSERT_GE(kept.size(), 3u);
+  int inherited = 0;
+  for (const ChoiceWeights& c : kept) {
+    EXPECT_TRUE(c.used == c.frame || c.used == c.previous);
+    if (c.used == c.previous && c.used != c.frame) ++inherited;
+  }
+  EXPECT_GE(inherited, 1);
+}
+
 TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {
   const sim::Scene room = bathroomWithToilet();
   core::Pose2 start;

@@ -17,6 +17,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"lock.trigger_radius_m", &c.lock.trigger_radius_m},
       {"initial_spin_turns", &c.initial_spin_turns},
       {"rechoose_interval_steps", &c.rechoose_interval_steps},
+      {"rechoose_keeps_weights", &c.rechoose_keeps_weights},
       {"goal_reached_m", &c.goal_reached_m},
       {"still_frontier_m", &c.still_frontier_m},
       {"waypoint_distance_m", &c.waypoint_distance_m},

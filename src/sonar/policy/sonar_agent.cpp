@@ -271,7 +271,8 @@ bool SonarAgent::goalIsStale() const {
   return true;
 }
 
-bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach) {
+bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
+                                const DarWeights& weights) {
   const auto& maps = builder_.maps();
   const core::GridGeometry& g = maps.geometry;
   std::vector<core::CellIndex> candidates;
@@ -309,9 +310,9 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
                               : mapping::FusionMaps::FloatLayer::Zero(g.rows(), g.cols());
     last_choice_ = {};
     last_choice_.step = step_;
-    last_choice_.weights = trace_.weights;
+    last_choice_.weights = weights;
     last_choice_.sci = trace_.map.sci;
-    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, trace_.weights);
+    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights);
     // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path.
     for (int i = 1; i < static_cast<int>(candidates.size()); ++i) {
       const double a = last_choice_.scores[i].dar, b = last_choice_.scores[best].dar;
@@ -326,6 +327,7 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
   goal.chosen_step = step_;
   goal.best_cost = cost[best];
   goal.best_cost_step = step_;
+  goal.weights = weights;
   // The same goal again (the interval re-choice keeps landing there): its progress clock and
   // failures carry over, or an agent that cannot get closer would never give it up.
   if (goal_ && (goal_->position_m - goal.position_m).norm() <= config_.blacklist_radius_m) {
@@ -468,6 +470,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
 
   t0 = Clock::now();
   bool rechoose = !goal_.has_value();
+  DarWeights weights = trace_.weights;
   if (goal_) {
     const core::CellIndex gc = nav_.cell(goal_->position_m);
     const float d = nav_.grid.geometry.contains(gc) ? reach[nav_.grid.geometry.linear(gc)]
@@ -481,14 +484,17 @@ core::Action SonarAgent::decide(const core::Observation& obs,
       blacklist_m_.push_back(goal_->position_m);
       ++blacklisted_;
     }
-    rechoose = no_progress ||
-               (goal_->position_m - pose.position_m).norm() <= config_.goal_reached_m ||
-               goalIsStale() || step_ - goal_->chosen_step >= config_.rechoose_interval_steps;
+    const bool done = no_progress ||
+                      (goal_->position_m - pose.position_m).norm() <= config_.goal_reached_m ||
+                      goalIsStale();
+    rechoose = done || step_ - goal_->chosen_step >= config_.rechoose_interval_steps;
+    if (!done && config_.rechoose_keeps_weights) weights = goal_->weights;
   }
   trace_.planning_ms += msSince(t0);
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (rechoose && !chooseFrontier(pose, reach)) break;
+    if (rechoose && !chooseFrontier(pose, reach, weights)) break;
     rechoose = true;
+    weights = trace_.weights;  // a goal that cannot be planned to is replaced from this frame
     trace_.goal_m = goal_->position_m;
     bool failed = false;
     t0 = Clock::now();

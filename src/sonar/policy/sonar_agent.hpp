@@ -50,8 +50,12 @@ struct SonarAgentConfig {
   Components components;
   Exploration exploration = Exploration::kDar;
 
-  int initial_spin_turns = 12;          ///< Look around once (30° x 12) before planning.
-  int rechoose_interval_steps = 20;     ///< Re-run the frontier choice at least this often.
+  int initial_spin_turns = 12;       ///< Look around once (30° x 12) before planning.
+  int rechoose_interval_steps = 20;  ///< Re-run the frontier choice at least this often.
+  /// The interval re-choice scores DAR with the weights the current goal was chosen with (the
+  /// SCI of that frame), so that it follows the maps and the prediction, not the SCI of
+  /// whatever the agent faces at the moment; false: this frame's SCI, like every other choice.
+  bool rechoose_keeps_weights = false;
   double goal_reached_m = 0.5;          ///< An exploration goal this close is reached.
   double still_frontier_m = 0.3;        ///< A goal with no frontier cell this close is stale.
   double waypoint_distance_m = 1.0;     ///< Paper §3.5: the local target 1 m along the path.
@@ -135,6 +139,7 @@ class SonarAgent : public Agent {
     int failures = 0;
     double best_cost = 1e30;
     int best_cost_step = 0;
+    DarWeights weights;  ///< The DAR weights it was chosen with.
   };
 
   core::Action decide(const core::Observation& obs, const perception::DetectionResult& det);
@@ -143,7 +148,8 @@ class SonarAgent : public Agent {
   void rejectLock(const char* why);
   /// Takes `found` as the lock (a new one, or the current one moved or refined).
   void adoptLock(TargetLock found);
-  bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach);
+  bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
+                      const DarWeights& weights);
   bool goalIsStale() const;
   std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
   /// The action toward a locked target, or nullopt when the lock was rejected on the way.
