@@ -113,6 +113,26 @@ sim::Scene bathroomBehindAGap() {
   return room;
 }
 
+/// The toilet episode from `start`, once with the narrow-passage map switched off, once with the
+/// default config.
+struct NarrowRuns {
+  Outcome without, with;
+  nlohmann::json without_info, with_info;
+};
+
+NarrowRuns withoutAndWithNarrowPassages(const sim::Scene& room, const core::Pose2& start) {
+  SonarAgentConfig usual;
+  usual.narrow.enabled = false;
+  NarrowRuns r;
+  auto without = makeAgent(usual);
+  r.without = run(*without, room, start, "toilet", 300);
+  r.without_info = without->episodeInfo();
+  auto with = makeAgent({});
+  r.with = run(*with, room, start, "toilet", 300);
+  r.with_info = with->episodeInfo();
+  return r;
+}
+
 TEST(SonarAgent, SqueezesThroughAGapTheUsualPlanningMapCloses) {
   const sim::Scene room = bathroomBehindAGap();
   const sim::NavGrid grid = sim::buildNavGrid(room, {});
@@ -123,18 +143,13 @@ TEST(SonarAgent, SqueezesThroughAGapTheUsualPlanningMapCloses) {
   // locked on: no frontier is left to reach on the usual map.
   core::Pose2 start;
   start.position_m = {2.5, 2.475};
-  SonarAgentConfig usual;
-  usual.narrow.enabled = false;
-  auto stuck = makeAgent(usual);
-  const Outcome o = run(*stuck, room, start, "toilet", 300);
-  EXPECT_EQ(stuck->episodeInfo()["stop_reason"], "no_frontier");
-  EXPECT_GT(o.view_point_distance_m, 2.0);
-  auto agent = makeAgent({});
-  const Outcome n = run(*agent, room, start, "toilet", 300);
-  EXPECT_GE(agent->episodeInfo()["narrow_passage_step"].get<int>(), 0);
-  EXPECT_EQ(agent->episodeInfo()["narrow_lock_approaches"].get<int>(), 0);
-  EXPECT_TRUE(n.stopped);
-  EXPECT_LE(n.view_point_distance_m, 0.1);
+  const NarrowRuns r = withoutAndWithNarrowPassages(room, start);
+  EXPECT_EQ(r.without_info["stop_reason"], "no_frontier");
+  EXPECT_GT(r.without.view_point_distance_m, 2.0);
+  EXPECT_GE(r.with_info["narrow_passage_step"].get<int>(), 0);
+  EXPECT_EQ(r.with_info["narrow_lock_approaches"].get<int>(), 0);
+  EXPECT_TRUE(r.with.stopped);
+  EXPECT_LE(r.with.view_point_distance_m, 0.1);
 }
 
 TEST(SonarAgent, ApproachesALockOnTheNarrowPassageMapWhenTheUsualOneCannotGetNear) {
@@ -144,18 +159,13 @@ TEST(SonarAgent, ApproachesALockOnTheNarrowPassageMapWhenTheUsualOneCannotGetNea
   const sim::Scene room = bathroomBehindAGap();
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
-  SonarAgentConfig usual;
-  usual.narrow.enabled = false;
-  auto far = makeAgent(usual);
-  const Outcome o = run(*far, room, start, "toilet", 300);
-  EXPECT_GE(far->episodeInfo()["lock_rejections"].value("no reachable point near the lock", 0), 1);
-  EXPECT_GT(o.view_point_distance_m, 0.1);
-  auto agent = makeAgent({});
-  const Outcome n = run(*agent, room, start, "toilet", 300);
-  EXPECT_EQ(agent->episodeInfo()["narrow_lock_approaches"].get<int>(), 1);
-  EXPECT_LT(agent->episodeInfo()["narrow_passage_step"].get<int>(), 0);  // not for the episode
-  EXPECT_TRUE(n.stopped);
-  EXPECT_LE(n.view_point_distance_m, 0.1);
+  const NarrowRuns r = withoutAndWithNarrowPassages(room, start);
+  EXPECT_GE(r.without_info["lock_rejections"].value("no reachable point near the lock", 0), 1);
+  EXPECT_GT(r.without.view_point_distance_m, 0.1);
+  EXPECT_EQ(r.with_info["narrow_lock_approaches"].get<int>(), 1);
+  EXPECT_LT(r.with_info["narrow_passage_step"].get<int>(), 0);  // not for the episode
+  EXPECT_TRUE(r.with.stopped);
+  EXPECT_LE(r.with.view_point_distance_m, 0.1);
 }
 
 /// Per frontier choice: the DAR weights it used and those of its frame's SCI.
