@@ -191,15 +191,13 @@ std::vector<ChoiceWeights> frontierChoices(const SonarAgentConfig& config, int s
   const core::Observation* obs = &sim.reset(std::make_shared<const sim::Scene>(room), start, goal);
   agent->reset(goal, 3);
   std::vector<ChoiceWeights> out;
-  int last = -1;
   for (int step = 0; step < steps; ++step) {
     const core::Action a = agent->act(*obs);
     if (a == core::Action::kStop) break;
     const FrontierChoice& c = agent->lastChoice();
-    if (c.step == step && c.step != last) {
+    if (c.step == step) {  // a choice was made in this step
       out.push_back({c.weights.w_pred, agent->lastStep().weights.w_pred,
                      out.empty() ? -1.0 : out.back().used});
-      last = c.step;
     }
     obs = &sim.step(a);
   }
