@@ -1,6 +1,8 @@
 #include "sonar/policy/sonar_agent.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -37,18 +39,23 @@ struct Outcome {
   double view_point_distance_m = 1e9;
 };
 
+/// Called after each of the agent's steps with the step's index.
+using StepObserver = std::function<void(int step)>;
+
 /// Runs the agent in `scene` from `start` until STOP or `max_steps`; the distance is to the
 /// nearest view point of the scene's goal objects of `category` (the success criterion).
 Outcome run(SonarAgent& agent, const sim::Scene& scene, const core::Pose2& start,
-            const std::string& category, int max_steps) {
+            const std::string& category, int max_steps, std::uint64_t seed = 7,
+            const StepObserver& observe = {}) {
   sim::Simulator sim({});
   const int goal = *core::labelId(category);
   const auto shared = std::make_shared<const sim::Scene>(scene);
   const core::Observation* obs = &sim.reset(shared, start, goal);
-  agent.reset(goal, 7);
+  agent.reset(goal, seed);
   Outcome out;
   for (; out.steps < max_steps; ++out.steps) {
     const core::Action a = agent.act(*obs);
+    if (observe) observe(out.steps);
     obs = &sim.step(a);
     if (a == core::Action::kStop) {
       out.stopped = true;
@@ -184,23 +191,16 @@ std::vector<ChoiceWeights> frontierChoices(const SonarAgentConfig& config, int s
   room.objects.push_back(sim::test::boxObject(3, "tv_monitor", {0.3, 2.5, 0.8}, {0.2, 1.0, 0.6}));
   room.objects.push_back(sim::test::boxObject(4, "cabinet", {7.0, 5.0, 1.0}, {2.0, 0.5, 2.0}));
   auto agent = makeAgent(config);
-  sim::Simulator sim({});
   core::Pose2 start;
   start.position_m = {3.5, 2.0};
-  const int goal = *core::labelId("bed");
-  const core::Observation* obs = &sim.reset(std::make_shared<const sim::Scene>(room), start, goal);
-  agent->reset(goal, 3);
   std::vector<ChoiceWeights> out;
-  for (int step = 0; step < steps; ++step) {
-    const core::Action a = agent->act(*obs);
-    if (a == core::Action::kStop) break;
+  run(*agent, room, start, "bed", steps, 3, [&](int step) {
     const FrontierChoice& c = agent->lastChoice();
     if (c.step == step) {  // a choice was made in this step
       out.push_back({c.weights.w_pred, agent->lastStep().weights.w_pred,
                      out.empty() ? -1.0 : out.back().used});
     }
-    obs = &sim.step(a);
-  }
+  });
   return out;
 }
 
