@@ -331,8 +331,15 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
                        "/configs/sonar.yaml --out " + dir + "/cfg");
   EXPECT_EQ(f.status, 0) << f.err;
   std::ifstream summary(dir + "/cfg/summary.json");
-  EXPECT_DOUBLE_EQ(nlohmann::json::parse(summary)["agent_config"]["dar"]["epsilon"].get<double>(),
-                   0.5);
+  const auto recorded = nlohmann::json::parse(summary)["agent_config"];
+  EXPECT_DOUBLE_EQ(recorded["dar"]["epsilon"].get<double>(), 0.5);
+  // The TPM checkpoint a run used is recorded with it; the frontier baseline uses none.
+  EXPECT_EQ(recorded.value("tpm_checkpoint", ""),
+            std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt");
+  ASSERT_EQ(run("eval --dataset " + ds + " --agent frontier --episodes 1 --max-steps 5 "
+                "--no-progress --out " + dir + "/fr").status, 0);
+  std::ifstream frontier_summary(dir + "/fr/summary.json");
+  EXPECT_FALSE(nlohmann::json::parse(frontier_summary)["agent_config"].contains("tpm_checkpoint"));
   const CliRun d = run("ablate --dataset " + ds + " --rows full,nonsense --out " + dir + "/t");
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("nonsense"), std::string::npos) << d.err;

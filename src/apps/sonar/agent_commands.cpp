@@ -14,7 +14,6 @@
 
 #include <unistd.h>
 
-#include "apps/sonar/agent_config_io.hpp"
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "apps/sonar/episode_recorder.hpp"
@@ -201,9 +200,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
         a.agent = r.agent;
         a.disabled = r.disabled;
         factories.push_back(makeAgentFactory(a));
-        configs.push_back(r.agent == "sonar" || r.agent == "frontier"
-                              ? agentConfigJson(sonarAgentConfig(a))
-                              : nlohmann::json());
+        configs.push_back(agentRunConfigJson(a));
       }
       const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       std::set<std::string> selected;

@@ -77,6 +77,17 @@ policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
   return config;
 }
 
+nlohmann::json agentRunConfigJson(const AgentOptions& o) {
+  if (o.agent != "sonar" && o.agent != "frontier") return nullptr;
+  const policy::SonarAgentConfig config = sonarAgentConfig(o);
+  nlohmann::json out = agentConfigJson(config);
+  if (config.exploration == policy::Exploration::kDar && config.components.tpm)
+    out["tpm_checkpoint"] = o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
+  if (const auto http = perceptionConfig(o.perception_url, o.perception_config))
+    out["perception"] = perceptionConfigJson(*http);
+  return out;
+}
+
 eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
   // Checked for every agent, so a bad URL or file fails even where perception is not used.
   const std::optional<PerceptionConfig> http =

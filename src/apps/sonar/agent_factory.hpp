@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "sonar/eval/runner.hpp"
 #include "sonar/policy/sonar_agent.hpp"
@@ -39,6 +40,11 @@ void applyRunFlags(const RunFlags& flags, eval::RunnerConfig& config);
 
 /// The agent configuration those options give (SONAR's defaults plus the switches).
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& options);
+
+/// What `summary.json` records as `agent_config` for these options: the SONAR agent's settings,
+/// the TPM checkpoint when the agent uses one, and the perception services' settings when they
+/// are set; null for the oracle and random agents.
+nlohmann::json agentRunConfigJson(const AgentOptions& options);
 
 /// Checks the options (unknown agent or component, a bad checkpoint: core::InputError naming
 /// the flag or file) and returns a factory making one agent per worker.

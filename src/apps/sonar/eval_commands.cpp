@@ -4,11 +4,9 @@
 #include <memory>
 #include <sstream>
 
-#include "apps/sonar/agent_config_io.hpp"
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "apps/sonar/episode_recorder.hpp"
-#include "apps/sonar/perception_config_io.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/dataset_maker.hpp"
@@ -128,11 +126,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
       const auto factory = makeAgentFactory(agent);
-      if (agent.agent == "sonar" || agent.agent == "frontier") {
-        config.agent_config = agentConfigJson(sonarAgentConfig(agent));
-        if (const auto http = perceptionConfig(agent.perception_url, agent.perception_config))
-          config.agent_config["perception"] = perceptionConfigJson(*http);
-      }
+      config.agent_config = agentRunConfigJson(agent);
       RecorderOptions recorder;
       recorder.mode = videoModeFromName(eo->video, "--video");
       recorder.out_dir = eo->out;
