@@ -35,6 +35,15 @@ std::unique_ptr<perception::VlmScorer> makeVlm(const perception::RelatednessTabl
   return std::make_unique<perception::SimulatedVlm>(relatedness);
 }
 
+/// Whether the agent runs the TPM: DAR exploration with the TPM component on.
+bool usesTpm(const policy::SonarAgentConfig& config) {
+  return config.exploration == policy::Exploration::kDar && config.components.tpm;
+}
+
+std::string tpmCheckpoint(const AgentOptions& o) {
+  return o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
+}
+
 }  // namespace
 
 void addAgentFlags(CLI::App& command, AgentOptions& o) {
@@ -81,8 +90,7 @@ nlohmann::json agentRunConfigJson(const AgentOptions& o) {
   if (o.agent != "sonar" && o.agent != "frontier") return nullptr;
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   nlohmann::json out = agentConfigJson(config);
-  if (config.exploration == policy::Exploration::kDar && config.components.tpm)
-    out["tpm_checkpoint"] = o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
+  if (usesTpm(config)) out["tpm_checkpoint"] = tpmCheckpoint(o);
   if (const auto http = perceptionConfig(o.perception_url, o.perception_config))
     out["perception"] = perceptionConfigJson(*http);
   return out;
@@ -109,9 +117,8 @@ eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
                            "selects a simulated preset; the detector service decides with "
                            "--perception (see sonar serve-perception --detector)");
   }
-  const bool needs_tpm = config.exploration == policy::Exploration::kDar && config.components.tpm;
-  const std::string checkpoint =
-      o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
+  const bool needs_tpm = usesTpm(config);
+  const std::string checkpoint = tpmCheckpoint(o);
   // Load once now so a bad checkpoint fails before any episode runs; each worker loads its own
   // copy (one libtorch thread each).
   if (needs_tpm) prediction::TargetPredictor check(checkpoint, 1);
