@@ -49,6 +49,14 @@ inline int lines(const std::string& s) {
   return n;
 }
 
+/// A file's contents ("" when it does not exist).
+inline std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 /// Lines in a file (0 when it does not exist).
 inline std::size_t countLines(const std::string& path) {
   std::ifstream in(path);

@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 
 using sonar::test::CliRun;
 using sonar::test::countLines;
+using sonar::test::fileText;
 using sonar::test::lines;
 using sonar::test::run;
 
@@ -336,6 +337,18 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   // The TPM checkpoint a run used is recorded with it; the frontier baseline uses none.
   EXPECT_EQ(recorded.value("tpm_checkpoint", ""),
             std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt");
+  EXPECT_EQ(recorded.value("tpm_checkpoint_fnv1a", "").size(), 16u);
+  EXPECT_EQ(recorded.value("detector", ""), "default");
+  // Resuming that folder with another agent config is refused, and the folder is left as it was.
+  const std::string before = fileText(dir + "/cfg/summary.json");
+  const CliRun g = run("eval --dataset " + ds + " --agent sonar --episodes 1 --max-steps 5 "
+                       "--no-progress --disable VM --resume --out " + dir + "/cfg");
+  EXPECT_EQ(g.status, 2);
+  EXPECT_EQ(g.err, "sonar: " + dir + "/cfg/run.json: agent_config.components_disabled: the "
+                   "finished episodes here were run with other settings; use a new --out or "
+                   "run without --resume\n");
+  EXPECT_EQ(fileText(dir + "/cfg/summary.json"), before);
+  EXPECT_EQ(countLines(dir + "/cfg/episodes.jsonl"), 1u);
   ASSERT_EQ(run("eval --dataset " + ds + " --agent frontier --episodes 1 --max-steps 5 "
                 "--no-progress --out " + dir + "/fr").status, 0);
   std::ifstream frontier_summary(dir + "/fr/summary.json");

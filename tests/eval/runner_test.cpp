@@ -10,6 +10,7 @@
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/policy/random_agent.hpp"
+#include "test_util.hpp"
 
 namespace sonar::eval {
 namespace {
@@ -80,6 +81,44 @@ TEST(Runner, ResumeGivesTheUninterruptedSummary) {
   EXPECT_EQ(resumed.episodes_run, 6);
   EXPECT_EQ(resumed.summary.dump(), full.summary.dump());
   EXPECT_EQ(sortedLines(path).size(), 10u);
+}
+
+TEST(Runner, ResumeRefusesAFolderFromAnotherRun) {
+  RunnerConfig first = config("other_run", 1);
+  first.max_episodes = 3;
+  first.agent_config = {{"lock", {{"lock_confidence", 0.7}}}};
+  runEvaluation(tinyDataset(), kRandom, first);
+  const std::string results = first.out_dir + "/episodes.jsonl";
+  const std::string run_json = first.out_dir + "/run.json";
+  const auto before = sortedLines(results);
+  ASSERT_EQ(before.size(), 3u);
+
+  RunnerConfig other_seed = first;
+  other_seed.resume = true;
+  other_seed.max_episodes = 0;
+  other_seed.seed = 6;
+  EXPECT_EQ(test::errorOf([&] { runEvaluation(tinyDataset(), kRandom, other_seed); }),
+            run_json +
+                ": seed: the finished episodes here were run with other settings; use "
+                "a new --out or run without --resume");
+  RunnerConfig other_lock = first;
+  other_lock.resume = true;
+  other_lock.agent_config["lock"]["lock_confidence"] = 0.8;
+  EXPECT_NE(test::errorOf([&] {
+              runEvaluation(tinyDataset(), kRandom, other_lock);
+            }).find(run_json + ": agent_config.lock.lock_confidence: "),
+            std::string::npos);
+  EXPECT_EQ(sortedLines(results), before);
+
+  // The same run resumes; so does a folder from before run.json was written.
+  RunnerConfig same = first;
+  same.resume = true;
+  same.max_episodes = 5;
+  EXPECT_EQ(runEvaluation(tinyDataset(), kRandom, same).episodes_run, 2);
+  fs::remove(run_json);
+  same.max_episodes = 0;
+  EXPECT_EQ(runEvaluation(tinyDataset(), kRandom, same).episodes_run, 5);
+  EXPECT_TRUE(fs::exists(run_json));
 }
 
 TEST(Runner, OracleSucceedsAndRandomDoesNot) {

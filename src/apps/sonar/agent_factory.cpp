@@ -1,11 +1,15 @@
 #include "apps/sonar/agent_factory.hpp"
 
+#include <cstdio>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "apps/sonar/agent_config_io.hpp"
 #include "apps/sonar/perception_config_io.hpp"
 #include "sonar/core/error.hpp"
+#include "sonar/core/rng.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/perception/http_backends.hpp"
 #include "sonar/perception/simulated_detector.hpp"
@@ -42,6 +46,18 @@ bool usesTpm(const policy::SonarAgentConfig& config) {
 
 std::string tpmCheckpoint(const AgentOptions& o) {
   return o.tpm_checkpoint.empty() ? defaultTpmCheckpoint() : o.tpm_checkpoint;
+}
+
+/// FNV-1a hash of a file's bytes in hex: tells two checkpoints at the same path apart.
+std::string fileFingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError(path, "", "cannot read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(core::hashString(bytes.str())));
+  return hex;
 }
 
 }  // namespace
@@ -90,9 +106,13 @@ nlohmann::json agentRunConfigJson(const AgentOptions& o) {
   if (o.agent != "sonar" && o.agent != "frontier") return nullptr;
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   nlohmann::json out = agentConfigJson(config);
-  if (usesTpm(config)) out["tpm_checkpoint"] = tpmCheckpoint(o);
-  if (const auto http = perceptionConfig(o.perception_url, o.perception_config))
-    out["perception"] = perceptionConfigJson(*http);
+  if (usesTpm(config)) {
+    out["tpm_checkpoint"] = tpmCheckpoint(o);
+    out["tpm_checkpoint_fnv1a"] = fileFingerprint(tpmCheckpoint(o));
+  }
+  const auto http = perceptionConfig(o.perception_url, o.perception_config);
+  if (http) out["perception"] = perceptionConfigJson(*http);
+  if (!http || http->detector.service.url.empty()) out["detector"] = o.detector;
   return out;
 }
 

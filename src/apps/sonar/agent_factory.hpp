@@ -41,9 +41,10 @@ void applyRunFlags(const RunFlags& flags, eval::RunnerConfig& config);
 /// The agent configuration those options give (SONAR's defaults plus the switches).
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& options);
 
-/// What `summary.json` records as `agent_config` for these options: the SONAR agent's settings,
-/// the TPM checkpoint when the agent uses one, and the perception services' settings when they
-/// are set; null for the oracle and random agents.
+/// What `summary.json` and `run.json` record as `agent_config` for these options: the SONAR
+/// agent's settings, the TPM checkpoint and a hash of its bytes when the agent uses one, the
+/// simulated detector preset when no detector service is set, and the perception services'
+/// settings when they are; null for the oracle and random agents.
 nlohmann::json agentRunConfigJson(const AgentOptions& options);
 
 /// Checks the options (unknown agent or component, a bad checkpoint: core::InputError naming

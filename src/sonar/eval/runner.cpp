@@ -113,6 +113,41 @@ std::string formatDuration(double seconds) {
   return os.str();
 }
 
+// What decides a run's episode results: a resumed run must have the same.
+nlohmann::json runIdentity(const EpisodeDataset& dataset, const RunnerConfig& config) {
+  return {{"agent", config.agent_name},   {"disabled", config.disabled},
+          {"seed", config.seed},          {"max_steps", config.max_steps},
+          {"dataset_info", dataset.info}, {"agent_config", config.agent_config}};
+}
+
+// The first key path where `a` and `b` differ ("agent_config.tpm_checkpoint"), or "" if equal.
+std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b,
+                            const std::string& prefix = "") {
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const auto& k : keys) {
+      const std::string key = prefix.empty() ? k : prefix + "." + k;
+      if (!a.contains(k) || !b.contains(k)) return key;
+      const std::string d = firstDifference(a[k], b[k], key);
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  return a == b ? "" : (prefix.empty() ? "run" : prefix);
+}
+
+// Refuses to resume into a folder whose finished episodes came from a different run.
+void checkSameRun(const std::string& path, const nlohmann::json& identity) {
+  const nlohmann::json stored = core::readJsonFile(path);
+  const std::string key = firstDifference(stored, identity);
+  if (key.empty()) return;
+  throw core::InputError(path, key,
+                         "the finished episodes here were run with other settings; use a new "
+                         "--out or run without --resume");
+}
+
 }  // namespace
 
 void requestStop() { g_stop_requested.store(true); }
@@ -135,12 +170,17 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   fs::create_directories(config.out_dir);
   const std::string results_path = (fs::path(config.out_dir) / "episodes.jsonl").string();
 
+  const std::string run_path = (fs::path(config.out_dir) / "run.json").string();
+  const nlohmann::json identity = runIdentity(dataset, config);
   std::vector<EpisodeResult> results;
   if (config.resume) {
+    // A folder from before run.json existed cannot be checked; it is taken as it is.
+    if (fs::exists(run_path)) checkSameRun(run_path, identity);
     results = readFinished(results_path);
   } else {
     core::writeFileAtomic(results_path, "");
   }
+  core::writeFileAtomic(run_path, identity.dump(2) + "\n");
   std::set<std::string> done;
   for (const auto& r : results) done.insert(r.episode_id);
 

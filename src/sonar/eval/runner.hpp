@@ -45,15 +45,15 @@ using ObserverFactory = std::function<std::unique_ptr<EpisodeObserver>(
     const sim::NavGrid& grid)>;
 
 struct RunnerConfig {
-  std::string out_dir;  ///< episodes.jsonl, summary.json, summary.md go here.
+  std::string out_dir;  ///< run.json, episodes.jsonl, summary.json, summary.md go here.
   std::string agent_name = "random";
   std::vector<std::string> disabled;  ///< Ablation switches, echoed into the summary.
   int jobs = 1;                       ///< Worker threads; results do not depend on it.
   int max_steps = 500;                ///< Habitat ObjectNav step limit.
   int max_episodes = 0;               ///< 0: all; else the first N episodes of the dataset.
   std::uint64_t seed = 0;             ///< Mixed with each episode id into the agent's seed.
-  bool resume = false;                ///< Keep finished episodes of out_dir/episodes.jsonl.
-  bool progress = true;               ///< Progress line on stderr when it is a terminal.
+  bool resume = false;   ///< Keep finished episodes of out_dir/episodes.jsonl (same run.json).
+  bool progress = true;  ///< Progress line on stderr when it is a terminal.
   sim::SimulatorConfig simulator;
   int target_seen_min_pixels = 200;  ///< A goal object "seen" when it covers this many pixels.
   int stuck_window_steps = 100;      ///< Timed-out episodes that moved less than
@@ -69,7 +69,10 @@ struct RunOutcome {
 };
 
 /// Runs the episodes, appending one line per finished episode to episodes.jsonl (flushed),
-/// and writes summary.json and summary.md over everything finished. Per-episode seeds make
+/// and writes summary.json and summary.md over everything finished. run.json, written first,
+/// records what decides the results (agent, switches, seed, step limit, dataset info, agent
+/// config); resuming into a folder whose run.json differs throws core::InputError naming it
+/// and the first differing key, before anything there changes. Per-episode seeds make
 /// results identical for any number of jobs. Throws core::InputError for unreadable scenes.
 RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
                          const RunnerConfig& config);
