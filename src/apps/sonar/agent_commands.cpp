@@ -199,8 +199,9 @@ void addAgentCommands(CLI::App& app, Action& action) {
         AgentOptions a = o->agent_flags;
         a.agent = r.agent;
         a.disabled = r.disabled;
-        factories.push_back(makeAgentFactory(a));
-        configs.push_back(agentRunConfigJson(a));
+        AgentSetup setup = makeAgent(a);
+        factories.push_back(std::move(setup.factory));
+        configs.push_back(std::move(setup.run_config));
       }
       const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       std::set<std::string> selected;
@@ -296,7 +297,7 @@ void addStepBench(CLI::App& bench, Action& action) {
         ds = eval::loadDataset(o->dataset);
       }
       // One core: one renderer thread (timed apart), one libtorch thread.
-      const eval::AgentFactory factory = makeAgentFactory(o->agent_flags);
+      const eval::AgentFactory factory = makeAgent(o->agent_flags).factory;
       sim::SimulatorConfig sim_config;
       sim_config.renderer.threads = 1;
       sim::Simulator sim(sim_config);
@@ -408,9 +409,9 @@ void addDemoCommand(CLI::App& app, Action& action) {
         eval::saveDataset(ds, dataset_path);
         ds = eval::loadDataset(dataset_path);
       }
-      AgentOptions agent;
-      const auto factory = makeAgentFactory(agent);
+      const AgentSetup agent = makeAgent(AgentOptions{});
       eval::RunnerConfig config;
+      config.agent_config = agent.run_config;
       config.out_dir = (fs::path(o->out) / "run").string();
       config.agent_name = "sonar";
       config.jobs = o->jobs;
@@ -422,7 +423,7 @@ void addDemoCommand(CLI::App& app, Action& action) {
       config.observer = makeRecorder(recorder, stats);
       std::signal(SIGINT, onAblateInterrupt);
       std::signal(SIGTERM, onAblateInterrupt);
-      const auto outcome = eval::runEvaluation(ds, factory, config);
+      const auto outcome = eval::runEvaluation(ds, agent.factory, config);
       if (outcome.interrupted) return 130;
       const auto& s = outcome.summary;
       const double seconds =

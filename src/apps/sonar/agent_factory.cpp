@@ -60,6 +60,19 @@ std::string fileFingerprint(const std::string& path) {
   return hex;
 }
 
+/// What a run records about a SONAR or frontier agent (see AgentSetup::run_config).
+nlohmann::json runConfigJson(const AgentOptions& o, const policy::SonarAgentConfig& config,
+                             const std::optional<PerceptionConfig>& http) {
+  nlohmann::json out = agentConfigJson(config);
+  if (usesTpm(config)) {
+    out["tpm_checkpoint"] = tpmCheckpoint(o);
+    out["tpm_checkpoint_fnv1a"] = fileFingerprint(tpmCheckpoint(o));
+  }
+  if (http) out["perception"] = perceptionConfigJson(*http);
+  if (!http || http->detector.service.url.empty()) out["detector"] = o.detector;
+  return out;
+}
+
 }  // namespace
 
 void addAgentFlags(CLI::App& command, AgentOptions& o) {
@@ -102,30 +115,18 @@ policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
   return config;
 }
 
-nlohmann::json agentRunConfigJson(const AgentOptions& o) {
-  if (o.agent != "sonar" && o.agent != "frontier") return nullptr;
-  const policy::SonarAgentConfig config = sonarAgentConfig(o);
-  nlohmann::json out = agentConfigJson(config);
-  if (usesTpm(config)) {
-    out["tpm_checkpoint"] = tpmCheckpoint(o);
-    out["tpm_checkpoint_fnv1a"] = fileFingerprint(tpmCheckpoint(o));
-  }
-  const auto http = perceptionConfig(o.perception_url, o.perception_config);
-  if (http) out["perception"] = perceptionConfigJson(*http);
-  if (!http || http->detector.service.url.empty()) out["detector"] = o.detector;
-  return out;
-}
-
-eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
+AgentSetup makeAgent(const AgentOptions& o) {
   // Checked for every agent, so a bad URL or file fails even where perception is not used.
   const std::optional<PerceptionConfig> http =
       perceptionConfig(o.perception_url, o.perception_config);
   if (!o.disabled.empty() && o.agent != "sonar")
     throw core::InputError("--disable", "", "only the sonar agent has components to disable");
   if (o.agent == "random")
-    return [](const eval::Privileged&) { return std::make_unique<policy::RandomAgent>(); };
+    return {[](const eval::Privileged&) { return std::make_unique<policy::RandomAgent>(); },
+            nullptr};
   if (o.agent == "oracle")
-    return [](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); };
+    return {[](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); },
+            nullptr};
   if (o.agent != "sonar" && o.agent != "frontier") {
     throw core::InputError("--agent", "",
                            "expected sonar, oracle, random or frontier, got '" + o.agent + "'");
@@ -143,12 +144,16 @@ eval::AgentFactory makeAgentFactory(const AgentOptions& o) {
   // copy (one libtorch thread each).
   if (needs_tpm) prediction::TargetPredictor check(checkpoint, 1);
   const auto relatedness = std::make_shared<perception::RelatednessTable>(defaultRelatedness());
-  return [config, detector, needs_tpm, checkpoint, relatedness, http](const eval::Privileged&) {
+  AgentSetup setup;
+  setup.factory = [config, detector, needs_tpm, checkpoint, relatedness,
+                   http](const eval::Privileged&) {
     std::shared_ptr<const prediction::TargetPredictor> tpm;
     if (needs_tpm) tpm = std::make_shared<prediction::TargetPredictor>(checkpoint, 1);
     return std::make_unique<policy::SonarAgent>(config, makeDetector(detector, http),
                                                 makeVlm(*relatedness, http), tpm);
   };
+  setup.run_config = runConfigJson(o, config, http);
+  return setup;
 }
 
 }  // namespace sonar::apps

@@ -41,15 +41,19 @@ void applyRunFlags(const RunFlags& flags, eval::RunnerConfig& config);
 /// The agent configuration those options give (SONAR's defaults plus the switches).
 policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& options);
 
-/// What `summary.json` and `run.json` record as `agent_config` for these options: the SONAR
-/// agent's settings, the TPM checkpoint and a hash of its bytes when the agent uses one, the
-/// simulated detector preset when no detector service is set, and the perception services'
-/// settings when they are; null for the oracle and random agents.
-nlohmann::json agentRunConfigJson(const AgentOptions& options);
+/// An agent ready to run.
+struct AgentSetup {
+  eval::AgentFactory factory;  ///< Makes one agent per worker.
+  /// What `summary.json` and `run.json` record as `agent_config`: the SONAR agent's settings,
+  /// the TPM checkpoint and a hash of its bytes when the agent uses one, the simulated detector
+  /// preset when no detector service is set, and the perception services' settings when they
+  /// are; null for the oracle and random agents.
+  nlohmann::json run_config;
+};
 
 /// Checks the options (unknown agent or component, a bad checkpoint: core::InputError naming
-/// the flag or file) and returns a factory making one agent per worker.
-eval::AgentFactory makeAgentFactory(const AgentOptions& options);
+/// the flag or file) and sets the agent up, reading each settings file once.
+AgentSetup makeAgent(const AgentOptions& options);
 
 /// Path of the committed TPM checkpoint.
 std::string defaultTpmCheckpoint();

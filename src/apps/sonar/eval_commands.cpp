@@ -125,8 +125,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
       AgentOptions agent = eo->agent_flags;
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
-      const auto factory = makeAgentFactory(agent);
-      config.agent_config = agentRunConfigJson(agent);
+      const AgentSetup setup = makeAgent(agent);
+      config.agent_config = setup.run_config;
       RecorderOptions recorder;
       recorder.mode = videoModeFromName(eo->video, "--video");
       recorder.out_dir = eo->out;
@@ -135,7 +135,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
       const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);
-      const auto outcome = eval::runEvaluation(ds, factory, config);
+      const auto outcome = eval::runEvaluation(ds, setup.factory, config);
       const auto& s = outcome.summary;
       std::cout << eo->agent << ": " << s["episodes"].get<int>() << " episodes, SR "
                 << s["success"].get<double>() << ", SPL " << s["spl"].get<double>() << ", SoftSPL "
