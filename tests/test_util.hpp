@@ -4,12 +4,22 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "sonar/core/error.hpp"
 
 namespace sonar::test {
+
+/// A file's contents ("" when it does not exist).
+inline std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 /// Message of the core::InputError `f` throws, or "(no error)".
 inline std::string errorOf(const std::function<void()>& f) {

@@ -147,12 +147,7 @@ TEST(Cli, DatasetMakeValAndValMini) {
   EXPECT_NE(val.out.find(": 2200 episodes in 11 houses"), std::string::npos) << val.out;
   const CliRun again = run("dataset make --split val_mini --out " + dir + "/mini2");
   ASSERT_EQ(again.status, 0);
-  std::ifstream a(dir + "/mini/val_mini.json.gz", std::ios::binary),
-      b(dir + "/mini2/val_mini.json.gz", std::ios::binary);
-  std::stringstream sa, sb;
-  sa << a.rdbuf();
-  sb << b.rdbuf();
-  EXPECT_EQ(sa.str(), sb.str());
+  EXPECT_EQ(fileText(dir + "/mini/val_mini.json.gz"), fileText(dir + "/mini2/val_mini.json.gz"));
   const CliRun bad = run("dataset make --split test --out " + dir + "/x");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err, "sonar: --split: expected train, dev, val or val_mini, got 'test'\n");

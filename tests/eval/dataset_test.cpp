@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(HabitatFrames, PositionAndRotationConversions) {
   EXPECT_EQ(toHabitatPosition({1.0, 2.0, 0.5}), nlohmann::json::array({1.0, 0.5, -2.0}));
   EXPECT_EQ(fromHabitatPosition({1.0, 0.5, -2.0}), Eigen::Vector3d(1.0, 2.0, 0.5));
@@ -108,13 +101,13 @@ TEST_F(SmallSplit, SameSplitTwiceIsByteIdentical) {
   spec.episode_stream = 7001;
   const std::string other = ::testing::TempDir() + "/small_split_again";
   saveDataset(makeSplit(spec, other, {}), other + "/small.json.gz");
-  EXPECT_EQ(readBytes(other + "/small.json.gz"), readBytes(*dir_ + "/small.json.gz"));
-  EXPECT_EQ(readBytes(other + "/scenes/house_1001.json"),
-            readBytes(*dir_ + "/scenes/house_1001.json"));
+  EXPECT_EQ(test::fileText(other + "/small.json.gz"), test::fileText(*dir_ + "/small.json.gz"));
+  EXPECT_EQ(test::fileText(other + "/scenes/house_1001.json"),
+            test::fileText(*dir_ + "/scenes/house_1001.json"));
 }
 
 TEST_F(SmallSplit, TruncatedOrMalformedFilesAreRejected) {
-  const std::string bytes = readBytes(*dir_ + "/small.json.gz");
+  const std::string bytes = test::fileText(*dir_ + "/small.json.gz");
   const std::string cut = *dir_ + "/cut.json.gz";
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   EXPECT_EQ(test::errorOf([&] { loadDataset(cut); }), cut + ": truncated gzip stream");

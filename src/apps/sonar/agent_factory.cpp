@@ -1,14 +1,13 @@
 #include "apps/sonar/agent_factory.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "apps/sonar/agent_config_io.hpp"
 #include "apps/sonar/perception_config_io.hpp"
 #include "sonar/core/error.hpp"
+#include "sonar/core/gzip_io.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/perception/http_backends.hpp"
@@ -50,13 +49,9 @@ std::string tpmCheckpoint(const AgentOptions& o) {
 
 /// FNV-1a hash of a file's bytes in hex: tells two checkpoints at the same path apart.
 std::string fileFingerprint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(path, "", "cannot read");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx",
-                static_cast<unsigned long long>(core::hashString(bytes.str())));
+                static_cast<unsigned long long>(core::hashString(core::readFileBytes(path))));
   return hex;
 }
 

@@ -57,12 +57,16 @@ std::string gzipDecompress(const std::string& data, const std::string& source) {
   return out;
 }
 
-std::string readMaybeGzipFile(const std::string& path) {
+std::string readFileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string bytes = buffer.str();
+  return buffer.str();
+}
+
+std::string readMaybeGzipFile(const std::string& path) {
+  const std::string bytes = readFileBytes(path);
   const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
   return gz ? gzipDecompress(bytes, path) : bytes;
 }

@@ -12,6 +12,9 @@ std::string gzipCompress(const std::string& data, int level = 6);
 /// is truncated or corrupt.
 std::string gzipDecompress(const std::string& data, const std::string& source);
 
+/// Reads a whole file's bytes. Throws InputError naming the file when it cannot be opened.
+std::string readFileBytes(const std::string& path);
+
 /// Reads a whole file; a name ending in ".gz" is decompressed. Throws InputError.
 std::string readMaybeGzipFile(const std::string& path);
 
