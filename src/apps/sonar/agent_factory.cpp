@@ -60,8 +60,9 @@ nlohmann::json runConfigJson(const AgentOptions& o, const policy::SonarAgentConf
                              const std::optional<PerceptionConfig>& http) {
   nlohmann::json out = agentConfigJson(config);
   if (usesTpm(config)) {
-    out["tpm_checkpoint"] = tpmCheckpoint(o);
-    out["tpm_checkpoint_fnv1a"] = fileFingerprint(tpmCheckpoint(o));
+    const std::string checkpoint = tpmCheckpoint(o);
+    out["tpm_checkpoint"] = checkpoint;
+    out["tpm_checkpoint_fnv1a"] = fileFingerprint(checkpoint);
   }
   if (http) out["perception"] = perceptionConfigJson(*http);
   if (!http || http->detector.service.url.empty()) out["detector"] = o.detector;
