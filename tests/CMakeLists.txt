@@ -31,6 +31,7 @@ add_dependencies(cli_test sonar)
 
 sonar_test(eval_test
   SOURCES eval/metrics_test.cpp eval/dataset_test.cpp eval/runner_test.cpp
+          eval/comparison_test.cpp
   LIBS sonar::eval)
 
 sonar_test(perception_test

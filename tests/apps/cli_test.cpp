@@ -392,6 +392,34 @@ TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {
   std::string line;
   ASSERT_TRUE(std::getline(ep, line));
   EXPECT_TRUE(nlohmann::json::parse(line)["agent_info"].contains("stop_reason"));
+
+  // `sonar compare` pairs two of the rows and agrees with the table's paired differences.
+  const std::string cmp_path = dir + "/frontier_vs_full.json";
+  const CliRun c = run("compare " + out + "/frontier " + out + "/full/episodes.jsonl --out " +
+                       cmp_path);
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_NE(c.out.find("ΔSR a − b"), std::string::npos) << c.out;
+  std::ifstream cmp_in(cmp_path);
+  const auto cmp = nlohmann::json::parse(cmp_in);
+  EXPECT_EQ(cmp["episodes"], 2);
+  EXPECT_DOUBLE_EQ(cmp["delta_success"]["mean"].get<double>(),
+                   rows["frontier"]["delta_success_vs_full"]["mean"].get<double>());
+  EXPECT_DOUBLE_EQ(cmp["delta_spl"]["mean"].get<double>(),
+                   rows["frontier"]["delta_spl_vs_full"]["mean"].get<double>());
+  EXPECT_DOUBLE_EQ(cmp["a_summary"]["spl"].get<double>(), rows["frontier"]["spl"].get<double>());
+
+  // A malformed episodes.jsonl: one line naming the file and line, exit 2, no --out written.
+  const std::string bad = dir + "/bad_episodes.jsonl";
+  {
+    std::ofstream b(bad);
+    b << "{\"episode_id\": 3}\n";
+  }
+  fs::remove(cmp_path);
+  const CliRun e = run("compare " + out + "/full " + bad + " --out " + cmp_path);
+  EXPECT_EQ(e.status, 2);
+  EXPECT_EQ(lines(e.err), 1) << e.err;
+  EXPECT_EQ(e.err.rfind("sonar: " + bad + ": line 1: not an episode result", 0), 0u) << e.err;
+  EXPECT_FALSE(fs::exists(cmp_path));
 }
 
 TEST(Cli, BenchStepReportsMedianAndP90) {

@@ -20,6 +20,7 @@
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/statistics.hpp"
+#include "sonar/eval/comparison.hpp"
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/metrics.hpp"
@@ -66,31 +67,8 @@ std::vector<AblationRow> ablationRows() {
   };
 }
 
-/// Mean and 95 % normal interval of per-episode differences (row − full) over shared episodes.
-nlohmann::json pairedDifference(const std::map<std::string, double>& row,
-                                const std::map<std::string, double>& full) {
-  std::vector<double> d;
-  for (const auto& [id, v] : row) {
-    const auto it = full.find(id);
-    if (it != full.end()) d.push_back(v - it->second);
-  }
-  if (d.empty()) return nullptr;
-  const auto [lo, hi] = eval::meanInterval(d);
-  double mean = 0.0;
-  for (double x : d) mean += x;
-  mean /= static_cast<double>(d.size());
-  return {{"mean", mean}, {"ci", {lo, hi}}, {"episodes", d.size()}};
-}
-
-std::string pct(double v) {
-  std::ostringstream ss;
-  ss << std::fixed << std::setprecision(1) << 100.0 * v;
-  return ss.str();
-}
-
-std::string interval(const nlohmann::json& ci) {
-  return "[" + pct(ci[0].get<double>()) + ", " + pct(ci[1].get<double>()) + "]";
-}
+using eval::intervalText;
+using eval::percentText;
 
 std::string tableMarkdown(const nlohmann::json& table) {
   std::ostringstream md;
@@ -109,7 +87,7 @@ std::string tableMarkdown(const nlohmann::json& table) {
     auto mark = [&](const char* c) { return sonar ? (off.count(c) ? "" : "✓") : "–"; };
     auto delta = [&](const char* key) -> std::string {
       if (!r.contains(key) || r[key].is_null()) return "";
-      return pct(r[key]["mean"].get<double>()) + " " + interval(r[key]["ci"]);
+      return percentText(r[key]["mean"].get<double>()) + " " + intervalText(r[key]["ci"]);
     };
     auto paper = [&](const char* key) -> std::string {
       if (!r.contains(key)) return "";
@@ -120,10 +98,11 @@ std::string tableMarkdown(const nlohmann::json& table) {
     std::ostringstream dts;
     dts << std::fixed << std::setprecision(2) << r["dts"].get<double>();
     md << "| " << r["name"].get<std::string>() << " | " << mark("STL") << " | " << mark("MOL")
-       << " | " << mark("TPM") << " | " << mark("VM") << " | " << pct(r["success"].get<double>())
-       << " | " << interval(r["success_ci"]) << " | " << pct(r["spl"].get<double>()) << " | "
-       << interval(r["spl_ci"]) << " | " << pct(r["soft_spl"].get<double>()) << " | " << dts.str()
-       << " | " << delta("delta_success_vs_full") << " | " << delta("delta_spl_vs_full") << " | "
+       << " | " << mark("TPM") << " | " << mark("VM") << " | "
+       << percentText(r["success"].get<double>()) << " | " << intervalText(r["success_ci"]) << " | "
+       << percentText(r["spl"].get<double>()) << " | " << intervalText(r["spl_ci"]) << " | "
+       << percentText(r["soft_spl"].get<double>()) << " | " << dts.str() << " | "
+       << delta("delta_success_vs_full") << " | " << delta("delta_spl_vs_full") << " | "
        << paper("paper_success") << " | " << paper("paper_spl") << " |\n";
   }
   md << "\nFailure reasons per row:\n\n| row | reasons |\n|---|---|\n";
@@ -249,8 +228,9 @@ void addAgentCommands(CLI::App& app, Action& action) {
         for (auto& row : table["rows"]) {
           const auto& mine = results[row["name"].get<std::string>()];
           row["delta_success_vs_full"] =
-              pairedDifference(mine.at("success"), results["full"].at("success"));
-          row["delta_spl_vs_full"] = pairedDifference(mine.at("spl"), results["full"].at("spl"));
+              eval::pairedDifference(mine.at("success"), results["full"].at("success"));
+          row["delta_spl_vs_full"] =
+              eval::pairedDifference(mine.at("spl"), results["full"].at("spl"));
         }
       }
       table["episodes"] = episodes;

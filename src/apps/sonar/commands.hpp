@@ -20,7 +20,7 @@ void addProcthorImport(CLI::App& scene, Action& action);
 /// Registers `sonar render` and `sonar bench render`.
 void addRenderCommands(CLI::App& app, Action& action);
 
-/// Registers `sonar dataset make` and `sonar eval`.
+/// Registers `sonar dataset make`, `sonar eval` and `sonar compare`.
 void addEvalCommands(CLI::App& app, Action& action);
 
 /// Registers `sonar perceive`.

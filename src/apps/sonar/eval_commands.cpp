@@ -8,6 +8,8 @@
 #include "apps/sonar/commands.hpp"
 #include "apps/sonar/episode_recorder.hpp"
 #include "sonar/core/error.hpp"
+#include "sonar/core/json_reader.hpp"
+#include "sonar/eval/comparison.hpp"
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/runner.hpp"
@@ -28,6 +30,11 @@ std::vector<std::string> splitList(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
+}
+
+/// A run folder's episodes.jsonl, or the file itself.
+std::string episodesFile(const std::string& run) {
+  return fs::is_directory(run) ? (fs::path(run) / "episodes.jsonl").string() : run;
 }
 
 }  // namespace
@@ -152,6 +159,28 @@ void addEvalCommands(CLI::App& app, Action& action) {
         std::cerr << "interrupted: finished episodes are kept; rerun with --resume to continue\n";
         return 130;
       }
+      return 0;
+    };
+  });
+
+  struct CompareOptions {
+    std::string a, b, out;
+  };
+  auto co = std::make_shared<CompareOptions>();
+  CLI::App* cmp = app.add_subcommand(
+      "compare",
+      "Two runs on the same episodes, paired by episode: differences and who fails where");
+  cmp->add_option("a", co->a, "Run folder (or its episodes.jsonl): a")->required();
+  cmp->add_option("b", co->b, "Run folder (or its episodes.jsonl): b")->required();
+  cmp->add_option("--out", co->out, "Also write the comparison as JSON here");
+  cmp->callback([co, &action] {
+    action = [co] {
+      if (!co->out.empty()) requireParentDir(co->out, "--out");
+      const auto a = eval::readEpisodeResults(episodesFile(co->a));
+      const auto b = eval::readEpisodeResults(episodesFile(co->b));
+      const nlohmann::json c = eval::compareRuns(a, b, co->a, co->b);
+      if (!co->out.empty()) core::writeFileAtomic(co->out, c.dump(2) + "\n");
+      std::cout << eval::comparisonMarkdown(c);
       return 0;
     };
   });

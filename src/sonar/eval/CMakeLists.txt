@@ -1,4 +1,5 @@
 add_library(sonar_eval
+  comparison.cpp
   dataset.cpp
   dataset_maker.cpp
   metrics.cpp
