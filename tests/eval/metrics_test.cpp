@@ -83,5 +83,37 @@ TEST(Metrics, SummaryAggregatesAndIsOrderIndependent) {
   EXPECT_NE(summaryMarkdown(s).find("| sink | 1 | 1.000 | 1.000 |"), std::string::npos);
 }
 
+TEST(Metrics, ResultLineRoundTripsAndOldLinesStillParse) {
+  EpisodeResult r;
+  r.episode_id = "house_1_3";
+  r.scene_id = "scenes/house_1.json";
+  r.object_category = "sink";
+  r.scores = scoreEpisode(4.0, 5.0, 0.3, true);
+  r.steps = 41;
+  r.path_length_m = 5.0;
+  r.geodesic_start_m = 4.0;
+  r.collisions = 2;
+  r.stop_called = true;
+  r.target_seen = true;
+  r.end_x_m = 1.25;
+  r.end_y_m = -3.5;
+  r.end_yaw_deg = -120.0;
+  r.target_in_view_at_end = true;
+  r.failure_reason = "stopped_too_far";
+  r.agent_info = {{"locks", 1}};
+  nlohmann::json line = resultToJson(r);
+  const EpisodeResult back = resultFromJson(line);
+  EXPECT_EQ(resultToJson(back), line);
+  EXPECT_DOUBLE_EQ(back.end_yaw_deg, -120.0);
+  EXPECT_TRUE(back.target_in_view_at_end);
+  // A line written before end_pose was recorded.
+  line.erase("end_pose");
+  line.erase("target_in_view_at_end");
+  const EpisodeResult old = resultFromJson(line);
+  EXPECT_DOUBLE_EQ(old.end_x_m, 0.0);
+  EXPECT_FALSE(old.target_in_view_at_end);
+  EXPECT_EQ(old.failure_reason, "stopped_too_far");
+}
+
 }  // namespace
 }  // namespace sonar::eval

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "sonar/eval/dataset_maker.hpp"
@@ -135,6 +136,41 @@ TEST(Runner, OracleSucceedsAndRandomDoesNot) {
   for (const char* key : {"agent", "disabled", "episodes", "success", "spl", "soft_spl", "dts",
                           "steps_mean", "per_category", "failure_reasons"}) {
     EXPECT_TRUE(oracle.summary.contains(key)) << key;
+  }
+}
+
+/// Turns left on the spot every step: it ends where it started, 30° further round per step.
+class SpinningAgent : public policy::Agent {
+ public:
+  void reset(int, std::uint64_t) override {}
+  core::Action act(const core::Observation&) override { return core::Action::kTurnLeft; }
+  std::string name() const override { return "spin"; }
+};
+
+TEST(Runner, RecordsWhereTheAgentEndedAndWhetherItSawTheTarget) {
+  RunnerConfig c = config("end_pose", 1);
+  c.max_steps = 5;
+  c.max_episodes = 3;
+  c.simulator.render = true;  // the last frame decides target_in_view_at_end
+  runEvaluation(
+      tinyDataset(), [](const Privileged&) { return std::make_unique<SpinningAgent>(); }, c);
+  std::ifstream in(c.out_dir + "/episodes.jsonl");
+  std::map<std::string, EpisodeResult> ended;
+  for (std::string line; std::getline(in, line);) {
+    const EpisodeResult r = resultFromJson(nlohmann::json::parse(line));
+    ended[r.episode_id] = r;
+  }
+  ASSERT_EQ(ended.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const Episode& ep = tinyDataset().episodes[i];
+    const EpisodeResult& r = ended.at(ep.episode_id);
+    EXPECT_NEAR(r.end_x_m, ep.start_position.x(), 1e-9);
+    EXPECT_NEAR(r.end_y_m, ep.start_position.y(), 1e-9);
+    const double turned =
+        core::radToDeg(core::wrapAngle(core::degToRad(r.end_yaw_deg) - ep.start_yaw_rad));
+    EXPECT_NEAR(turned, 150.0, 1e-6) << ep.episode_id;
+    // Seen at the end implies seen at some point.
+    if (r.target_in_view_at_end) EXPECT_TRUE(r.target_seen) << ep.episode_id;
   }
 }
 

@@ -39,6 +39,8 @@ nlohmann::json resultToJson(const EpisodeResult& r) {
           {"collisions", r.collisions},
           {"stop_called", r.stop_called},
           {"target_seen", r.target_seen},
+          {"end_pose", {{"x_m", r.end_x_m}, {"y_m", r.end_y_m}, {"yaw_deg", r.end_yaw_deg}}},
+          {"target_in_view_at_end", r.target_in_view_at_end},
           {"failure_reason", r.failure_reason},
           {"agent_info", r.agent_info}};
 }
@@ -58,6 +60,13 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   r.collisions = j.at("collisions").get<int>();
   r.stop_called = j.at("stop_called").get<bool>();
   r.target_seen = j.value("target_seen", false);
+  if (j.contains("end_pose")) {  // absent in files from before it was recorded
+    const auto& e = j.at("end_pose");
+    r.end_x_m = e.at("x_m").get<double>();
+    r.end_y_m = e.at("y_m").get<double>();
+    r.end_yaw_deg = e.at("yaw_deg").get<double>();
+  }
+  r.target_in_view_at_end = j.value("target_in_view_at_end", false);
   r.failure_reason = j.at("failure_reason").get<std::string>();
   r.agent_info = j.value("agent_info", nlohmann::json::object());
   return r;

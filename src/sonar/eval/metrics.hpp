@@ -39,6 +39,10 @@ struct EpisodeResult {
   int collisions = 0;
   bool stop_called = false;
   bool target_seen = false;
+  /// Where the agent ended (for `sonar render --x --y --yaw` of its last view).
+  double end_x_m = 0.0, end_y_m = 0.0, end_yaw_deg = 0.0;
+  /// The goal category filled at least the runner's pixel threshold of the last frame.
+  bool target_in_view_at_end = false;
   std::string failure_reason;
   nlohmann::json agent_info = nlohmann::json::object();  ///< Agent::episodeInfo().
 };

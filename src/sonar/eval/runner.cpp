@@ -277,6 +277,10 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
         r.collisions = sim.collisions();
         r.stop_called = stopped;
         r.target_seen = seen;
+        r.end_x_m = sim.pose().position_m.x();
+        r.end_y_m = sim.pose().position_m.y();
+        r.end_yaw_deg = core::radToDeg(sim.pose().yaw_rad);
+        r.target_in_view_at_end = shows_goal(*obs);
         bool stuck = false;
         if (!stopped && static_cast<int>(trail.size()) > config.stuck_window_steps) {
           double spread = 0.0;
