@@ -2,13 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <set>
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
+#include "sonar/sim/floor_plan.hpp"
 #include "sonar/sim/scene_check.hpp"
 #include "sonar/sim/scene_io.hpp"
+#include "test_util.hpp"
 
 namespace sonar::sim {
 namespace {
@@ -74,6 +77,25 @@ TEST(HouseGenerator, RoomFlagsAreHonoured) {
   config.min_rooms = 10;
   config.max_rooms = 5;
   EXPECT_THROW(generateHouse(1, config), core::InputError);
+}
+
+TEST(HouseGenerator, AsksForMoreRoomsThanThePriorsAllowAreRejectedNotCutShort) {
+  // The default priors cap every extra room type; their sum bounds a house.
+  const int most = detail::maxProgramRooms(defaultHousePriors().program);
+  ASSERT_GT(most, 14);  // the default range, 4-14, fits
+  ASSERT_LT(most, 30);
+  HouseGeneratorConfig config;
+  config.min_rooms = most;
+  config.max_rooms = most;
+  EXPECT_EQ(generateHouse(2001, config).rooms.size(), static_cast<std::size_t>(most));
+  config.max_rooms = most + 1;
+  EXPECT_EQ(test::errorOf([&] { generateHouse(2001, config); }),
+            "--max-rooms: the room priors allow at most " + std::to_string(most) +
+                " rooms (hallway included), got " + std::to_string(most + 1));
+  // A programme with an uncapped extra type has no bound.
+  ProgramPrior open = defaultHousePriors().program;
+  open.extra_caps.erase(open.extra_caps.begin());
+  EXPECT_EQ(detail::maxProgramRooms(open), std::numeric_limits<int>::max());
 }
 
 TEST(HouseGenerator, FurnitureFollowsRoomTypes) {

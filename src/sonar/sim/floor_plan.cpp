@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -519,6 +520,18 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     }
   }
   return plan;
+}
+
+int maxProgramRooms(const ProgramPrior& program) {
+  for (const auto& [type, weight] : program.extra_weights) {
+    if (weight > 0.0 && !program.extra_caps.count(type)) return std::numeric_limits<int>::max();
+  }
+  // With every type capped, drawing for "as many as possible" stops once no type may be added,
+  // and where it stops does not depend on the draws.
+  Rng rng(0);
+  int bounded = static_cast<int>(program.always.size()) + 1;
+  for (const auto& [type, cap] : program.extra_caps) bounded += std::max(0, cap);
+  return static_cast<int>(chooseProgram(bounded, rng, program).size());
 }
 
 }  // namespace sonar::sim::detail

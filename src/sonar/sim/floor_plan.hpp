@@ -34,6 +34,10 @@ struct FloorPlan {
 /// constraints (too-thin rooms, rooms without a door), so the caller retries with a new seed.
 std::optional<FloorPlan> makeFloorPlan(int n_rooms, core::Rng& rng, const HousePriors& priors);
 
+/// The most rooms a programme can have: the rooms every house has, the hallway and every extra
+/// room type up to its cap (a type without a cap makes it unbounded: INT_MAX).
+int maxProgramRooms(const ProgramPrior& program);
+
 /// Centimetres to metres.
 inline double cmToM(int cm) { return cm / 100.0; }
 

@@ -58,6 +58,14 @@ Scene generateHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
   if (config.max_rooms < config.min_rooms || config.max_rooms > 30) {
     throw core::InputError("--max-rooms", "", "expected an integer in [min-rooms, 30]");
   }
+  // A house asked for more rooms than the priors' room-type caps allow would quietly get fewer.
+  const int most = detail::maxProgramRooms(priors.program);
+  if (config.max_rooms > most) {
+    throw core::InputError("--max-rooms", "",
+                           "the room priors allow at most " + std::to_string(most) +
+                               " rooms (hallway included), got " +
+                               std::to_string(config.max_rooms));
+  }
   const core::Rng base(seed);
   const int n_rooms = base.fork(0).uniformInt(config.min_rooms, config.max_rooms);
   for (int attempt = 0; attempt < config.max_attempts; ++attempt) {
