@@ -139,6 +139,25 @@ TEST(Runner, OracleSucceedsAndRandomDoesNot) {
   }
 }
 
+TEST(Runner, ResumeNamesABadLineOfEpisodesJsonl) {
+  RunnerConfig c = config("resume_bad_line", 1);
+  c.max_episodes = 1;
+  fs::remove_all(c.out_dir);
+  fs::create_directories(c.out_dir);
+  const std::string path = c.out_dir + "/episodes.jsonl";
+  {
+    std::ofstream out(path);
+    out << R"({"episode_id": "house_1003_0"})"
+        << "\n";
+  }
+  c.resume = true;
+  EXPECT_EQ(test::errorOf([&] { runEvaluation(tinyDataset(), kRandom, c); }),
+            path +
+                ": line 1: not an episode result (key 'scene_id' not found); remove the file "
+                "or run without --resume");
+  EXPECT_EQ(test::fileText(path), "{\"episode_id\": \"house_1003_0\"}\n");  // left as it was
+}
+
 /// Turns left on the spot every step: it ends where it started, 30° further round per step.
 class SpinningAgent : public policy::Agent {
  public:

@@ -93,17 +93,9 @@ std::vector<EpisodeResult> readEpisodeResults(const std::string& path) {
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    const std::string where = "line " + std::to_string(number);
-    try {
-      results.push_back(resultFromJson(nlohmann::json::parse(line)));
-    } catch (const nlohmann::json::exception& e) {
-      std::string what = e.what();
-      const auto bracket = what.find("] ");  // drop nlohmann's "[json.exception...] " prefix
-      if (bracket != std::string::npos) what = what.substr(bracket + 2);
-      throw core::InputError(path, where, "not an episode result (" + what + ")");
-    }
+    results.push_back(resultFromLine(line, path, number));
     if (!ids.insert(results.back().episode_id).second)
-      throw core::InputError(path, where,
+      throw core::InputError(path, "line " + std::to_string(number),
                              "episode '" + results.back().episode_id + "' appears twice");
   }
   return results;

@@ -5,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include "sonar/core/error.hpp"
+
 namespace sonar::eval {
 
 EpisodeScores scoreEpisode(double d0_m, double path_length_m, double final_distance_m,
@@ -70,6 +72,19 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   r.failure_reason = j.at("failure_reason").get<std::string>();
   r.agent_info = j.value("agent_info", nlohmann::json::object());
   return r;
+}
+
+EpisodeResult resultFromLine(const std::string& line, const std::string& path, int number,
+                             const std::string& advice) {
+  try {
+    return resultFromJson(nlohmann::json::parse(line));
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    const auto bracket = what.find("] ");  // drop nlohmann's "[json.exception...] " prefix
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw core::InputError(path, "line " + std::to_string(number),
+                           "not an episode result (" + what + ")" + advice);
+  }
 }
 
 std::pair<double, double> wilsonInterval(int successes, int n) {

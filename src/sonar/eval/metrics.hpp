@@ -50,6 +50,10 @@ struct EpisodeResult {
 nlohmann::json resultToJson(const EpisodeResult& result);
 /// Parses a line written by resultToJson (throws nlohmann::json exceptions on bad input).
 EpisodeResult resultFromJson(const nlohmann::json& json);
+/// Line `number` of the episodes.jsonl at `path`. Throws core::InputError
+/// "<path>: line <number>: not an episode result (<what is wrong>)<advice>" when it is not one.
+EpisodeResult resultFromLine(const std::string& line, const std::string& path, int number,
+                             const std::string& advice = "");
 
 /// 95 % interval of a mean: Wilson's for a rate in [0, 1] of 0/1 outcomes.
 std::pair<double, double> wilsonInterval(int successes, int n);

@@ -92,13 +92,9 @@ std::vector<EpisodeResult> readFinished(const std::string& path) {
       torn = true;
       break;
     }
-    try {
-      results.push_back(resultFromJson(nlohmann::json::parse(line)));
-      kept += line + "\n";
-    } catch (const std::exception&) {
-      throw core::InputError(path, "line " + std::to_string(results.size() + 1),
-                             "not an episode result; remove the file or run without --resume");
-    }
+    results.push_back(resultFromLine(line, path, static_cast<int>(results.size()) + 1,
+                                     "; remove the file or run without --resume"));
+    kept += line + "\n";
   }
   if (torn || (!line.empty() && !in.eof())) core::writeFileAtomic(path, kept);
   return results;
