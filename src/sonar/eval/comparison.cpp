@@ -24,6 +24,17 @@ std::string signedPct(const nlohmann::json& d) {
   return (mean > 0 ? "+" : "") + percentText(mean) + " " + intervalText(d["ci"]);
 }
 
+/// Mean of values with its 95 % normal interval: {"mean", "ci": [lo, hi], "episodes"}; null
+/// for no values.
+nlohmann::json meanWithInterval(const std::vector<double>& values) {
+  if (values.empty()) return nullptr;
+  const auto [lo, hi] = meanInterval(values);
+  double mean = 0.0;
+  for (double x : values) mean += x;
+  mean /= static_cast<double>(values.size());
+  return {{"mean", mean}, {"ci", {lo, hi}}, {"episodes", values.size()}};
+}
+
 /// SR and SPL of one run over the shared episodes, with intervals and failure reasons.
 nlohmann::json runSummary(const std::vector<const EpisodeResult*>& runs) {
   int successes = 0;
@@ -35,14 +46,11 @@ nlohmann::json runSummary(const std::vector<const EpisodeResult*>& runs) {
     if (!r->scores.success) ++reasons[r->failure_reason];
   }
   const auto [lo, hi] = wilsonInterval(successes, static_cast<int>(runs.size()));
-  const auto [spl_lo, spl_hi] = meanInterval(spl);
-  double spl_mean = 0.0;
-  for (double x : spl) spl_mean += x;
-  spl_mean /= static_cast<double>(spl.size());
+  const nlohmann::json spl_mean = meanWithInterval(spl);
   return {{"success", static_cast<double>(successes) / static_cast<double>(runs.size())},
           {"success_ci", {lo, hi}},
-          {"spl", spl_mean},
-          {"spl_ci", {spl_lo, spl_hi}},
+          {"spl", spl_mean["mean"]},
+          {"spl_ci", spl_mean["ci"]},
           {"failure_reasons", reasons}};
 }
 
@@ -52,16 +60,14 @@ struct Pair {
 };
 
 nlohmann::json pairedDeltas(const std::vector<Pair>& pairs) {
-  std::map<std::string, double> sa, sb, pa, pb;
+  std::vector<double> success, spl;
   for (const Pair& p : pairs) {
-    sa[p.a->episode_id] = p.a->scores.success ? 1.0 : 0.0;
-    sb[p.a->episode_id] = p.b->scores.success ? 1.0 : 0.0;
-    pa[p.a->episode_id] = p.a->scores.spl;
-    pb[p.a->episode_id] = p.b->scores.spl;
+    success.push_back((p.a->scores.success ? 1.0 : 0.0) - (p.b->scores.success ? 1.0 : 0.0));
+    spl.push_back(p.a->scores.spl - p.b->scores.spl);
   }
   return {{"episodes", pairs.size()},
-          {"delta_success", pairedDifference(sa, sb)},
-          {"delta_spl", pairedDifference(pa, pb)}};
+          {"delta_success", meanWithInterval(success)},
+          {"delta_spl", meanWithInterval(spl)}};
 }
 
 std::string reasonList(const nlohmann::json& reasons) {
@@ -108,12 +114,7 @@ nlohmann::json pairedDifference(const std::map<std::string, double>& a,
     const auto it = b.find(id);
     if (it != b.end()) d.push_back(v - it->second);
   }
-  if (d.empty()) return nullptr;
-  const auto [lo, hi] = meanInterval(d);
-  double mean = 0.0;
-  for (double x : d) mean += x;
-  mean /= static_cast<double>(d.size());
-  return {{"mean", mean}, {"ci", {lo, hi}}, {"episodes", d.size()}};
+  return meanWithInterval(d);
 }
 
 nlohmann::json compareRuns(const std::vector<EpisodeResult>& a, const std::vector<EpisodeResult>& b,
