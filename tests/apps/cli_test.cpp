@@ -150,7 +150,9 @@ TEST(Cli, DatasetMakeValAndValMini) {
   EXPECT_EQ(fileText(dir + "/mini/val_mini.json.gz"), fileText(dir + "/mini2/val_mini.json.gz"));
   const CliRun bad = run("dataset make --split test --out " + dir + "/x");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_EQ(bad.err, "sonar: --split: expected train, dev, val or val_mini, got 'test'\n");
+  EXPECT_EQ(bad.err,
+            "sonar: --split: expected one of val, val_mini, train, dev, val_hard, val_hard_mini, "
+            "train_hard, dev_hard, got 'test'\n");
 }
 
 TEST(Cli, EvalKilledMidwayThenResumedGivesTheSameSummary) {
@@ -322,9 +324,10 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(e.status, 2);
   EXPECT_EQ(e.err, "sonar: " + dir + "/bad.yaml: dar.epsilonn: unknown setting\n");
   // The shipped configs/sonar.yaml is a valid file of the defaults.
-  const CliRun f = run("eval --dataset " + ds + " --agent sonar --episodes 1 --max-steps 5 "
-                       "--no-progress --config " + std::string(SONAR_SOURCE_DIR) +
-                       "/configs/sonar.yaml --out " + dir + "/cfg");
+  const CliRun f = run("eval --dataset " + ds +
+                       " --agent sonar --episodes 1 --max-steps 5 "
+                       "--no-progress --config " +
+                       std::string(SONAR_SOURCE_DIR) + "/configs/sonar.yaml --out " + dir + "/cfg");
   EXPECT_EQ(f.status, 0) << f.err;
   std::ifstream summary(dir + "/cfg/summary.json");
   const auto recorded = nlohmann::json::parse(summary)["agent_config"];
@@ -336,16 +339,23 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(recorded.value("detector", ""), "default");
   // Resuming that folder with another agent config is refused, and the folder is left as it was.
   const std::string before = fileText(dir + "/cfg/summary.json");
-  const CliRun g = run("eval --dataset " + ds + " --agent sonar --episodes 1 --max-steps 5 "
-                       "--no-progress --disable VM --resume --out " + dir + "/cfg");
+  const CliRun g = run("eval --dataset " + ds +
+                       " --agent sonar --episodes 1 --max-steps 5 "
+                       "--no-progress --disable VM --resume --out " +
+                       dir + "/cfg");
   EXPECT_EQ(g.status, 2);
-  EXPECT_EQ(g.err, "sonar: " + dir + "/cfg/run.json: agent_config.components_disabled: the "
-                   "finished episodes here were run with other settings; use a new --out or "
-                   "run without --resume\n");
+  EXPECT_EQ(g.err, "sonar: " + dir +
+                       "/cfg/run.json: agent_config.components_disabled: the "
+                       "finished episodes here were run with other settings; use a new --out or "
+                       "run without --resume\n");
   EXPECT_EQ(fileText(dir + "/cfg/summary.json"), before);
   EXPECT_EQ(countLines(dir + "/cfg/episodes.jsonl"), 1u);
-  ASSERT_EQ(run("eval --dataset " + ds + " --agent frontier --episodes 1 --max-steps 5 "
-                "--no-progress --out " + dir + "/fr").status, 0);
+  ASSERT_EQ(run("eval --dataset " + ds +
+                " --agent frontier --episodes 1 --max-steps 5 "
+                "--no-progress --out " +
+                dir + "/fr")
+                .status,
+            0);
   std::ifstream frontier_summary(dir + "/fr/summary.json");
   EXPECT_FALSE(nlohmann::json::parse(frontier_summary)["agent_config"].contains("tpm_checkpoint"));
   const CliRun d = run("ablate --dataset " + ds + " --rows full,nonsense --out " + dir + "/t");
@@ -395,8 +405,8 @@ TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {
 
   // `sonar compare` pairs two of the rows and agrees with the table's paired differences.
   const std::string cmp_path = dir + "/frontier_vs_full.json";
-  const CliRun c = run("compare " + out + "/frontier " + out + "/full/episodes.jsonl --out " +
-                       cmp_path);
+  const CliRun c =
+      run("compare " + out + "/frontier " + out + "/full/episodes.jsonl --out " + cmp_path);
   ASSERT_EQ(c.status, 0) << c.err;
   EXPECT_NE(c.out.find("ΔSR a − b"), std::string::npos) << c.out;
   std::ifstream cmp_in(cmp_path);
@@ -466,7 +476,8 @@ TEST(Cli, ProcthorHouseImportsPassesCheckAndGivesEpisodesTheOracleSolves) {
   const std::string dir = ::testing::TempDir() + "/cli_procthor";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const std::string house = std::string(SONAR_SOURCE_DIR) + "/tests/data/procthor/procthor_train_1.json";
+  const std::string house =
+      std::string(SONAR_SOURCE_DIR) + "/tests/data/procthor/procthor_train_1.json";
   const std::string scene = dir + "/procthor_train_1.json";
   const CliRun imp = run("scene import-procthor " + house + " --out " + scene);
   ASSERT_EQ(imp.status, 0) << imp.err;
@@ -474,26 +485,29 @@ TEST(Cli, ProcthorHouseImportsPassesCheckAndGivesEpisodesTheOracleSolves) {
   const CliRun check = run("scene check " + scene);
   EXPECT_EQ(check.status, 0) << check.out;
   const auto info = nlohmann::json::parse(run("scene info " + scene).out);
-  EXPECT_EQ(info["rooms"], nlohmann::json({{"bathroom", 3}, {"bedroom", 3}, {"kitchen", 1},
-                                           {"living_room", 3}}));
+  EXPECT_EQ(info["rooms"],
+            nlohmann::json({{"bathroom", 3}, {"bedroom", 3}, {"kitchen", 1}, {"living_room", 3}}));
   // Episodes for it (and a file that is not a scene: skipped with its reason, not fatal).
   std::ofstream(dir + "/broken.json") << "{\"format_version\": 1}";
-  const CliRun ds = run("dataset make --scenes " + scene + " " + dir +
-                        "/broken.json --episodes-per-scene 60 --name procthor --out " + dir +
-                        "/ds");
+  const CliRun ds =
+      run("dataset make --scenes " + scene + " " + dir +
+          "/broken.json --episodes-per-scene 60 --name procthor --out " + dir + "/ds");
   ASSERT_EQ(ds.status, 0) << ds.err;
   EXPECT_NE(ds.out.find(": 60 episodes in 1 houses"), std::string::npos) << ds.out;
   EXPECT_NE(ds.err.find("skipped " + dir + "/broken.json: "), std::string::npos) << ds.err;
-  const CliRun ev = run("eval --dataset " + dir + "/ds/procthor.json.gz --agent oracle --episodes 8"
-                        " --jobs 2 --no-progress --out " + dir + "/oracle");
+  const CliRun ev = run("eval --dataset " + dir +
+                        "/ds/procthor.json.gz --agent oracle --episodes 8"
+                        " --jobs 2 --no-progress --out " +
+                        dir + "/oracle");
   ASSERT_EQ(ev.status, 0) << ev.err;
   std::ifstream summary(dir + "/oracle/summary.json");
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(summary)["success"].get<double>(), 1.0);
   // The SONAR agent runs in the imported house too (its `other` objects are seen, never
   // detected; they once crashed the simulated detector).
-  const CliRun agent = run("eval --dataset " + dir + "/ds/procthor.json.gz --agent sonar"
-                           " --episodes 2 --max-steps 80 --jobs 2 --no-progress --out " + dir +
-                           "/sonar");
+  const CliRun agent = run("eval --dataset " + dir +
+                           "/ds/procthor.json.gz --agent sonar"
+                           " --episodes 2 --max-steps 80 --jobs 2 --no-progress --out " +
+                           dir + "/sonar");
   ASSERT_EQ(agent.status, 0) << agent.err;
   EXPECT_EQ(countLines(dir + "/sonar/episodes.jsonl"), 2u);
   EXPECT_EQ(run("dataset make --scenes " + scene + " --out " + dir + "/x").status, 2);
@@ -514,19 +528,19 @@ TEST(Cli, ProcthorImportRejectsMalformedHousesWithOneLine) {
   auto unknown = good;
   unknown["objects"][1]["assetId"] = "Fridge_404";
   const std::string out = dir + "/scene.json";
-  const CliRun r1 = run("scene import-procthor " + write("no_rooms.json", no_rooms) + " --out " + out);
+  const CliRun r1 =
+      run("scene import-procthor " + write("no_rooms.json", no_rooms) + " --out " + out);
   EXPECT_EQ(r1.status, 2);
   EXPECT_EQ(r1.err, "sonar: " + dir + "/no_rooms.json: rooms: missing field\n");
-  const CliRun r2 = run("scene import-procthor " + write("unknown.json", unknown) + " --out " + out);
+  const CliRun r2 =
+      run("scene import-procthor " + write("unknown.json", unknown) + " --out " + out);
   EXPECT_EQ(r2.status, 2);
   EXPECT_EQ(lines(r2.err), 1) << r2.err;
   EXPECT_NE(r2.err.find("objects[1].assetId: unknown asset 'Fridge_404'"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));  // nothing written
-  const CliRun r3 =
-      run("scene import-procthor " + dir + "/unknown.json --lenient --out " + out);
+  const CliRun r3 = run("scene import-procthor " + dir + "/unknown.json --lenient --out " + out);
   EXPECT_EQ(r3.status, 0) << r3.err;
-  EXPECT_NE(r3.err.find("warning: " + dir + "/unknown.json: objects[1].assetId"),
-            std::string::npos)
+  EXPECT_NE(r3.err.find("warning: " + dir + "/unknown.json: objects[1].assetId"), std::string::npos)
       << r3.err;
   EXPECT_TRUE(fs::exists(out));
 
@@ -540,7 +554,8 @@ TEST(Cli, ProcthorImportRejectsMalformedHousesWithOneLine) {
   EXPECT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find("wrote " + dir + "/h2.json"), std::string::npos);
   EXPECT_EQ(run("scene import-procthor " + split + " --out " + dir + "/h.json").status, 2);
-  EXPECT_EQ(run("scene import-procthor " + split + " --index 7 --out " + dir + "/h.json").status, 2);
+  EXPECT_EQ(run("scene import-procthor " + split + " --index 7 --out " + dir + "/h.json").status,
+            2);
   const CliRun all = run("scene import-procthor " + split + " --all --out " + dir + "/all");
   EXPECT_EQ(all.status, 0) << all.err;
   EXPECT_TRUE(fs::exists(dir + "/all/train_0.json"));

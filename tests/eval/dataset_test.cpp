@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "sonar/core/error.hpp"
@@ -133,6 +134,37 @@ TEST(Splits, FixedSplitsAndSizes) {
     for (auto t : splitSpec("train").house_seeds) ASSERT_NE(s, t);
   }
   EXPECT_THROW(splitSpec("test"), core::InputError);
+  EXPECT_EQ(splitSpec("val").profile, "default");
+  EXPECT_EQ(splitSpec("val").detector, "default");
+}
+
+TEST(Splits, HardSplitsUseTheMp3dProfileAndRealisticPerception) {
+  EXPECT_EQ(splitSpec("val_hard").house_seeds.size(), 11u);
+  EXPECT_EQ(splitSpec("val_hard").episodes_per_house, 200);
+  EXPECT_EQ(splitSpec("val_hard").keep_first, 0);
+  EXPECT_EQ(splitSpec("val_hard_mini").keep_first, 20);
+  EXPECT_EQ(splitSpec("val_hard_mini").house_seeds, splitSpec("val_hard").house_seeds);
+  EXPECT_GE(splitSpec("train_hard").house_seeds.size(), 100u);
+  const auto train = splitSpec("train_hard").house_seeds;
+  std::set<std::uint64_t> train_set(train.begin(), train.end());
+  // dev_hard tunes on train houses with other episodes; val_hard shares no house with either
+  // benchmark's training houses.
+  for (auto s : splitSpec("dev_hard").house_seeds) EXPECT_TRUE(train_set.count(s));
+  EXPECT_NE(splitSpec("dev_hard").episode_stream, splitSpec("train_hard").episode_stream);
+  for (auto s : splitSpec("val_hard").house_seeds) {
+    EXPECT_FALSE(train_set.count(s));
+    for (auto t : splitSpec("train").house_seeds) EXPECT_NE(s, t);
+    for (auto t : splitSpec("val").house_seeds) EXPECT_NE(s, t);
+  }
+  for (const char* name : {"val_hard", "val_hard_mini", "train_hard", "dev_hard"}) {
+    EXPECT_EQ(splitSpec(name).profile, "mp3d") << name;
+    EXPECT_EQ(splitSpec(name).detector, "realistic") << name;
+  }
+  EXPECT_EQ(splitNames().size(), 8u);
+  for (const auto& name : splitNames()) EXPECT_EQ(splitSpec(name).name, name);
+  EXPECT_EQ(test::errorOf([] { splitSpec("hard"); }),
+            "--split: expected one of val, val_mini, train, dev, val_hard, val_hard_mini, "
+            "train_hard, dev_hard, got 'hard'");
 }
 
 }  // namespace

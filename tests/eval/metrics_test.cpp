@@ -83,6 +83,34 @@ TEST(Metrics, SummaryAggregatesAndIsOrderIndependent) {
   EXPECT_NE(summaryMarkdown(s).find("| sink | 1 | 1.000 | 1.000 |"), std::string::npos);
 }
 
+TEST(Metrics, FailureAnatomySeparatesFalsePositiveStopsFromShortStopsAndTimeouts) {
+  std::vector<EpisodeResult> rs(5);
+  const char* ids[] = {"a", "b", "c", "d", "e"};
+  for (int i = 0; i < 5; ++i) {
+    rs[i].episode_id = ids[i];
+    rs[i].object_category = "bed";
+  }
+  rs[0].scores = scoreEpisode(4.0, 4.0, 0.05, true);  // success
+  rs[0].stop_called = true;
+  rs[1].scores = scoreEpisode(4.0, 4.0, 0.6, true);  // STOP in front of the bed, short
+  rs[1].stop_called = true;
+  rs[2].scores = scoreEpisode(4.0, 4.0, 1.0 + 1e-6, true);  // STOP just past the radius
+  rs[2].stop_called = true;
+  rs[3].scores = scoreEpisode(4.0, 9.0, 6.0, false);  // ran out of steps
+  rs[3].failure_reason = "timeout_target_never_seen";
+  rs[4].scores = scoreEpisode(4.0, 1.0, 3.0, false);
+  rs[4].failure_reason = "stuck";
+  EXPECT_FALSE(isFalsePositiveStop(rs[0]));
+  EXPECT_FALSE(isFalsePositiveStop(rs[1]));
+  EXPECT_TRUE(isFalsePositiveStop(rs[2]));
+  EXPECT_FALSE(isFalsePositiveStop(rs[3]));
+  const auto a = summarize(rs, "test", {})["failure_anatomy"];
+  EXPECT_DOUBLE_EQ(a["false_positive_stop"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(a["stop_short_of_goal"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(a["timeout"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(a["stuck"].get<double>(), 0.2);
+}
+
 TEST(Metrics, ResultLineRoundTripsAndOldLinesStillParse) {
   EpisodeResult r;
   r.episode_id = "house_1_3";

@@ -136,3 +136,66 @@ TEST(HouseGenerator, CategoryCoverageOverHundredSeeds) {
 
 }  // namespace
 }  // namespace sonar::sim
+
+namespace sonar::sim {
+namespace {
+
+// The mp3d profile's houses (docs/benchmark.md), seeds 1-20: the statistics the hard benchmark
+// is built on. Navigable area is the body-eroded area `sonar scene info` reports.
+TEST(HouseGeneratorMp3d, SeedsOneToTwentyHaveMp3dScaleAreaRoomsDoorsAndClutter) {
+  const HousePriors& priors = housePriorsForProfile("mp3d");
+  const HouseGeneratorConfig config = houseConfigForPriors(priors);
+  EXPECT_EQ(config.min_rooms, 12);
+  EXPECT_EQ(config.max_rooms, 30);
+  double navigable_sum = 0.0;
+  int multi_wing = 0, clutter_houses = 0;
+  std::set<RoomType> types_seen;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Scene house = generateHouse(seed, config, priors);
+    EXPECT_EQ(house.generator.name, "sonar-house-generator-v1-mp3d");
+    const auto check = checkScene(house);
+    EXPECT_TRUE(check.valid) << (check.problems.empty() ? "" : check.problems.front());
+    EXPECT_GE(house.rooms.size(), 12u);
+    EXPECT_LE(house.rooms.size(), 30u);
+    EXPECT_GE(check.navigable_area_m2, 120.0);
+    EXPECT_LE(check.navigable_area_m2, 450.0);
+    navigable_sum += check.navigable_area_m2;
+    int halls = 0;
+    for (const auto& r : house.rooms) {
+      types_seen.insert(r.type);
+      halls += r.type == RoomType::kHallway;
+    }
+    multi_wing += halls >= 2;
+    for (const auto& w : house.walls) {
+      if (w.rooms[0] < 0 || w.rooms[1] < 0) continue;  // the front door is exterior, 0.95 m
+      for (const auto& o : w.openings) {
+        if (o.type != OpeningType::kDoor) continue;
+        EXPECT_GE(o.end - o.start, 0.7 - 1e-9);
+        EXPECT_LE(o.end - o.start, 0.9 + 1e-9);
+      }
+    }
+    bool clutter = false;
+    for (const auto& o : house.objects)
+      clutter = clutter || o.category == core::kUnlabelledCategory;
+    clutter_houses += clutter;
+  }
+  EXPECT_GE(navigable_sum / 20.0, 200.0);
+  EXPECT_GE(multi_wing, 10);      // most houses have two or three corridor wings
+  EXPECT_GE(clutter_houses, 18);  // columns, partitions, boxes, floor clutter
+  for (RoomType t : {RoomType::kEntryway, RoomType::kFamilyRoom, RoomType::kToilet,
+                     RoomType::kGarage, RoomType::kPorch}) {
+    EXPECT_TRUE(types_seen.count(t)) << roomTypeName(t);
+  }
+}
+
+TEST(HouseGeneratorMp3d, SameSeedGivesByteIdenticalJsonAndDiffersFromTheDefaultProfile) {
+  const HousePriors& priors = housePriorsForProfile("mp3d");
+  const HouseGeneratorConfig config = houseConfigForPriors(priors);
+  const std::string a = sceneToText(generateHouse(5, config, priors));
+  EXPECT_EQ(a, sceneToText(generateHouse(5, config, priors)));
+  EXPECT_NE(a, sceneToText(generateHouse(5, {})));
+}
+
+}  // namespace
+}  // namespace sonar::sim

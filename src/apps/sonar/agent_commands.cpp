@@ -174,15 +174,17 @@ void addAgentCommands(CLI::App& app, Action& action) {
       // Check every row's agent before running any.
       std::vector<eval::AgentFactory> factories;
       std::vector<nlohmann::json> configs;
+      const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
+      AgentOptions flags = o->agent_flags;
+      applyDatasetDefaults(ds.info, flags);
       for (const auto& r : rows) {
-        AgentOptions a = o->agent_flags;
+        AgentOptions a = flags;
         a.agent = r.agent;
         a.disabled = r.disabled;
         AgentSetup setup = makeAgent(a);
         factories.push_back(std::move(setup.factory));
         configs.push_back(std::move(setup.run_config));
       }
-      const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       std::set<std::string> selected;
       for (const auto& ep : ds.episodes) {
         if (o->run.episodes > 0 && static_cast<int>(selected.size()) >= o->run.episodes) break;
@@ -193,7 +195,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
       fs::create_directories(o->out);
       nlohmann::json table;
       table["dataset"] = o->dataset;
-      table["detector"] = o->agent_flags.detector;
+      table["detector"] = flags.detector.empty() ? "default" : flags.detector;
       table["seed"] = o->run.seed;
       table["rows"] = nlohmann::json::array();
       std::map<std::string, std::map<std::string, std::map<std::string, double>>> results;
@@ -248,12 +250,15 @@ void addStepBench(CLI::App& bench, Action& action) {
     std::string dataset, out;
     AgentOptions agent_flags;
     int episodes = 6, max_steps = 200;
+    std::string profile = "default";
   };
   auto o = std::make_shared<StepOptions>();
   CLI::App* st = bench.add_subcommand(
       "step", "Time one SONAR agent step (perception, mapping, TPM, DAR, planning) on one core");
   st->add_option("--dataset", o->dataset,
                  "Episodes (.json.gz); default: 3 episodes in each of train houses 1-2");
+  st->add_option("--profile", o->profile,
+                 "House profile of the default episodes: default or mp3d (seeds 1-2)");
   st->add_option("--episodes", o->episodes, "Episodes to run");
   st->add_option("--max-steps", o->max_steps, "Step limit per episode");
   addAgentFlags(*st, o->agent_flags);
@@ -271,13 +276,17 @@ void addStepBench(CLI::App& bench, Action& action) {
         spec.house_seeds = {1, 2};
         spec.episodes_per_house = 3;
         spec.episode_stream = 7;
+        spec.profile = o->profile;
+        if (o->profile != "default") spec.detector = "realistic";  // as on the hard splits
         ds = eval::makeSplit(spec, temp.string(), {});
         ds.base_dir = temp.string();
       } else {
         ds = eval::loadDataset(o->dataset);
       }
+      AgentOptions flags = o->agent_flags;
+      applyDatasetDefaults(ds.info, flags);
       // One core: one renderer thread (timed apart), one libtorch thread.
-      const eval::AgentFactory factory = makeAgent(o->agent_flags).factory;
+      const eval::AgentFactory factory = makeAgent(flags).factory;
       sim::SimulatorConfig sim_config;
       sim_config.renderer.threads = 1;
       sim::Simulator sim(sim_config);

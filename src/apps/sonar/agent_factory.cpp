@@ -15,10 +15,9 @@
 #include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/policy/random_agent.hpp"
 #include "sonar/prediction/target_prediction_module.hpp"
+#include "sonar/sim/house_priors.hpp"
 
 namespace sonar::apps {
-
-perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
 namespace {
 
@@ -36,6 +35,10 @@ std::unique_ptr<perception::VlmScorer> makeVlm(const perception::RelatednessTabl
   if (http && !http->vlm.service.url.empty())
     return std::make_unique<perception::HttpVlm>(http->vlm);
   return std::make_unique<perception::SimulatedVlm>(relatedness);
+}
+
+std::string detectorName(const AgentOptions& o) {
+  return o.detector.empty() ? "default" : o.detector;
 }
 
 /// Whether the agent runs the TPM: DAR exploration with the TPM component on.
@@ -65,14 +68,31 @@ nlohmann::json runConfigJson(const AgentOptions& o, const policy::SonarAgentConf
     out["tpm_checkpoint_fnv1a"] = fileFingerprint(checkpoint);
   }
   if (http) out["perception"] = perceptionConfigJson(*http);
-  if (!http || http->detector.service.url.empty()) out["detector"] = o.detector;
+  if (!http || http->detector.service.url.empty()) out["detector"] = detectorName(o);
+  // Recorded only off the default, so runs from before profiles existed resume unchanged.
+  if (o.profile != "default") out["profile"] = o.profile;
   return out;
 }
 
 }  // namespace
 
+void applyDatasetDefaults(const nlohmann::json& info, AgentOptions& o) {
+  if (!info.is_object()) return;
+  if (o.detector.empty() && info.contains("detector") && info["detector"].is_string())
+    o.detector = info["detector"].get<std::string>();
+  if (info.contains("profile") && info["profile"].is_string())
+    o.profile = info["profile"].get<std::string>();
+}
+
+perception::RelatednessTable relatednessForProfile(const std::string& profile) {
+  return perception::RelatednessTable::fromLabelGivenRoom(
+      sim::labelGivenRoomType(sim::housePriorsForProfile(profile, "dataset info.profile")));
+}
+
 void addAgentFlags(CLI::App& command, AgentOptions& o) {
-  command.add_option("--detector", o.detector, "Simulated detector preset: default or clean");
+  command.add_option("--detector", o.detector,
+                     "Simulated detector preset: default, clean or realistic (default: the "
+                     "dataset's, realistic on the hard splits)");
   command.add_option("--tpm", o.tpm_checkpoint, "TPM checkpoint (default: models/tpm/tpm.pt)");
   command.add_option("--config", o.config_file,
                      "YAML overrides of the agent config (see configs/sonar.yaml)");
@@ -128,8 +148,9 @@ AgentSetup makeAgent(const AgentOptions& o) {
                            "expected sonar, oracle, random or frontier, got '" + o.agent + "'");
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
-  const perception::SimulatedDetectorConfig detector = perception::detectorPreset(o.detector);
-  if (http && !http->detector.service.url.empty() && o.detector != "default") {
+  const perception::SimulatedDetectorConfig detector = perception::detectorPreset(detectorName(o));
+  if (http && !http->detector.service.url.empty() && !o.detector.empty() &&
+      o.detector != "default") {
     throw core::InputError("--detector", "",
                            "selects a simulated preset; the detector service decides with "
                            "--perception (see sonar serve-perception --detector)");
@@ -139,7 +160,8 @@ AgentSetup makeAgent(const AgentOptions& o) {
   // Load once now so a bad checkpoint fails before any episode runs; each worker loads its own
   // copy (one libtorch thread each).
   if (needs_tpm) prediction::TargetPredictor check(checkpoint, 1);
-  const auto relatedness = std::make_shared<perception::RelatednessTable>(defaultRelatedness());
+  const auto relatedness =
+      std::make_shared<perception::RelatednessTable>(relatednessForProfile(o.profile));
   AgentSetup setup;
   setup.factory = [config, detector, needs_tpm, checkpoint, relatedness,
                    http](const eval::Privileged&) {

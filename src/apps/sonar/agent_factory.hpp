@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sonar/eval/runner.hpp"
+#include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/policy/sonar_agent.hpp"
 
 namespace sonar::apps {
@@ -15,11 +16,15 @@ namespace sonar::apps {
 struct AgentOptions {
   std::string agent = "sonar";        ///< sonar, frontier, oracle or random.
   std::vector<std::string> disabled;  ///< STL, MOL, TPM, VM (sonar only).
-  std::string detector = "default";   ///< Simulated detector preset.
-  std::string tpm_checkpoint;         ///< Empty: the committed models/tpm/tpm.pt.
-  std::string config_file;            ///< YAML overrides of the agent config (may be empty).
-  std::string perception_url;         ///< Both perception services at this URL (may be empty).
-  std::string perception_config;      ///< YAML perception settings (may be empty).
+  /// Simulated detector preset; empty: the dataset's (`info.detector`, else "default").
+  std::string detector;
+  /// House generator profile whose priors the simulated VLM's relatedness table comes from
+  /// (the dataset's `info.profile`, else "default").
+  std::string profile = "default";
+  std::string tpm_checkpoint;     ///< Empty: the committed models/tpm/tpm.pt.
+  std::string config_file;        ///< YAML overrides of the agent config (may be empty).
+  std::string perception_url;     ///< Both perception services at this URL (may be empty).
+  std::string perception_config;  ///< YAML perception settings (may be empty).
 };
 
 /// Adds --detector, --tpm, --config, --perception and --perception-config (perception preset,
@@ -51,9 +56,17 @@ struct AgentSetup {
   nlohmann::json run_config;
 };
 
+/// Fills what the options leave to the dataset: the detector preset (when --detector was not
+/// given) and the house profile, from the dataset's `info` (hard splits: realistic, mp3d).
+void applyDatasetDefaults(const nlohmann::json& dataset_info, AgentOptions& options);
+
 /// Checks the options (unknown agent or component, a bad checkpoint: core::InputError naming
 /// the flag or file) and sets the agent up, reading each settings file once.
 AgentSetup makeAgent(const AgentOptions& options);
+
+/// The simulated VLM's relatedness table for houses of a generator profile: P(label | room
+/// type) from that profile's priors (default: the same table as defaultRelatedness()).
+perception::RelatednessTable relatednessForProfile(const std::string& profile);
 
 /// Path of the committed TPM checkpoint.
 std::string defaultTpmCheckpoint();

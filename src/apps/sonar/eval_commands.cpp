@@ -52,7 +52,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
   CLI::App* make = dataset->add_subcommand(
       "make",
       "Generate a split, or episodes for scene files: DIR/scenes/*.json and DIR/<name>.json.gz");
-  make->add_option("--split", mo->split, "train, dev, val or val_mini");
+  make->add_option("--split", mo->split,
+                   "train, dev, val, val_mini (easy); train_hard, dev_hard, val_hard, "
+                   "val_hard_mini (hard, docs/benchmark.md)");
   make->add_option("--scenes", mo->scenes, "Scene JSON files (instead of --split)");
   make->add_option("--episodes-per-scene", mo->episodes_per_scene,
                    "Episodes per scene with --scenes (default 20)");
@@ -129,9 +131,11 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.agent_name = eo->agent;
       config.disabled = splitList(eo->disable);
       applyRunFlags(eo->run, config);
+      const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       AgentOptions agent = eo->agent_flags;
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
+      applyDatasetDefaults(ds.info, agent);
       const AgentSetup setup = makeAgent(agent);
       config.agent_config = setup.run_config;
       RecorderOptions recorder;
@@ -139,7 +143,6 @@ void addEvalCommands(CLI::App& app, Action& action) {
       recorder.out_dir = eo->out;
       const auto recorder_stats = std::make_shared<RecorderStats>();
       config.observer = makeRecorder(recorder, recorder_stats);
-      const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);
       const auto outcome = eval::runEvaluation(ds, setup.factory, config);

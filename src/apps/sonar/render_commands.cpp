@@ -13,6 +13,7 @@
 #include "sonar/sim/agent_body.hpp"
 #include "sonar/sim/frame_io.hpp"
 #include "sonar/sim/house_generator.hpp"
+#include "sonar/sim/house_priors.hpp"
 #include "sonar/sim/navigability.hpp"
 #include "sonar/sim/renderer.hpp"
 #include "sonar/sim/scene_io.hpp"
@@ -95,23 +96,27 @@ void addRenderCommands(CLI::App& app, Action& action) {
     std::string out;
     int frames = 200;
     int houses = 3;
+    std::string profile = "default";
   };
   auto bo = std::make_shared<BenchOptions>();
   CLI::App* brender = bench->add_subcommand(
       "render", "Frames per second at 640x480 along seeded random walks, 1 and 2 threads");
   brender->add_option("--frames", bo->frames, "Frames per house (default 200)");
   brender->add_option("--houses", bo->houses, "Houses, seeds 1..N (default 3)");
+  brender->add_option("--profile", bo->profile, "House generator profile: default or mp3d");
   brender->add_option("--out", bo->out, "Also write the JSON here");
   brender->callback([bo, &action] {
     action = [bo] {
       if (bo->frames < 1 || bo->houses < 1) {
         throw core::InputError("--frames/--houses", "", "expected positive integers");
       }
+      const sim::HousePriors& priors = sim::housePriorsForProfile(bo->profile);
       sim::RendererConfig config;
       std::vector<double> ms1, ms2;
       std::size_t triangles = 0;
       for (int h = 1; h <= bo->houses; ++h) {
-        const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h), {});
+        const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h),
+                                                    sim::houseConfigForPriors(priors), priors);
         const sim::Renderer renderer(scene, config);
         triangles += renderer.triangleCount();
         const auto poses = randomWalk(scene, bo->frames, 1000 + h);
@@ -130,6 +135,7 @@ void addRenderCommands(CLI::App& app, Action& action) {
       j["height"] = config.camera.height_px;
       j["frames"] = ms1.size();
       j["houses"] = bo->houses;
+      j["profile"] = bo->profile;
       j["triangles_mean"] = triangles / bo->houses;
       j["render_ms_median_1_thread"] = core::quantile(ms1, 0.5);
       j["render_ms_p90_1_thread"] = core::quantile(ms1, 0.9);

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -41,22 +42,43 @@ void emitJson(const nlohmann::json& json, const std::string& out_path) {
 
 namespace {
 
-struct GenerateOptions {
-  std::uint64_t seed = 0;
-  int min_rooms = 4;
-  int max_rooms = 14;
+// Room count and priors flags shared by `scene generate` and `scene survey`.
+struct HouseOptions {
+  std::optional<int> min_rooms, max_rooms;
+  std::string profile = "default";
   std::string priors_path;
-  std::string out;
+
+  void add(CLI::App& cmd) {
+    cmd.add_option("--profile", profile,
+                   "Generator profile: default or mp3d (Matterport3D-scale, docs/benchmark.md)");
+    cmd.add_option("--min-rooms", min_rooms, "Fewest rooms (default: the profile's, 4 or 12)");
+    cmd.add_option("--max-rooms", max_rooms, "Most rooms (default: the profile's, 14 or 30)");
+    cmd.add_option("--priors", priors_path, "Furniture priors YAML (default: the profile's)");
+  }
+  std::unique_ptr<sim::HousePriors> priors() const {
+    if (priors_path.empty())
+      return std::make_unique<sim::HousePriors>(sim::housePriorsForProfile(profile));
+    if (profile != "default")
+      throw core::InputError("--priors", "", "give --priors or --profile, not both");
+    std::ifstream in(priors_path);
+    if (!in) throw core::InputError(priors_path, "", "cannot open file");
+    std::stringstream text;
+    text << in.rdbuf();
+    return std::make_unique<sim::HousePriors>(sim::parseHousePriors(text.str(), priors_path));
+  }
+  sim::HouseGeneratorConfig config(const sim::HousePriors& priors) const {
+    sim::HouseGeneratorConfig c = sim::houseConfigForPriors(priors);
+    if (min_rooms) c.min_rooms = *min_rooms;
+    if (max_rooms) c.max_rooms = *max_rooms;
+    return c;
+  }
 };
 
-std::unique_ptr<sim::HousePriors> loadPriors(const std::string& path) {
-  if (path.empty()) return std::make_unique<sim::HousePriors>(sim::defaultHousePriors());
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, "", "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return std::make_unique<sim::HousePriors>(sim::parseHousePriors(text.str(), path));
-}
+struct GenerateOptions {
+  std::uint64_t seed = 0;
+  HouseOptions house;
+  std::string out;
+};
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
@@ -88,17 +110,13 @@ void addSceneCommands(CLI::App& app, Action& action) {
   auto gen = std::make_shared<GenerateOptions>();
   CLI::App* generate = scene->add_subcommand("generate", "Generate a furnished house from a seed");
   generate->add_option("--seed", gen->seed, "Random seed")->required();
-  generate->add_option("--min-rooms", gen->min_rooms, "Fewest rooms (default 4)");
-  generate->add_option("--max-rooms", gen->max_rooms, "Most rooms (default 14)");
-  generate->add_option("--priors", gen->priors_path, "Furniture priors YAML (default: embedded)");
+  gen->house.add(*generate);
   generate->add_option("--out", gen->out, "Output scene JSON")->required();
   generate->callback([gen, &action] {
     action = [gen] {
       requireParentDir(gen->out, "--out");
-      const auto priors = loadPriors(gen->priors_path);
-      sim::HouseGeneratorConfig config;
-      config.min_rooms = gen->min_rooms;
-      config.max_rooms = gen->max_rooms;
+      const auto priors = gen->house.priors();
+      const sim::HouseGeneratorConfig config = gen->house.config(*priors);
       const auto t0 = std::chrono::steady_clock::now();
       const sim::Scene house = sim::generateHouse(gen->seed, config, *priors);
       const double ms = elapsedMs(t0);
@@ -159,23 +177,21 @@ void addSceneCommands(CLI::App& app, Action& action) {
 
   struct SurveyOptions {
     std::string seeds = "1-100";
-    int min_rooms = 4;
-    int max_rooms = 14;
+    HouseOptions house;
     std::string out;
   };
   auto sv = std::make_shared<SurveyOptions>();
   CLI::App* survey = scene->add_subcommand(
       "survey", "Generate and check many houses: validity, category coverage, generation time");
   survey->add_option("--seeds", sv->seeds, "Seed range A-B (default 1-100)");
-  survey->add_option("--min-rooms", sv->min_rooms, "Fewest rooms (default 4)");
-  survey->add_option("--max-rooms", sv->max_rooms, "Most rooms (default 14)");
+  sv->house.add(*survey);
   survey->add_option("--out", sv->out, "Also write the JSON here");
   survey->callback([sv, &action] {
     action = [sv] {
       const auto [first, last] = parseSeedRange(sv->seeds);
-      sim::HouseGeneratorConfig config;
-      config.min_rooms = sv->min_rooms;
-      config.max_rooms = sv->max_rooms;
+      const auto priors = sv->house.priors();
+      const sim::HouseGeneratorConfig config = sv->house.config(*priors);
+      std::vector<double> navigable;
       std::map<std::string, int> houses_with;
       std::map<std::string, int> room_types;
       std::map<std::string, int> rooms_of_type;
@@ -185,9 +201,10 @@ void addSceneCommands(CLI::App& app, Action& action) {
       nlohmann::json failures = nlohmann::json::array();
       for (std::uint64_t seed = first; seed <= last; ++seed) {
         const auto t0 = std::chrono::steady_clock::now();
-        const sim::Scene house = sim::generateHouse(seed, config);
+        const sim::Scene house = sim::generateHouse(seed, config, *priors);
         gen_ms.push_back(elapsedMs(t0));
         const auto result = sim::checkScene(house);
+        navigable.push_back(result.navigable_area_m2);
         if (result.valid) {
           ++valid;
         } else {
@@ -246,6 +263,12 @@ void addSceneCommands(CLI::App& app, Action& action) {
       j["rooms_mean"] = std::accumulate(rooms.begin(), rooms.end(), 0.0) / n;
       j["floor_area_m2_min"] = *std::min_element(areas.begin(), areas.end());
       j["floor_area_m2_max"] = *std::max_element(areas.begin(), areas.end());
+      j["rooms_min"] = *std::min_element(rooms.begin(), rooms.end());
+      j["rooms_max"] = *std::max_element(rooms.begin(), rooms.end());
+      j["navigable_area_m2_min"] = *std::min_element(navigable.begin(), navigable.end());
+      j["navigable_area_m2_mean"] = std::accumulate(navigable.begin(), navigable.end(), 0.0) / n;
+      j["navigable_area_m2_max"] = *std::max_element(navigable.begin(), navigable.end());
+      j["profile"] = priors->profile;
       j["generate_ms_median"] = core::quantile(gen_ms, 0.5);
       j["generate_ms_p90"] = core::quantile(gen_ms, 0.9);
       j["generate_ms_max"] = core::quantile(gen_ms, 1.0);

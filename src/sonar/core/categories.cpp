@@ -26,8 +26,9 @@ const std::vector<std::string>& objectLabels() {
 
 const std::vector<std::string>& roomTypeNames() {
   static const std::vector<std::string> kNames = {
-      "bedroom", "bathroom", "kitchen", "living_room", "dining_room",
-      "office",  "hallway",  "laundry", "gym",         "closet"};
+      "bedroom",     "bathroom",     "kitchen", "living_room", "dining_room", "office",
+      "hallway",     "laundry",      "gym",     "closet",      "entryway",    "family_room",
+      "toilet_room", "utility_room", "garage",  "porch",       "rec_room",    "library"};
   return kNames;
 }
 

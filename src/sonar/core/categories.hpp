@@ -35,7 +35,7 @@ inline bool isSceneCategory(std::string_view name) {
 
 /// Room type names in their fixed order (id = index; sim::RoomType uses the same order).
 const std::vector<std::string>& roomTypeNames();
-inline constexpr int kNumRoomTypeIds = 10;
+inline constexpr int kNumRoomTypeIds = 18;
 
 /// True when the label id is one of the 21 goal categories.
 inline bool isGoalCategory(int label_id) { return label_id >= 0 && label_id < kNumGoalCategories; }

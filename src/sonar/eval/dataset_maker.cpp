@@ -11,6 +11,7 @@
 #include "sonar/core/rng.hpp"
 #include "sonar/sim/geodesic.hpp"
 #include "sonar/sim/house_generator.hpp"
+#include "sonar/sim/house_priors.hpp"
 #include "sonar/sim/scene_check.hpp"
 #include "sonar/sim/scene_io.hpp"
 
@@ -39,11 +40,40 @@ SplitSpec splitSpec(const std::string& name) {
     s.house_seeds = seeds(1, 11);
     s.episodes_per_house = 20;
     s.episode_stream = 7003;
+  } else if (name == "val_hard" || name == "val_hard_mini") {
+    s.house_seeds = seeds(4001, 4011);
+    s.episodes_per_house = 200;
+    s.episode_stream = 7101;
+    s.keep_first = name == "val_hard_mini" ? 20 : 0;
+  } else if (name == "train_hard") {
+    s.house_seeds = seeds(3001, 3100);
+    s.episodes_per_house = 20;
+    s.episode_stream = 7102;
+  } else if (name == "dev_hard") {
+    s.house_seeds = seeds(3001, 3011);
+    s.episodes_per_house = 20;
+    s.episode_stream = 7103;
   } else {
-    throw core::InputError("--split", "",
-                           "expected train, dev, val or val_mini, got '" + name + "'");
+    std::string names;
+    for (const auto& n : splitNames()) names += (names.empty() ? "" : ", ") + n;
+    throw core::InputError("--split", "", "expected one of " + names + ", got '" + name + "'");
+  }
+  if (name.find("_hard") != std::string::npos) {
+    s.profile = "mp3d";
+    s.detector = "realistic";
   }
   return s;
+}
+
+const std::vector<std::string>& splitNames() {
+  static const std::vector<std::string> kNames = {
+      "val", "val_mini", "train", "dev", "val_hard", "val_hard_mini", "train_hard", "dev_hard"};
+  return kNames;
+}
+
+sim::Scene splitHouse(const SplitSpec& split, std::size_t index) {
+  const sim::HousePriors& priors = sim::housePriorsForProfile(split.profile);
+  return sim::generateHouse(split.house_seeds.at(index), sim::houseConfigForPriors(priors), priors);
 }
 
 void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int count,
@@ -137,9 +167,16 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
       {"min_geodesic_m", config.min_geodesic_m},
       {"max_geodesic_m", config.max_geodesic_m},
       {"view_point_lattice_m", config.view_points.stride_cells * config.navigability.cell_size_m}};
+  if (split.profile != "default") {
+    // The easy splits' info stays as it was, so they regenerate byte-identically.
+    ds.info["generator"] = "sonar-house-generator-v1-" + split.profile;
+    ds.info["profile"] = split.profile;
+    ds.info["detector"] = split.detector;
+  }
   int index = 0;
-  for (std::uint64_t seed : split.house_seeds) {
-    const sim::Scene house = sim::generateHouse(seed, {});
+  for (std::size_t h = 0; h < split.house_seeds.size(); ++h) {
+    const std::uint64_t seed = split.house_seeds[h];
+    const sim::Scene house = splitHouse(split, h);
     const std::string scene_id = "scenes/" + house.name + ".json";
     sim::saveScene(house, (fs::path(out_dir) / scene_id).string());
     EpisodeDataset part;

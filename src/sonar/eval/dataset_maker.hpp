@@ -18,12 +18,25 @@ struct SplitSpec {
   int episodes_per_house = 20;
   std::uint64_t episode_stream = 0;  ///< Seeds the episode draw (dev differs from train).
   int keep_first = 0;                ///< > 0: keep only the first K episodes of each house.
+  std::string profile = "default";   ///< House generator profile (sim::housePriorsForProfile).
+  /// Simulated detector preset the split is evaluated with unless --detector says otherwise.
+  std::string detector = "default";
 };
 
-/// The fixed splits: val (houses 1001-1011, 200 episodes each), val_mini (the first 20 of
-/// each val house), train (houses 1-100, 20 each, for the TPM), dev (houses 1-11 of train,
-/// 20 other episodes each). Throws core::InputError for another name.
+/// The fixed splits. Easy benchmark (default profile): val (houses 1001-1011, 200 episodes
+/// each), val_mini (the first 20 of each val house), train (houses 1-100, 20 each, for the
+/// TPM), dev (houses 1-11 of train, 20 other episodes each). Hard benchmark (mp3d profile,
+/// `realistic` perception; docs/benchmark.md): val_hard (houses 4001-4011, 200 each),
+/// val_hard_mini (the first 20 of each), train_hard (houses 3001-3100, 20 each), dev_hard
+/// (houses 3001-3011 of train_hard, 20 other episodes each). Throws core::InputError for
+/// another name.
 SplitSpec splitSpec(const std::string& name);
+
+/// Names of the fixed splits, in the order splitSpec documents them.
+const std::vector<std::string>& splitNames();
+
+/// The split's house `index` (0-based into house_seeds), as makeSplit generates it.
+sim::Scene splitHouse(const SplitSpec& split, std::size_t index);
 
 struct DatasetMakerConfig {
   double min_geodesic_m = 1.0;   ///< Start to nearest view point, at least [m].
@@ -56,11 +69,10 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
 /// `episodes_per_scene` episodes seeded by its name. A scene that cannot be read, fails
 /// `sonar scene check` or repeats a name is skipped: `skipped(path, reason)` is called and the
 /// run goes on. Calls `progress(index, count)` after each file.
-EpisodeDataset makeSceneSet(const std::vector<std::string>& scene_paths, const std::string& name,
-                            int episodes_per_scene, const std::string& out_dir,
-                            const DatasetMakerConfig& config,
-                            const std::function<void(const std::string&, const std::string&)>&
-                                skipped,
-                            const std::function<void(int, int)>& progress = {});
+EpisodeDataset makeSceneSet(
+    const std::vector<std::string>& scene_paths, const std::string& name, int episodes_per_scene,
+    const std::string& out_dir, const DatasetMakerConfig& config,
+    const std::function<void(const std::string&, const std::string&)>& skipped,
+    const std::function<void(int, int)>& progress = {});
 
 }  // namespace sonar::eval

@@ -118,6 +118,8 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   std::vector<double> spls;
   std::map<std::string, std::array<double, 3>> per_cat;  // episodes, successes, spl sum
   std::map<std::string, int> reasons;
+  std::map<std::string, double> anatomy = {
+      {"timeout", 0.0}, {"false_positive_stop", 0.0}, {"stop_short_of_goal", 0.0}, {"stuck", 0.0}};
   for (const auto& r : results) {
     success += r.scores.success;
     spl += r.scores.spl;
@@ -130,6 +132,12 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
     c[1] += r.scores.success;
     c[2] += r.scores.spl;
     ++reasons[r.failure_reason];
+    if (r.scores.success) continue;
+    if (!r.stop_called) {
+      anatomy[r.failure_reason == "stuck" ? "stuck" : "timeout"] += 1;
+    } else {
+      anatomy[isFalsePositiveStop(r) ? "false_positive_stop" : "stop_short_of_goal"] += 1;
+    }
   }
   const double denom = std::max(1, n);
   nlohmann::json j;
@@ -153,6 +161,8 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   }
   j["per_category"] = cats;
   j["failure_reasons"] = reasons;
+  for (auto& [name, count] : anatomy) count /= denom;
+  j["failure_anatomy"] = anatomy;
   return j;
 }
 

@@ -27,6 +27,10 @@ EpisodeScores scoreEpisode(double d0_m, double path_length_m, double final_dista
 /// "timeout_target_seen" or "timeout_target_never_seen".
 std::string failureReason(bool success, bool stop_called, bool stuck, bool target_seen);
 
+/// Farthest a STOP may be from the goal's view points and still count as a stop at the goal
+/// that fell short [m]: the view-point radius (DESIGN.md §2, 1.0 m).
+inline constexpr double kFalsePositiveStopDistanceM = 1.0;
+
 /// One line of episodes.jsonl.
 struct EpisodeResult {
   std::string episode_id;
@@ -47,6 +51,13 @@ struct EpisodeResult {
   nlohmann::json agent_info = nlohmann::json::object();  ///< Agent::episodeInfo().
 };
 
+/// The published failure anatomies' "false-positive stop": STOP called with no goal object of
+/// the category in front of the agent, i.e. farther than kFalsePositiveStopDistanceM from every
+/// view point (DTS). A failed STOP closer than that stopped at the goal but short of a view point.
+inline bool isFalsePositiveStop(const EpisodeResult& r) {
+  return r.stop_called && !r.scores.success && r.scores.dts > kFalsePositiveStopDistanceM;
+}
+
 nlohmann::json resultToJson(const EpisodeResult& result);
 /// Parses a line written by resultToJson (throws nlohmann::json exceptions on bad input).
 EpisodeResult resultFromJson(const nlohmann::json& json);
@@ -60,7 +71,10 @@ std::pair<double, double> wilsonInterval(int successes, int n);
 /// 95 % normal-approximation interval of a sample mean.
 std::pair<double, double> meanInterval(const std::vector<double>& values);
 
-/// summary.json (DESIGN.md §5) from finished episodes (order-independent: sorted by id).
+/// summary.json (DESIGN.md §5) from finished episodes (order-independent: sorted by id). Its
+/// `failure_anatomy` gives shares of all episodes: `timeout` (500 steps without STOP, not
+/// stuck), `false_positive_stop`, `stop_short_of_goal` (failed STOP within 1 m of a view point)
+/// and `stuck`.
 nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& agent,
                          const std::vector<std::string>& disabled);
 /// summary.md: the same as tables.

@@ -1,5 +1,6 @@
 # The default furniture priors are compiled in, so the binary needs no data files.
 file(READ ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml SONAR_PRIORS_YAML)
+file(READ ${PROJECT_SOURCE_DIR}/data/priors/mp3d.yaml SONAR_MP3D_PRIORS_YAML)
 configure_file(embedded_priors.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_priors.cpp @ONLY)
 # So is the ProcTHOR asset and object type table (data/procthor/, Apache-2.0).
 file(READ ${PROJECT_SOURCE_DIR}/data/procthor/assets.tsv SONAR_PROCTHOR_ASSETS)
@@ -7,6 +8,7 @@ file(READ ${PROJECT_SOURCE_DIR}/data/procthor/object_types.tsv SONAR_PROCTHOR_TY
 configure_file(embedded_procthor.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_procthor.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/data/priors/room_objects.yaml
+  ${PROJECT_SOURCE_DIR}/data/priors/mp3d.yaml
   ${PROJECT_SOURCE_DIR}/data/procthor/assets.tsv
   ${PROJECT_SOURCE_DIR}/data/procthor/object_types.tsv)
 

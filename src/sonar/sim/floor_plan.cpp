@@ -22,16 +22,26 @@ struct PlanRoom {
 
 int toCm(double m) { return static_cast<int>(std::lround(m * 100.0)); }
 
-bool isLeafType(RoomType t) { return t == RoomType::kCloset || t == RoomType::kBathroom; }
+bool contains(const std::vector<RoomType>& types, RoomType t) {
+  return std::find(types.begin(), types.end(), t) != types.end();
+}
 
-// Room types of the house: the ones every house has, a hallway for bigger houses, then
-// extra rooms drawn by weight under per-type caps.
+// How many corridor wings (one hallway each) a house of n rooms has.
+int corridorCount(int n_rooms, const ProgramPrior& program) {
+  if (n_rooms < program.hallway_from_rooms) return 0;
+  if (program.rooms_per_corridor <= 0) return 1;
+  const int wings = (n_rooms + program.rooms_per_corridor - 1) / program.rooms_per_corridor;
+  return std::clamp(wings, 1, program.max_corridors);
+}
+
+// Room types of the house: the ones every house has, a hallway per corridor for bigger
+// houses, then extra rooms drawn by weight under per-type caps.
 std::vector<RoomType> chooseProgram(int n_rooms, Rng& rng, const ProgramPrior& program) {
   std::vector<RoomType> types;
   for (RoomType t : program.always) {
     if (static_cast<int>(types.size()) < n_rooms) types.push_back(t);
   }
-  if (n_rooms >= program.hallway_from_rooms) types.push_back(RoomType::kHallway);
+  for (int k = corridorCount(n_rooms, program); k > 0; --k) types.push_back(RoomType::kHallway);
   std::map<RoomType, int> counts;
   for (RoomType t : types) ++counts[t];
   while (static_cast<int>(types.size()) < n_rooms) {
@@ -107,6 +117,13 @@ std::vector<PlanRoom> orderForTreemap(std::vector<PlanRoom> rooms, Rng& rng) {
              closets = take(RoomType::kCloset), baths = take(RoomType::kBathroom),
              office = take(RoomType::kOffice), laundry = take(RoomType::kLaundry),
              gym = take(RoomType::kGym);
+  // Types of the mp3d profile (none in a default house, so its draws are unchanged).
+  using R = RoomType;
+  const auto entry = take(R::kEntryway), family = take(R::kFamilyRoom), porch = take(R::kPorch),
+             rec = take(R::kRecRoom), library = take(R::kLibrary), toilets = take(R::kToilet),
+             utility = take(R::kUtility), garage = take(R::kGarage);
+  append(porch);
+  append(entry);
   if (rng.bernoulli(0.5)) {
     append(kitchen);
     append(dining);
@@ -116,7 +133,13 @@ std::vector<PlanRoom> orderForTreemap(std::vector<PlanRoom> rooms, Rng& rng) {
     append(dining);
     append(kitchen);
   }
+  append(family);
+  append(rec);
+  append(library);
+  append(garage);
+  append(utility);
   append(laundry);
+  append(toilets);
   append(office);
   append(gym);
   std::size_t c = 0, b = 0;
@@ -147,34 +170,22 @@ std::vector<PlanRoom> layoutTreemap(std::vector<PlanRoom> rooms, Rng& rng) {
   return rooms;
 }
 
-// Houses with a corridor: a public block (living, dining, maybe kitchen) at one end, and a
-// corridor running from it between two bands of rooms that all open onto the corridor.
-std::vector<PlanRoom> layoutCorridor(std::vector<PlanRoom> rooms, Rng& rng,
-                                     const HousePriors& priors) {
-  const auto& program = priors.program;
-  const bool kitchen_public = rng.bernoulli(0.6);
-  std::vector<PlanRoom> pub, band;
-  PlanRoom hall{RoomType::kHallway, 0.0, {}};
-  for (const auto& r : rooms) {
-    if (r.type == RoomType::kHallway) {
-      hall = r;
-    } else if (r.type == RoomType::kLivingRoom || r.type == RoomType::kDiningRoom ||
-               (r.type == RoomType::kKitchen && kitchen_public)) {
-      pub.push_back(r);
-    } else {
-      band.push_back(r);
-    }
-  }
-  band = orderForTreemap(band, rng);
-  const int corridor = toCm(rng.uniform(program.corridor_width_m.lo, program.corridor_width_m.hi));
-  const double depth_m = rng.uniform(program.band_depth_m.lo, program.band_depth_m.hi);
-  const int depth = toCm(depth_m);
+// One corridor wing in its own frame: u along the corridor from its open end (u = 0), v across
+// it. Rooms in two rows (v in [0, depth) and [depth + corridor, 2 depth + corridor)), the
+// hallway between them; the rows are stretched to end together.
+struct Wing {
+  std::vector<PlanRoom> rooms;  // rects in (u, v) centimetres; the hallway last
+  int length = 0, width = 0;
+};
 
-  // Split the ordered band rooms into south and north rows of balanced length.
+Wing layWing(const std::vector<PlanRoom>& band, PlanRoom hall, int corridor, double depth_m,
+             const HousePriors& priors) {
+  const int depth = toCm(depth_m);
   auto width_of = [&](const PlanRoom& r) {
     const double min_side = priors.room_types.at(r.type).min_side_m;
     return std::max(toCm(r.target_area_m2 / depth_m), toCm(min_side));
   };
+  // Split the ordered band rooms into south and north rows of balanced length.
   int total_w = 0;
   for (const auto& r : band) total_w += width_of(r);
   std::size_t split = 1;
@@ -194,40 +205,109 @@ std::vector<PlanRoom> layoutCorridor(std::vector<PlanRoom> rooms, Rng& rng,
     for (const auto& r : row) l += width_of(r);
     return l;
   };
-  const int length = std::max(row_length(south), row_length(north));
-
-  // Public block spans the full depth at the west end.
-  const int house_depth = 2 * depth + corridor;
-  double pub_area = 0.0;
-  for (const auto& r : pub) pub_area += r.target_area_m2;
-  const int pub_width = std::max(toCm(pub_area / (0.01 * house_depth)), 320);
-  std::vector<PlanRoom> pub_sorted = orderForTreemap(pub, rng);
-  treemap(pub_sorted, 0, pub_sorted.size(), {0, 0, pub_width, house_depth});
-
-  auto lay_row = [&](std::vector<PlanRoom>& row, int y0, int y1) {
+  Wing wing;
+  wing.length = std::max(row_length(south), row_length(north));
+  wing.width = 2 * depth + corridor;
+  auto lay_row = [&](std::vector<PlanRoom>& row, int v0, int v1) {
     if (row.empty()) return;
     const int natural = row_length(row);
-    int x = pub_width;
+    int u = 0;
     for (std::size_t i = 0; i < row.size(); ++i) {
       // Stretch every room of a short row so both rows end together.
-      int w =
-          static_cast<int>(std::lround(static_cast<double>(width_of(row[i])) * length / natural));
-      if (i + 1 == row.size()) w = pub_width + length - x;
-      row[i].rect = {x, y0, x + w, y1};
-      x += w;
+      int w = static_cast<int>(
+          std::lround(static_cast<double>(width_of(row[i])) * wing.length / natural));
+      if (i + 1 == row.size()) w = wing.length - u;
+      row[i].rect = {u, v0, u + w, v1};
+      u += w;
     }
   };
   lay_row(south, 0, depth);
-  lay_row(north, depth + corridor, house_depth);
-  hall.rect = {pub_width, depth, pub_width + length, depth + corridor};
+  lay_row(north, depth + corridor, wing.width);
+  hall.rect = {0, depth, wing.length, depth + corridor};
   // An empty row leaves the corridor against an exterior wall: widen it into that space.
-  if (north.empty()) hall.rect.y1 = house_depth;
+  if (north.empty()) hall.rect.y1 = wing.width;
   if (south.empty()) hall.rect.y0 = 0;
+  wing.rooms = south;
+  wing.rooms.insert(wing.rooms.end(), north.begin(), north.end());
+  wing.rooms.push_back(hall);
+  return wing;
+}
+
+// Splits the ordered band rooms into `k` contiguous groups of about equal floor area.
+std::vector<std::vector<PlanRoom>> splitBand(const std::vector<PlanRoom>& band, int k) {
+  double total = 0.0;
+  for (const auto& r : band) total += r.target_area_m2;
+  std::vector<std::vector<PlanRoom>> groups(k);
+  double acc = 0.0;
+  for (const auto& r : band) {
+    const int g = std::min(k - 1, static_cast<int>(k * (acc + 0.5 * r.target_area_m2) / total));
+    groups[g].push_back(r);
+    acc += r.target_area_m2;
+  }
+  return groups;
+}
+
+// Houses with corridors: a public block (living, dining, maybe kitchen, ...) at one end, and a
+// corridor wing running east from it between two bands of rooms that all open onto the
+// corridor. Profiles with several corridors add wings running north and south from the public
+// block, so the house is an L, T or cross of wings around it.
+std::vector<PlanRoom> layoutCorridor(std::vector<PlanRoom> rooms, Rng& rng,
+                                     const HousePriors& priors) {
+  const auto& program = priors.program;
+  const bool kitchen_public = rng.bernoulli(program.kitchen_public_p);
+  std::vector<PlanRoom> pub, band, halls;
+  for (const auto& r : rooms) {
+    if (r.type == RoomType::kHallway) {
+      halls.push_back(r);
+    } else if (contains(program.public_rooms, r.type) ||
+               (r.type == RoomType::kKitchen && kitchen_public)) {
+      pub.push_back(r);
+    } else {
+      band.push_back(r);
+    }
+  }
+  if (halls.empty()) halls.push_back({RoomType::kHallway, 0.0, {}});
+  band = orderForTreemap(band, rng);
+  const int corridor = toCm(rng.uniform(program.corridor_width_m.lo, program.corridor_width_m.hi));
+  const double depth_m = rng.uniform(program.band_depth_m.lo, program.band_depth_m.hi);
+  const int wings = static_cast<int>(halls.size());
+  const auto groups = splitBand(band, wings);
+  const Wing east = layWing(groups[0], halls[0], corridor, depth_m, priors);
+
+  // Public block spans the east wing's full width at its west end, and is wide enough for the
+  // corridors of the north and south wings to open onto it.
+  const int house_depth = east.width;
+  double pub_area = 0.0;
+  for (const auto& r : pub) pub_area += r.target_area_m2;
+  const int min_pub_width = wings > 1 ? std::max(320, toCm(program.corridor_width_m.hi) + 80) : 320;
+  const int pub_width = std::max(toCm(pub_area / (0.01 * house_depth)), min_pub_width);
+  std::vector<PlanRoom> pub_sorted = orderForTreemap(pub, rng);
+  treemap(pub_sorted, 0, pub_sorted.size(), {0, 0, pub_width, house_depth});
 
   std::vector<PlanRoom> out = pub_sorted;
-  out.insert(out.end(), south.begin(), south.end());
-  out.insert(out.end(), north.begin(), north.end());
-  out.push_back(hall);
+  for (auto r : east.rooms) {
+    r.rect = {pub_width + r.rect.x0, r.rect.y0, pub_width + r.rect.x1, r.rect.y1};
+    out.push_back(r);
+  }
+  for (int w = 1; w < wings; ++w) {
+    const int corr = toCm(rng.uniform(program.corridor_width_m.lo, program.corridor_width_m.hi));
+    const double dm = rng.uniform(program.band_depth_m.lo, program.band_depth_m.hi);
+    const Wing wing = layWing(groups[w], halls[w], corr, dm, priors);
+    // The wing's corridor (v in [depth, depth + corr]) opens onto the public block's north
+    // (w = 1) or south (w = 2) side, at least 40 cm in from its corners.
+    const int depth = toCm(dm);
+    const int lo = 40 - depth, hi = pub_width - 40 - depth - corr;
+    const int xo = rng.uniformInt(lo, std::max(lo, hi));
+    for (auto r : wing.rooms) {
+      const RectCm q = r.rect;
+      if (w == 1) {
+        r.rect = {xo + q.y0, house_depth + q.x0, xo + q.y1, house_depth + q.x1};
+      } else {
+        r.rect = {xo + q.y0, -q.x1, xo + q.y1, -q.x0};
+      }
+      out.push_back(r);
+    }
+  }
   return out;
 }
 
@@ -351,6 +431,21 @@ double pairWeight(RoomType a, RoomType b) {
   if (is(R::kBedroom, R::kBathroom)) return 2.0;
   if (is(R::kLivingRoom, R::kBedroom) || is(R::kLivingRoom, R::kBathroom)) return 2.5;
   if (is(R::kKitchen, R::kBathroom) || is(R::kKitchen, R::kCloset)) return 8.0;
+  // Pairs of the mp3d profile's room types.
+  if (a == R::kEntryway || b == R::kEntryway) return b == R::kGarage || a == R::kGarage ? 1.5 : 1.1;
+  if (is(R::kFamilyRoom, R::kKitchen) || is(R::kFamilyRoom, R::kLivingRoom)) return 1.1;
+  const bool social_a = a == R::kLivingRoom || a == R::kFamilyRoom || a == R::kDiningRoom ||
+                        a == R::kRecRoom || a == R::kLibrary;
+  const bool social_b = b == R::kLivingRoom || b == R::kFamilyRoom || b == R::kDiningRoom ||
+                        b == R::kRecRoom || b == R::kLibrary;
+  if (social_a && social_b) return 1.4;
+  if ((a == R::kPorch && social_b) || (b == R::kPorch && social_a)) return 1.5;
+  if (is(R::kPorch, R::kKitchen)) return 1.6;
+  if (is(R::kGarage, R::kKitchen) || is(R::kGarage, R::kUtility) || is(R::kGarage, R::kLaundry) ||
+      is(R::kUtility, R::kKitchen) || is(R::kUtility, R::kLaundry))
+    return 1.5;
+  if (a == R::kToilet || b == R::kToilet) return social_a || social_b ? 1.8 : 3.0;
+  if (a == R::kGarage || b == R::kGarage || a == R::kPorch || b == R::kPorch) return 6.0;
   return 4.0;
 }
 
@@ -439,7 +534,7 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     connected_pairs.insert({std::min(e.a, e.b), std::max(e.a, e.b)});
     parent[find(e.a)] = find(e.b);
   };
-  auto leaf = [&](int room) { return isLeafType(plan.rooms[room].type); };
+  auto leaf = [&](int room) { return contains(program.leaf_rooms, plan.rooms[room].type); };
   for (const auto& e : adjacency) {
     if (!leaf(e.a) && !leaf(e.b) && find(e.a) != find(e.b)) connect(e);
   }
@@ -475,7 +570,7 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     wall.openings.push_back({OpeningType::kDoor, start, start + width, 0.0, program.door_height_m});
   }
 
-  // Front door: closed, in an exterior wall of the hallway or else the living room.
+  // Front door: closed, in an exterior wall of the first of the entry rooms that has one.
   auto exterior_walls_of = [&](RoomType type) {
     std::vector<int> ids;
     for (const auto& wall : plan.walls) {
@@ -486,8 +581,10 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
     }
     return ids;
   };
-  auto entry_walls = exterior_walls_of(RoomType::kHallway);
-  if (entry_walls.empty()) entry_walls = exterior_walls_of(RoomType::kLivingRoom);
+  std::vector<int> entry_walls;
+  for (RoomType type : program.entry_rooms) {
+    if (entry_walls.empty()) entry_walls = exterior_walls_of(type);
+  }
   if (entry_walls.empty()) return std::nullopt;
   auto add_fixture = [&](Wall& wall, OpeningType type, double start, double end, double bottom,
                          double top) {
@@ -506,14 +603,14 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
   for (auto& wall : plan.walls) {
     if ((wall.rooms[0] >= 0 && wall.rooms[1] >= 0) || !wall.openings.empty()) continue;
     const RoomType type = plan.rooms[wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1]].type;
-    if (type == RoomType::kCloset || type == RoomType::kHallway || type == RoomType::kLaundry)
-      continue;
+    if (contains(program.windowless_rooms, type)) continue;
+    const bool high_sill = contains(program.high_sill_rooms, type);
     const double len = wall.length();
-    if (len < 1.8 || !rng.bernoulli(type == RoomType::kBathroom ? 0.5 : 0.85)) continue;
+    if (len < 1.8 || !rng.bernoulli(high_sill ? 0.5 : 0.85)) continue;
     const int count = len > 4.5 ? 2 : 1;
     const double slot = len / count;
     const double width = toCm(rng.uniform(0.8, std::min(1.6, slot - 0.8))) / 100.0;
-    const double sill = type == RoomType::kBathroom ? 1.3 : 0.9;
+    const double sill = high_sill ? 1.3 : 0.9;
     for (int k = 0; k < count; ++k) {
       const double start = toCm(k * slot + 0.5 * (slot - width)) / 100.0;
       add_fixture(wall, OpeningType::kWindow, start, start + width, sill, 2.1);

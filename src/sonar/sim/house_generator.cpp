@@ -50,6 +50,13 @@ int blockedRoom(const Scene& scene, const NavGrid& grid) {
 
 }  // namespace
 
+HouseGeneratorConfig houseConfigForPriors(const HousePriors& priors) {
+  HouseGeneratorConfig config;
+  config.min_rooms = static_cast<int>(priors.program.room_count.lo);
+  config.max_rooms = static_cast<int>(priors.program.room_count.hi);
+  return config;
+}
+
 Scene generateHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
                     const HousePriors& priors) {
   if (config.min_rooms < 1 || config.min_rooms > 30) {
@@ -75,7 +82,11 @@ Scene generateHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
 
     Scene scene;
     scene.name = "house_" + std::to_string(seed);
-    scene.generator = {seed, config.min_rooms, config.max_rooms, "sonar-house-generator-v1"};
+    // Houses of another profile say so in the generator's name (default houses unchanged).
+    const std::string generator_name = priors.profile == "default"
+                                           ? "sonar-house-generator-v1"
+                                           : "sonar-house-generator-v1-" + priors.profile;
+    scene.generator = {seed, config.min_rooms, config.max_rooms, generator_name};
     scene.rooms = plan->rooms;
     scene.walls = plan->walls;
     int next_id = 0;

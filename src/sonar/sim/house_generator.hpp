@@ -9,7 +9,8 @@
 
 namespace sonar::sim {
 
-/// Knobs of the procedural house generator (docs/house-generator.md).
+/// Knobs of the procedural house generator (docs/house-generator.md). The room count defaults
+/// are the default profile's; houseConfigForProfile() gives another profile's.
 struct HouseGeneratorConfig {
   int min_rooms = 4;      ///< Fewest rooms (hallway included).
   int max_rooms = 14;     ///< Most rooms (hallway included).
@@ -21,6 +22,10 @@ struct HouseGeneratorConfig {
     return c;
   }();
 };
+
+/// The generator config a profile's houses are made with: its room count range
+/// (program.room_count of its priors), everything else default.
+HouseGeneratorConfig houseConfigForPriors(const HousePriors& priors);
 
 /// Generates a furnished single-floor house from a seed. Deterministic: the same seed,
 /// config and priors give an identical Scene (and byte-identical JSON). The result passes

@@ -1,5 +1,7 @@
 #include "sonar/sim/house_priors.hpp"
 
+#include <cmath>
+
 #include <yaml-cpp/yaml.h>
 
 #include "sonar/core/categories.hpp"
@@ -8,6 +10,7 @@
 namespace sonar::sim {
 
 extern const char* const kEmbeddedRoomObjectsYaml;  // generated from data/priors at build time
+extern const char* const kEmbeddedMp3dYaml;
 
 namespace {
 
@@ -47,6 +50,17 @@ struct Reader {
     const auto type = roomTypeFromName(name);
     if (!type) fail(path, "unknown room type '" + name + "'");
     return *type;
+  }
+  // An optional list of room types; `fallback` stays when the key is absent.
+  void roomTypes(const YAML::Node& parent, const std::string& key, const std::string& path,
+                 std::vector<RoomType>& out) const {
+    const YAML::Node node = parent[key];
+    if (!node) return;
+    if (!node.IsSequence()) fail(path + "." + key, "expected a list of room types");
+    out.clear();
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      out.push_back(roomType(node[i].as<std::string>(), path + "." + key));
+    }
   }
 };
 
@@ -108,6 +122,33 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
       rd.number(rd.need(program, "door_height_m", "program"), "program.door_height_m");
   pg.floor_area_m2 =
       rd.range(rd.need(program, "floor_area_m2", "program"), "program.floor_area_m2", 1.0);
+  // Optional: the defaults are the default profile's behaviour.
+  if (program["room_count"]) {
+    pg.room_count = rd.range(program["room_count"], "program.room_count", 1.0);
+    if (pg.room_count.hi > 30 || pg.room_count.lo != std::floor(pg.room_count.lo) ||
+        pg.room_count.hi != std::floor(pg.room_count.hi))
+      rd.fail("program.room_count", "expected whole numbers in [1, 30]");
+  }
+  if (program["rooms_per_corridor"]) {
+    pg.rooms_per_corridor = rd.integer(program["rooms_per_corridor"], "program.rooms_per_corridor");
+    if (pg.rooms_per_corridor < 0) rd.fail("program.rooms_per_corridor", "expected >= 0");
+  }
+  if (program["max_corridors"]) {
+    pg.max_corridors = rd.integer(program["max_corridors"], "program.max_corridors");
+    if (pg.max_corridors < 1 || pg.max_corridors > 3)
+      rd.fail("program.max_corridors", "expected 1, 2 or 3");
+  }
+  if (program["kitchen_public_p"]) {
+    pg.kitchen_public_p = rd.number(program["kitchen_public_p"], "program.kitchen_public_p");
+    if (pg.kitchen_public_p < 0.0 || pg.kitchen_public_p > 1.0)
+      rd.fail("program.kitchen_public_p", "expected a probability in [0, 1]");
+  }
+  rd.roomTypes(program, "public_rooms", "program", pg.public_rooms);
+  rd.roomTypes(program, "leaf_rooms", "program", pg.leaf_rooms);
+  rd.roomTypes(program, "entry_rooms", "program", pg.entry_rooms);
+  rd.roomTypes(program, "windowless_rooms", "program", pg.windowless_rooms);
+  rd.roomTypes(program, "high_sill_rooms", "program", pg.high_sill_rooms);
+  if (root["profile"]) priors.profile = root["profile"].as<std::string>();
 
   for (const auto& item : rd.need(root, "room_types", "")) {
     const std::string name = item.first.as<std::string>();
@@ -117,19 +158,29 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     prior.min_side_m = rd.number(rd.need(item.second, "min_side_m", path), path + ".min_side_m");
     priors.room_types[rd.roomType(name, path)] = prior;
   }
-  for (RoomType type : allRoomTypes()) {
+  // Every room type the programme can draw needs its sizes.
+  std::vector<RoomType> drawn = pg.always;
+  drawn.push_back(RoomType::kHallway);
+  for (const auto& [type, weight] : pg.extra_weights) drawn.push_back(type);
+  for (RoomType type : drawn) {
     if (!priors.room_types.count(type)) {
       rd.fail("room_types." + std::string(roomTypeName(type)), "missing room type");
     }
   }
 
+  if (const YAML::Node from = root["kinds_from"]) {
+    if (from.as<std::string>() != "room_objects.yaml")
+      rd.fail("kinds_from", "expected room_objects.yaml (the default priors)");
+    priors.kinds = defaultHousePriors().kinds;
+  }
   for (const auto& item : rd.need(root, "kinds", "")) {
     FurnitureKind kind;
     kind.name = item.first.as<std::string>();
     const std::string path = "kinds." + kind.name;
     const YAML::Node& k = item.second;
     kind.category = rd.need(k, "category", path).as<std::string>();
-    if (!core::labelId(kind.category))
+    // "other": clutter the camera sees but no label names (a column, a partition, a car).
+    if (!core::isSceneCategory(kind.category))
       rd.fail(path + ".category", "unknown category '" + kind.category + "'");
     kind.shape = rd.need(k, "shape", path).as<std::string>();
     const YAML::Node size = rd.need(k, "size_m", path);
@@ -164,6 +215,8 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
   for (const auto& item : rd.need(root, "rooms", "")) {
     const std::string room_name = item.first.as<std::string>();
     const RoomType type = rd.roomType(room_name, "rooms." + room_name);
+    if (!priors.room_types.count(type))
+      rd.fail("rooms." + room_name, "room type without an entry in room_types");
     for (const auto& entry : item.second) {
       RoomObjectPrior prior;
       prior.kind = entry.first.as<std::string>();
@@ -211,6 +264,21 @@ const HousePriors& defaultHousePriors() {
   static const HousePriors kPriors =
       parseHousePriors(defaultHousePriorsText(), "data/priors/room_objects.yaml (embedded)");
   return kPriors;
+}
+
+const std::vector<std::string>& houseProfileNames() {
+  static const std::vector<std::string> kNames = {"default", "mp3d"};
+  return kNames;
+}
+
+const HousePriors& housePriorsForProfile(const std::string& name, const std::string& flag) {
+  if (name == "default") return defaultHousePriors();
+  if (name == "mp3d") {
+    static const HousePriors kPriors =
+        parseHousePriors(kEmbeddedMp3dYaml, "data/priors/mp3d.yaml (embedded)");
+    return kPriors;
+  }
+  throw core::InputError(flag, "", "expected default or mp3d, got '" + name + "'");
 }
 
 }  // namespace sonar::sim

@@ -61,10 +61,28 @@ struct ProgramPrior {
   Range door_width_m{0.8, 1.0};
   double door_height_m = 2.05;
   Range floor_area_m2{40.0, 300.0};
+  /// Rooms per house when the command line does not say (hallways included).
+  Range room_count{4.0, 14.0};
+  /// 0: one corridor (the default profile). Otherwise a house gets one corridor wing per this
+  /// many rooms (rounded up), at most max_corridors, each with its own hallway.
+  int rooms_per_corridor = 0;
+  int max_corridors = 1;
+  /// Room types laid out in the public block at one end of the corridors; the kitchen joins
+  /// them with probability kitchen_public_p.
+  std::vector<RoomType> public_rooms{RoomType::kLivingRoom, RoomType::kDiningRoom};
+  double kitchen_public_p = 0.6;
+  /// Rooms entered from one neighbour only (a closet off a bedroom).
+  std::vector<RoomType> leaf_rooms{RoomType::kCloset, RoomType::kBathroom};
+  /// Rooms the front door may open into, in order of preference.
+  std::vector<RoomType> entry_rooms{RoomType::kHallway, RoomType::kLivingRoom};
+  /// Rooms without windows, and rooms whose windows have a high sill (1.3 m, not 0.9 m).
+  std::vector<RoomType> windowless_rooms{RoomType::kCloset, RoomType::kHallway, RoomType::kLaundry};
+  std::vector<RoomType> high_sill_rooms{RoomType::kBathroom};
 };
 
 /// Everything the house generator draws from (data/priors/room_objects.yaml).
 struct HousePriors {
+  std::string profile = "default";  ///< The generator profile these priors belong to.
   ProgramPrior program;
   std::map<RoomType, RoomTypePrior> room_types;
   std::map<std::string, FurnitureKind> kinds;
@@ -79,6 +97,8 @@ struct HousePriors {
 std::vector<std::vector<double>> labelGivenRoomType(const HousePriors& priors);
 
 /// Parses priors from YAML text; throws core::InputError naming `source` and the field.
+/// A file with `kinds_from: room_objects.yaml` starts from the default priors' furniture kinds
+/// (its own `kinds` add to them or replace them by name).
 HousePriors parseHousePriors(const std::string& yaml_text, const std::string& source);
 
 /// The priors compiled into the binary (data/priors/room_objects.yaml at build time).
@@ -86,5 +106,13 @@ const HousePriors& defaultHousePriors();
 
 /// The embedded YAML text itself.
 const std::string& defaultHousePriorsText();
+
+/// Names of the generator profiles: "default" (data/priors/room_objects.yaml) and "mp3d"
+/// (data/priors/mp3d.yaml: Matterport3D-scale houses, docs/benchmark.md).
+const std::vector<std::string>& houseProfileNames();
+
+/// The embedded priors of a profile; throws core::InputError naming `flag` for another name.
+const HousePriors& housePriorsForProfile(const std::string& name,
+                                         const std::string& flag = "--profile");
 
 }  // namespace sonar::sim

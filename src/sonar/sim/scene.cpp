@@ -18,6 +18,14 @@ constexpr std::array<std::pair<RoomType, std::string_view>, kNumRoomTypes> kRoom
     {RoomType::kLaundry, "laundry"},
     {RoomType::kGym, "gym"},
     {RoomType::kCloset, "closet"},
+    {RoomType::kEntryway, "entryway"},
+    {RoomType::kFamilyRoom, "family_room"},
+    {RoomType::kToilet, "toilet_room"},
+    {RoomType::kUtility, "utility_room"},
+    {RoomType::kGarage, "garage"},
+    {RoomType::kPorch, "porch"},
+    {RoomType::kRecRoom, "rec_room"},
+    {RoomType::kLibrary, "library"},
 }};
 }  // namespace
 

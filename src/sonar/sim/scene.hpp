@@ -25,8 +25,17 @@ enum class RoomType {
   kLaundry,
   kGym,
   kCloset,
+  // Types of the mp3d profile (data/priors/mp3d.yaml), after Matterport3D's region labels.
+  kEntryway,    ///< entryway / foyer
+  kFamilyRoom,  ///< family / TV room
+  kToilet,      ///< a toilet room (no bath or shower)
+  kUtility,     ///< utility / storage room
+  kGarage,
+  kPorch,    ///< porch / terrace / balcony
+  kRecRoom,  ///< rec / game room
+  kLibrary,
 };
-inline constexpr int kNumRoomTypes = 10;
+inline constexpr int kNumRoomTypes = 18;
 
 std::string_view roomTypeName(RoomType type);
 std::optional<RoomType> roomTypeFromName(std::string_view name);

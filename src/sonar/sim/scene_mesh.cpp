@@ -143,6 +143,35 @@ Surface floorSurface(RoomType type, int room_id) {
     case RoomType::kCloset:
       s.albedo = rgb(150, 140, 130);
       break;
+    case RoomType::kEntryway:
+      s.albedo = rgb(185, 175, 160);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kFamilyRoom:
+      s.albedo = rgb(140, 110, 80);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
+    case RoomType::kToilet:
+      s.albedo = rgb(215, 220, 228);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kUtility:
+      s.albedo = rgb(160, 160, 158);
+      break;  // sealed concrete
+    case RoomType::kGarage:
+      s.albedo = rgb(135, 135, 132);
+      break;  // concrete
+    case RoomType::kPorch:
+      s.albedo = rgb(160, 130, 100);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
+    case RoomType::kRecRoom:
+      s.albedo = rgb(95, 105, 130);
+      break;  // carpet
+    case RoomType::kLibrary:
+      s.albedo = rgb(120, 80, 60);
+      s.pattern = SurfacePattern::kPlanks;
+      break;
   }
   return s;
 }
@@ -184,6 +213,31 @@ Surface wallSurface(RoomType type, int room_id) {
       break;
     case RoomType::kCloset:
       s.albedo = rgb(215, 210, 200);
+      break;
+    case RoomType::kEntryway:
+      s.albedo = rgb(230, 220, 200);
+      break;
+    case RoomType::kFamilyRoom:
+      s.albedo = rgb(220, 210, 190);
+      break;
+    case RoomType::kToilet:
+      s.albedo = rgb(190, 210, 220);
+      s.pattern = SurfacePattern::kTiles;
+      break;
+    case RoomType::kUtility:
+      s.albedo = rgb(205, 205, 200);
+      break;
+    case RoomType::kGarage:
+      s.albedo = rgb(190, 190, 185);
+      break;
+    case RoomType::kPorch:
+      s.albedo = rgb(225, 215, 195);
+      break;
+    case RoomType::kRecRoom:
+      s.albedo = rgb(200, 220, 200);
+      break;
+    case RoomType::kLibrary:
+      s.albedo = rgb(195, 170, 140);
       break;
   }
   return s;

@@ -33,6 +33,22 @@ cv::Scalar roomTypeColor(RoomType type) {
       return {190, 190, 240};
     case RoomType::kCloset:
       return {200, 215, 225};
+    case RoomType::kEntryway:
+      return {200, 225, 225};
+    case RoomType::kFamilyRoom:
+      return {170, 215, 170};
+    case RoomType::kToilet:
+      return {240, 215, 150};
+    case RoomType::kUtility:
+      return {205, 205, 195};
+    case RoomType::kGarage:
+      return {185, 185, 185};
+    case RoomType::kPorch:
+      return {175, 235, 225};
+    case RoomType::kRecRoom:
+      return {225, 185, 215};
+    case RoomType::kLibrary:
+      return {160, 185, 215};
   }
   return {255, 255, 255};
 }
