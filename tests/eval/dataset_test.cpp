@@ -11,7 +11,9 @@
 #include "sonar/core/error.hpp"
 #include "sonar/core/gzip_io.hpp"
 #include "sonar/eval/dataset_maker.hpp"
+#include "sonar/eval/dataset_stats.hpp"
 #include "sonar/sim/geodesic.hpp"
+#include "sonar/sim/scene_check.hpp"
 #include "sonar/sim/scene_io.hpp"
 #include "test_util.hpp"
 
@@ -136,6 +138,42 @@ TEST(Splits, FixedSplitsAndSizes) {
   EXPECT_THROW(splitSpec("test"), core::InputError);
   EXPECT_EQ(splitSpec("val").profile, "default");
   EXPECT_EQ(splitSpec("val").detector, "default");
+}
+
+TEST(Splits, AHardSplitRegeneratesByteIdenticallyAndItsStatisticsAddUp) {
+  SplitSpec spec = splitSpec("dev_hard");
+  spec.house_seeds.resize(2);
+  spec.episodes_per_house = 10;
+  const std::string a = ::testing::TempDir() + "/hard_a", b = ::testing::TempDir() + "/hard_b";
+  const EpisodeDataset ds = makeSplit(spec, a, {});
+  saveDataset(ds, a + "/d.json.gz");
+  saveDataset(makeSplit(spec, b, {}), b + "/d.json.gz");
+  EXPECT_EQ(test::fileText(a + "/d.json.gz"), test::fileText(b + "/d.json.gz"));
+  EXPECT_EQ(test::fileText(a + "/scenes/house_3001.json"),
+            test::fileText(b + "/scenes/house_3001.json"));
+  EXPECT_EQ(ds.info["profile"], "mp3d");
+  EXPECT_EQ(ds.info["detector"], "realistic");
+
+  const EpisodeDataset loaded = loadDataset(a + "/d.json.gz");
+  const nlohmann::json st = datasetStatistics(loaded);
+  EXPECT_EQ(st["episodes"], 20);
+  EXPECT_EQ(st["scenes"], 2);
+  EXPECT_EQ(st["profile"], "mp3d");
+  double sum = 0.0;
+  std::set<std::string> categories;
+  for (const auto& e : loaded.episodes) {
+    sum += e.geodesic_distance_m;
+    categories.insert(e.object_category);
+  }
+  EXPECT_NEAR(st["geodesic_start_m"]["mean"].get<double>(), sum / 20.0, 1e-9);
+  EXPECT_EQ(st["categories"].get<std::size_t>(), categories.size());
+  const double area0 =
+      sim::sceneInfo(sim::loadScene(a + "/scenes/house_3001.json"))["navigable_area_m2"];
+  const double area1 =
+      sim::sceneInfo(sim::loadScene(a + "/scenes/house_3002.json"))["navigable_area_m2"];
+  EXPECT_NEAR(st["navigable_area_m2"]["mean"].get<double>(), 0.5 * (area0 + area1), 1e-9);
+  EXPECT_GE(st["navigable_area_m2"]["min"].get<double>(), 120.0);
+  EXPECT_GE(st["rooms"]["min"].get<double>(), 12.0);
 }
 
 TEST(Splits, HardSplitsUseTheMp3dProfileAndRealisticPerception) {

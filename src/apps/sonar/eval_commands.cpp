@@ -12,6 +12,7 @@
 #include "sonar/eval/comparison.hpp"
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/dataset_maker.hpp"
+#include "sonar/eval/dataset_stats.hpp"
 #include "sonar/eval/runner.hpp"
 
 namespace sonar::apps {
@@ -103,6 +104,19 @@ void addEvalCommands(CLI::App& app, Action& action) {
       for (const auto& [key, list] : ds.goals_by_category) goals += list.size();
       std::cout << "wrote " << path << ": " << ds.episodes.size() << " episodes in " << houses
                 << " houses, " << goals << " goal objects\n";
+      return 0;
+    };
+  });
+
+  auto stats_path = std::make_shared<std::string>();
+  auto stats_out = std::make_shared<std::string>();
+  CLI::App* stats = dataset->add_subcommand(
+      "stats", "Episodes, scenes, categories, start distances, navigable area and rooms as JSON");
+  stats->add_option("dataset", *stats_path, "Dataset (.json.gz)")->required();
+  stats->add_option("--out", *stats_out, "Also write the JSON here");
+  stats->callback([stats_path, stats_out, &action] {
+    action = [stats_path, stats_out] {
+      emitJson(eval::datasetStatistics(eval::loadDataset(*stats_path)), *stats_out);
       return 0;
     };
   });

@@ -2,6 +2,7 @@ add_library(sonar_eval
   comparison.cpp
   dataset.cpp
   dataset_maker.cpp
+  dataset_stats.cpp
   metrics.cpp
   oracle_agent.cpp
   report.cpp
