@@ -36,6 +36,7 @@ sonar_test(eval_test
 
 sonar_test(perception_test
   SOURCES perception/perception_test.cpp perception/perception_protocol_test.cpp
+          perception/detection_metrics_test.cpp perception/realistic_detector_test.cpp
           perception/protocol_fuzz_test.cpp perception/http_backends_test.cpp
   LIBS sonar::perception sonar::sim PkgConfig::CPP_HTTPLIB)
 

@@ -240,4 +240,69 @@ TEST(PerceptionCli, BadUrlsAndConfigsExitTwoWithOneLineAndTheShippedConfigsLoad)
   EXPECT_FALSE(fs::exists(dir + "/o/summary.json"));
 }
 
+TEST(PerceptionCli, PerceiveStatsReportsApAndAbsentRateForEveryPreset) {
+  const std::string dir = ::testing::TempDir() + "/perception_cli_stats";
+  fs::create_directories(dir);
+  std::map<std::string, nlohmann::json> by_preset;
+  for (const std::string preset : {"realistic", "clean"}) {
+    const std::string out = dir + "/" + preset + ".json";
+    const CliRun r =
+        run("perceive --stats --split val --frames 20 --detector " + preset + " --out " + out);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+    EXPECT_EQ(j, nlohmann::json::parse(std::ifstream(out)));
+    const auto& det = j["detector"];
+    EXPECT_EQ(det["name"], "simulated-" + preset);
+    for (const char* key : {"ap_mean", "ap50_mean", "absent_confident_rate", "recall_near",
+                            "precision_conf_gt_0_7", "precision_all"})
+      ASSERT_TRUE(det.contains(key)) << key;
+    EXPECT_GT(det["absent_confident_pairs"].get<int>(), 20 * 10);  // most categories are absent
+    EXPECT_FALSE(det["ap_by_category"].empty());
+    by_preset[preset] = det;
+  }
+  // Ground truth scores perfectly; the realistic detector does not, and fires on absent ones.
+  EXPECT_DOUBLE_EQ(by_preset["clean"]["ap_mean"].get<double>(), 1.0);
+  EXPECT_EQ(by_preset["clean"]["absent_confident_rate"].get<double>(), 0.0);
+  EXPECT_LT(by_preset["realistic"]["ap_mean"].get<double>(), 0.8);
+  EXPECT_GT(by_preset["realistic"]["absent_confident_rate"].get<double>(), 0.0);
+  // --preset still works and means the same.
+  const CliRun old =
+      run("perceive --stats --split val --frames 20 --preset realistic --out " + dir + "/old.json");
+  ASSERT_EQ(old.status, 0) << old.err;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir + "/old.json"))["detector"],
+            by_preset["realistic"]);
+}
+
+TEST(PerceptionCli, UnknownDetectorPresetsExitTwoWithOneLine) {
+  const std::string dir = ::testing::TempDir() + "/perception_cli_presets";
+  fs::create_directories(dir);
+  const std::string expected = ": expected clean, default or realistic, got 'bogus'\n";
+  const CliRun perceive =
+      run("perceive --stats --frames 5 --detector bogus --out " + dir + "/s.json");
+  EXPECT_EQ(perceive.status, 2);
+  EXPECT_EQ(perceive.err, "sonar: --detector" + expected);
+  const CliRun preset = run("perceive --stats --frames 5 --preset bogus --out " + dir + "/s.json");
+  EXPECT_EQ(preset.status, 2);
+  EXPECT_EQ(preset.err, "sonar: --preset" + expected);
+  const CliRun both = run("perceive --stats --frames 5 --preset clean --detector realistic --out " +
+                          dir + "/s.json");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_EQ(lines(both.err), 1) << both.err;
+  EXPECT_FALSE(fs::exists(dir + "/s.json"));
+  const CliRun serve = run("serve-perception --port 0 --detector bogus");
+  EXPECT_EQ(serve.status, 2);
+  EXPECT_EQ(serve.err, "sonar: --detector" + expected);
+  const std::string ds = valMini(dir);
+  const CliRun eval =
+      run("eval --dataset " + ds + " --episodes 1 --detector bogus --out " + dir + "/bad");
+  EXPECT_EQ(eval.status, 2);
+  EXPECT_EQ(eval.err, "sonar: --detector" + expected);
+  // The realistic preset runs an episode and is recorded in the summary.
+  const CliRun ok = run("eval --dataset " + ds + " --episodes 1 --max-steps 5 --no-progress " +
+                        "--detector realistic --out " + dir + "/ok");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  const auto summary = nlohmann::json::parse(std::ifstream(dir + "/ok/summary.json"));
+  EXPECT_EQ(summary["agent_config"]["detector"], "realistic");
+}
+
 }  // namespace

@@ -72,7 +72,8 @@ nlohmann::json runConfigJson(const AgentOptions& o, const policy::SonarAgentConf
 }  // namespace
 
 void addAgentFlags(CLI::App& command, AgentOptions& o) {
-  command.add_option("--detector", o.detector, "Simulated detector preset: default or clean");
+  command.add_option("--detector", o.detector,
+                     "Simulated detector preset: default, clean or realistic");
   command.add_option("--tpm", o.tpm_checkpoint, "TPM checkpoint (default: models/tpm/tpm.pt)");
   command.add_option("--config", o.config_file,
                      "YAML overrides of the agent config (see configs/sonar.yaml)");
@@ -128,7 +129,8 @@ AgentSetup makeAgent(const AgentOptions& o) {
                            "expected sonar, oracle, random or frontier, got '" + o.agent + "'");
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
-  const perception::SimulatedDetectorConfig detector = perception::detectorPreset(o.detector);
+  const perception::SimulatedDetectorConfig detector =
+      perception::detectorPreset(o.detector, "--detector");
   if (http && !http->detector.service.url.empty() && o.detector != "default") {
     throw core::InputError("--detector", "",
                            "selects a simulated preset; the detector service decides with "

@@ -87,7 +87,7 @@ void addMapCommands(CLI::App& app, Action& action) {
                                      "Build the fusion maps on a scripted tour of a house; layer "
                                      "PNGs and accuracy (map_stats.json)");
   cmd->add_option("--scene", o->scene, "Scene JSON")->required();
-  cmd->add_option("--preset", o->preset, "Detector preset: default or clean");
+  cmd->add_option("--preset", o->preset, "Detector preset: default, clean or realistic");
   cmd->add_option("--seed", o->seed, "Perception seed");
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->callback([o, &action] {

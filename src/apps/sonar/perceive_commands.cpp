@@ -4,6 +4,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/categories.hpp"
@@ -12,6 +13,7 @@
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/eval/dataset_maker.hpp"
+#include "sonar/perception/detection_metrics.hpp"
 #include "sonar/perception/simulated_detector.hpp"
 #include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/sim/house_generator.hpp"
@@ -68,6 +70,8 @@ struct Stats {
   int near_found = 0, near_total = 0;
   int dets = 0, dets_tp = 0, dets_hi = 0, dets_hi_tp = 0;
   double conf_tp = 0, conf_fp = 0;
+  perception::DetectionMetrics metrics;
+  std::vector<double> detect_ms;
   // VLM
   std::vector<std::pair<double, bool>> vlm_scores;
   std::map<int, std::array<double, 4>> by_room;  // target -> typical sum, n, unrelated sum, n
@@ -76,6 +80,9 @@ struct Stats {
 void accumulate(const core::Observation& obs, const perception::DetectionResult& det,
                 perception::SimulatedVlm& vlm, const perception::RelatednessTable& table,
                 Stats& st) {
+  st.metrics.addFrame(perception::frameTruth(obs.ground_truth, perception::kGroundTruthMinPixels),
+                      det.detections, core::allLabelIds());
+  st.detect_ms.push_back(det.latency_ms);
   const auto& ids = obs.ground_truth.object_id;
   const auto& labels = obs.ground_truth.object_label;
   const int n_pixels = ids.width * ids.height;
@@ -154,11 +161,13 @@ void accumulate(const core::Observation& obs, const perception::DetectionResult&
   }
 }
 
-nlohmann::json statsJson(const Stats& st, int frames, const std::string& split) {
+nlohmann::json statsJson(const Stats& st, int frames, const std::string& split,
+                         const std::string& detector) {
   nlohmann::json j;
   j["frames"] = frames;
   j["split"] = split;
   nlohmann::json det;
+  det["name"] = detector;
   det["recall_near"] = st.near_total ? static_cast<double>(st.near_found) / st.near_total : 0.0;
   det["near_objects"] = st.near_total;
   det["precision_conf_gt_0_7"] = st.dets_hi ? static_cast<double>(st.dets_hi_tp) / st.dets_hi : 0.0;
@@ -173,6 +182,26 @@ nlohmann::json statsJson(const Stats& st, int frames, const std::string& split) 
         {"objects", fr.second}};
   }
   det["recall_by_median_depth_objects_ge_1pct"] = by_range;
+  // AP@[.5:.95] against the goal-category instance boxes of >= kGroundTruthMinPixels pixels.
+  det["ap_mean"] = st.metrics.apMean();
+  det["ap50_mean"] = st.metrics.ap50Mean();
+  nlohmann::json by_category = nlohmann::json::object();
+  for (const auto& [c, r] : st.metrics.apByCategory()) {
+    by_category[core::goalCategories()[c]] = {{"ap", r.ap},
+                                              {"ap50", r.ap50},
+                                              {"ground_truth", r.ground_truth},
+                                              {"detections", r.detections}};
+  }
+  det["ap_by_category"] = by_category;
+  det["ap_ground_truth_min_pixels"] = perception::kGroundTruthMinPixels;
+  det["absent_confident_rate"] = st.metrics.absentConfidentRate();
+  det["absent_confident_pairs"] = st.metrics.absentPairs();
+  if (!st.detect_ms.empty()) {
+    std::vector<double> ms = st.detect_ms;
+    std::sort(ms.begin(), ms.end());
+    det["detect_ms_median"] = ms[ms.size() / 2];
+    det["detect_ms_mean"] = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
+  }
   j["detector"] = det;
   nlohmann::json vlm;
   vlm["auc_visible"] = rocAuc(st.vlm_scores);
@@ -202,11 +231,16 @@ nlohmann::json statsJson(const Stats& st, int frames, const std::string& split) 
   return j;
 }
 
+// The house `index` of a split, as the stats loop renders it (the one place that makes them).
+sim::Scene statsHouse(const eval::SplitSpec& split, int index) {
+  return sim::generateHouse(split.house_seeds[index], {});
+}
+
 }  // namespace
 
 void addPerceiveCommands(CLI::App& app, Action& action) {
   struct Options {
-    std::string scene, target, preset = "default", split = "val", out;
+    std::string scene, target, preset, detector, split = "val", out;
     double x = 0, y = 0, yaw_deg = 0;
     bool stats = false;
     int frames = 2000;
@@ -220,7 +254,8 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
   cmd->add_option("--y", o->y, "Camera y [m]");
   cmd->add_option("--yaw", o->yaw_deg, "Heading [deg]");
   cmd->add_option("--target", o->target, "Goal category for the VLM score");
-  cmd->add_option("--preset", o->preset, "Detector preset: default or clean");
+  cmd->add_option("--detector", o->detector, "Detector preset: default, clean or realistic");
+  cmd->add_option("--preset", o->preset, "The same as --detector");
   cmd->add_option("--seed", o->seed, "Perception seed");
   cmd->add_flag("--stats", o->stats, "Measure over random poses in a split's houses");
   cmd->add_option("--split", o->split, "Split for --stats (default val)");
@@ -229,7 +264,14 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       const auto table = defaultRelatedness();
-      perception::SimulatedDetector detector(perception::detectorPreset(o->preset));
+      if (!o->preset.empty() && !o->detector.empty() && o->preset != o->detector)
+        throw core::InputError("--detector", "", "and --preset disagree; give one of them");
+      const bool by_preset = !o->preset.empty();
+      const std::string preset = by_preset             ? o->preset
+                                 : o->detector.empty() ? "default"
+                                                       : o->detector;
+      perception::SimulatedDetector detector(
+          perception::detectorPreset(preset, by_preset ? "--preset" : "--detector"));
       perception::SimulatedVlm vlm(table);
       detector.reset(o->seed);
       vlm.reset(o->seed);
@@ -275,7 +317,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
       int frame_index = 0;
       for (int h = 0; h < houses; ++h) {
         const int count = o->frames / houses + (h < o->frames % houses ? 1 : 0);
-        const sim::Scene scene = sim::generateHouse(split.house_seeds[h], {});
+        const sim::Scene scene = statsHouse(split, h);
         const sim::Renderer renderer(scene, rconfig);
         const sim::NavGrid grid = sim::buildNavGrid(scene, {});
         const std::vector<core::CellIndex> cells = sim::mainComponentCells(grid);
@@ -292,7 +334,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
         std::cerr << "\rperceive: house " << h + 1 << "/" << houses << std::flush;
       }
       std::cerr << "\n";
-      emitJson(statsJson(st, frame_index, o->split), o->out);
+      emitJson(statsJson(st, frame_index, o->split, detector.name()), o->out);
       return 0;
     };
   });

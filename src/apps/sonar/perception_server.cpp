@@ -141,7 +141,8 @@ int serve(const ServeOptions& o) {
   // memory in the heap instead of mapping and unmapping it every time (page faults dominated).
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  const perception::SimulatedDetectorConfig preset = perception::detectorPreset(o.detector);
+  const perception::SimulatedDetectorConfig preset =
+      perception::detectorPreset(o.detector, "--detector");
   const auto table = std::make_shared<perception::RelatednessTable>(defaultRelatedness());
   httplib::Server server;
   server.set_payload_max_length(std::size_t{64} << 20);
@@ -176,7 +177,8 @@ void addPerceptionServer(CLI::App& app, Action& action) {
       "Serve the simulated detector and VLM over HTTP (docs/perception-protocol.md)");
   sp->add_option("--port", o->port, "TCP port; 0 picks a free one (printed on stdout)");
   sp->add_option("--host", o->host, "Address to listen on (default 127.0.0.1: loopback only)");
-  sp->add_option("--detector", o->detector, "Simulated detector preset: default or clean");
+  sp->add_option("--detector", o->detector,
+                 "Simulated detector preset: default, clean or realistic");
   sp->callback([o, &action] { action = [o] { return serve(*o); }; });
 }
 

@@ -1,5 +1,6 @@
 add_library(sonar_perception
   base64.cpp
+  detection_metrics.cpp
   http_backends.cpp
   http_transport.cpp
   perception_protocol.cpp

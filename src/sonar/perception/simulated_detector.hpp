@@ -8,6 +8,84 @@
 
 namespace sonar::perception {
 
+/// Per-category difficulty of the `realistic` model (docs/perception.md). Small, thin or rare
+/// categories (towel, clothes, cushion, picture, plant, stool, ...) are found less often and
+/// confused more; large distinctive ones (bed, toilet, sofa, bathtub) are easy. Unitless.
+struct CategoryDifficulty {
+  double recall_scale = 1.0;     ///< Multiplies the detection probability.
+  double confusion_scale = 1.0;  ///< Multiplies the per-instance and per-frame confusion rates.
+  double hallucination_weight = 1.0;  ///< Multiplies how often this label is hallucinated.
+};
+
+/// The `realistic` noise model: mistakes calibrated to published open-vocabulary detector
+/// behaviour (GroundingDINO-T: COCO zero-shot AP 48.4, LVIS minival AP 28.8 with APr / APc / APf
+/// 18.8 / 24.2 / 34.7; fires on absent prompted classes, often confidently). It reads only the
+/// frame. Probabilities are in [0, 1]; "share" is a fraction of the image's pixels.
+///
+/// Detection probability of an instance's true label:
+///   p_max · recall_scale(label) · instance_factor · area · range · truncation · occlusion,
+/// with instance_factor a per-(episode, instance) constant in [1 - instance_recall_spread, 1]
+/// (some objects are hard from every viewpoint). A detection's confidence is
+/// N(confidence_lo + (confidence_hi - confidence_lo) · quality, confidence_sd), quality being
+/// the product of the geometric factors; below report_threshold it is not reported.
+///
+/// False positives tied to the frame's content and persistent through an episode: each
+/// instance (goal or not) is, with probability alias_probability · confusion_scale(label),
+/// "seen as" another label for the whole episode (a look-alike from `confusions` with probability
+/// alias_lookalike_share, else a goal category drawn by hallucination_weight), with its own
+/// confidence level ~ N(alias_confidence_mean, alias_confidence_instance_sd). In each frame it is
+/// visible it is then reported as that label with probability
+/// alias_report_probability · (geometric detection factors), confidence jittered by
+/// alias_confidence_frame_sd; when the alias is prompted it replaces the true label's detection.
+/// Per-frame ones: a look-alike label with probability frame_confusion_probability ·
+/// confusion_scale at a true detection's confidence, and background hallucinations on a wall or
+/// floor patch, one draw per (frame, label) with probability
+/// background_hallucination_probability · hallucination_weight(label).
+struct RealisticDetectorConfig {
+  double p_max = 0.95;
+  double area_half_share = 0.004;  ///< area factor = a / (a + this), a = the instance's share.
+  double full_range_m = 2.5;       ///< range factor = 1 up to this median depth [m] ...
+  double range_slope_per_m = 0.3;  ///< ... then falls by this per metre ...
+  double range_floor = 0.25;       ///< ... down to this.
+  /// Truncation: an instance whose box touches the image border gets
+  /// floor + (1 - floor) · min(1, a / truncation_full_share).
+  double truncation_floor = 0.35;
+  double truncation_full_share = 0.04;
+  /// Occlusion from the frame: fill = visible pixels / box area; fill factor =
+  /// floor + (1 - floor) · min(1, fill / occlusion_full_fill). Split masks: the largest
+  /// 4-connected piece's share s of the instance's pixels gives split_floor + (1 - split_floor) ·
+  /// s.
+  double occlusion_full_fill = 0.45;
+  double occlusion_floor = 0.35;
+  double split_floor = 0.3;
+  double instance_recall_spread = 0.3;  ///< Per-instance detectability in [1 - this, 1].
+  // Confidence of a true detection.
+  double confidence_lo = 0.36;
+  double confidence_hi = 0.82;
+  double confidence_sd = 0.1;
+  double report_threshold = 0.35;  ///< GroundingDINO's default box threshold.
+  // Boxes: each edge moves outward by N(box_edge_bias_frac, box_edge_sd_frac) of the box's
+  // width or height (loose boxes; the mask stays the dilated, shifted instance).
+  double box_edge_bias_frac = 0.03;
+  double box_edge_sd_frac = 0.05;
+  // Persistent, per-instance confusions ("seen as").
+  double alias_probability = 0.2;
+  double alias_lookalike_share = 0.6;
+  double alias_report_probability = 0.75;
+  double alias_confidence_mean = 0.52;
+  double alias_confidence_instance_sd = 0.1;
+  double alias_confidence_frame_sd = 0.06;
+  // Per-frame mistakes.
+  double frame_confusion_probability = 0.05;
+  double background_hallucination_probability = 0.012;
+  double hallucination_confidence_mean = 0.43;
+  double hallucination_confidence_sd = 0.08;
+  int hallucination_min_px = 20;   ///< Side of a hallucinated patch [px], at least ...
+  int hallucination_max_px = 140;  ///< ... and at most.
+  /// By label name; labels not listed have the neutral CategoryDifficulty{}.
+  std::map<std::string, CategoryDifficulty> difficulty;
+};
+
 /// Noise model of the simulated GroundingDINO + Mobile-SAM detector (docs/perception.md).
 /// It reads only the frame: the ground-truth instance and label images and the depth.
 struct SimulatedDetectorConfig {
@@ -39,11 +117,16 @@ struct SimulatedDetectorConfig {
   /// Look-alike labels (by name) an object of a label may be reported as.
   std::map<std::string, std::vector<std::string>> confusions;
   bool exact = false;  ///< The `clean` preset: ground truth, confidence 1, exact masks.
+  /// The `realistic` preset: the model of `realistic_model` replaces the one above; min_pixels,
+  /// the mask errors and `confusions` are shared.
+  bool realistic = false;
+  RealisticDetectorConfig realistic_model;
 };
 
-/// Presets: "clean" (exactly the ground truth) and "default" (the noise model above).
-/// Throws core::InputError for another name.
-SimulatedDetectorConfig detectorPreset(const std::string& name);
+/// Presets: "clean" (exactly the ground truth), "default" (the noise model above) and
+/// "realistic" (RealisticDetectorConfig). Throws core::InputError naming `flag` for another name.
+SimulatedDetectorConfig detectorPreset(const std::string& name,
+                                       const std::string& flag = "--preset");
 
 /// SIMULATED detector: labels, boxes and masks derived from the frame's ground truth with
 /// seeded errors. Deterministic given reset(seed) and the frame's step number.
@@ -54,12 +137,17 @@ class SimulatedDetector : public Detector {
   DetectionResult detect(const core::Observation& observation,
                          const std::vector<int>& prompt_labels) override;
   std::string name() const override {
+    if (config_.realistic) return "simulated-realistic";
     return config_.exact ? "simulated-clean" : "simulated-default";
   }
 
  private:
+  DetectionResult detectRealistic(const core::Observation& observation,
+                                  const std::vector<int>& prompt_labels);
+
   SimulatedDetectorConfig config_;
-  std::vector<std::vector<int>> confusable_;  ///< By label id.
+  std::vector<std::vector<int>> confusable_;    ///< By label id.
+  std::vector<CategoryDifficulty> difficulty_;  ///< By label id (realistic model).
   std::uint64_t seed_ = 0;
 };
 
