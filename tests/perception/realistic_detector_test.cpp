@@ -162,6 +162,7 @@ TEST(RealisticDetector, ConfusionRateFollowsTheConfig) {
   m.confidence_sd = 0.0;
   m.instance_recall_spread = 0.0;
   m.alias_report_probability = 1.0;
+  m.alias_replace_probability = 1.0;
   m.alias_confidence_mean = 0.7;
   m.alias_confidence_instance_sd = 0.0;
   m.alias_confidence_frame_sd = 0.0;
@@ -185,9 +186,28 @@ TEST(RealisticDetector, ConfusionRateFollowsTheConfig) {
   const double p = m.alias_probability * m.difficulty.at("chair").confusion_scale;
   EXPECT_NEAR(static_cast<double>(confused) / episodes, p, 4.0 * std::sqrt(p * (1 - p) / episodes));
   ASSERT_GT(confused, 100);
-  const double q = m.alias_lookalike_share;
+  // A look-alike by the table, or a goal category drawn by hallucination weight that happens to
+  // be one of them.
+  double others = 0.0, lookalike_weight = 0.0;
+  for (int g = 0; g < core::kNumGoalCategories; ++g) {
+    if (g == chair) continue;
+    const double w = m.difficulty.at(core::goalCategories()[g]).hallucination_weight;
+    others += w;
+    if (lookalikes.count(g)) lookalike_weight += w;
+  }
+  const double q =
+      m.alias_lookalike_share + (1.0 - m.alias_lookalike_share) * lookalike_weight / others;
   EXPECT_NEAR(static_cast<double>(lookalike) / confused, q,
               4.0 * std::sqrt(q * (1 - q) / confused));
+  // An alias that does not take the true label's place: the same episodes report both.
+  m.alias_replace_probability = 0.0;
+  SimulatedDetector both(config);
+  int twice = 0;
+  for (int e = 0; e < episodes; ++e) {
+    both.reset(base + e);
+    twice += both.detect(obs, core::allLabelIds()).detections.size() == 2;
+  }
+  EXPECT_EQ(twice, confused);
 }
 
 TEST(RealisticDetector, AConfusedInstanceKeepsItsLabelThroughAnEpisode) {

@@ -1,9 +1,11 @@
 #include "sonar/perception/simulated_detector.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "sonar/core/categories.hpp"
@@ -140,22 +142,22 @@ SimulatedDetectorConfig detectorPreset(const std::string& name, const std::strin
                                     {"sofa", {1.0, 0.6, 0.6}},
                                     {"bathtub", {1.0, 0.6, 0.5}},
                                     {"tv_monitor", {0.95, 0.8, 1.0}},
-                                    {"chair", {0.9, 1.0, 1.2}},
-                                    {"table", {0.85, 1.0, 1.0}},
-                                    {"sink", {0.85, 1.0, 0.8}},
-                                    {"fireplace", {0.8, 1.0, 0.6}},
-                                    {"counter", {0.8, 1.2, 0.8}},
-                                    {"shower", {0.75, 1.1, 0.6}},
-                                    {"cabinet", {0.75, 1.3, 1.2}},
-                                    {"chest_of_drawers", {0.7, 1.3, 0.8}},
-                                    {"seating", {0.65, 1.5, 1.0}},
-                                    {"stool", {0.65, 1.4, 1.0}},
-                                    {"gym_equipment", {0.6, 1.3, 0.6}},
-                                    {"picture", {0.65, 1.4, 1.8}},
-                                    {"plant", {0.65, 1.3, 1.6}},
-                                    {"cushion", {0.55, 1.6, 1.4}},
-                                    {"towel", {0.5, 1.7, 1.4}},
-                                    {"clothes", {0.45, 1.8, 1.2}}};
+                                    {"chair", {0.92, 1.0, 1.2}},
+                                    {"sink", {0.92, 1.0, 0.8}},
+                                    {"table", {0.9, 1.0, 1.0}},
+                                    {"fireplace", {0.88, 1.0, 0.6}},
+                                    {"counter", {0.88, 1.1, 0.8}},
+                                    {"shower", {0.85, 1.0, 0.6}},
+                                    {"cabinet", {0.85, 1.2, 1.2}},
+                                    {"chest_of_drawers", {0.85, 1.2, 0.8}},
+                                    {"seating", {0.82, 1.3, 1.0}},
+                                    {"gym_equipment", {0.82, 1.2, 0.6}},
+                                    {"stool", {0.8, 1.3, 1.0}},
+                                    {"picture", {0.8, 1.3, 1.8}},
+                                    {"plant", {0.8, 1.2, 1.6}},
+                                    {"cushion", {0.78, 1.4, 1.4}},
+                                    {"towel", {0.75, 1.4, 1.4}},
+                                    {"clothes", {0.75, 1.5, 1.2}}};
     return c;
   }
   throw core::InputError(flag, "", "expected clean, default or realistic, got '" + name + "'");
@@ -400,18 +402,15 @@ std::vector<RealisticInstance> realisticInstances(const core::Observation& obs) 
   return instances;
 }
 
-// Loosens a box: each edge moves outward by N(bias, sd) of the box's size, clipped to the image.
-core::BoxPx looseBox(const core::BoxPx& b, double bias, double sd, core::Rng& rng, int w, int h) {
+// Loosens a box: each edge moves outward by its `edges` share of the box's size (left, top,
+// right, bottom), clipped to the image.
+core::BoxPx looseBox(const core::BoxPx& b, const std::array<double, 4>& edges, int w, int h) {
   const double bw = b.width(), bh = b.height();
   core::BoxPx out;
-  out.x0 = static_cast<int>(std::lround(b.x0 - bw * rng.normal(bias, sd)));
-  out.y0 = static_cast<int>(std::lround(b.y0 - bh * rng.normal(bias, sd)));
-  out.x1 = static_cast<int>(std::lround(b.x1 + bw * rng.normal(bias, sd)));
-  out.y1 = static_cast<int>(std::lround(b.y1 + bh * rng.normal(bias, sd)));
-  out.x0 = std::clamp(out.x0, 0, w - 1);
-  out.y0 = std::clamp(out.y0, 0, h - 1);
-  out.x1 = std::clamp(out.x1, out.x0 + 1, w);
-  out.y1 = std::clamp(out.y1, out.y0 + 1, h);
+  out.x0 = std::clamp(static_cast<int>(std::lround(b.x0 - bw * edges[0])), 0, w - 1);
+  out.y0 = std::clamp(static_cast<int>(std::lround(b.y0 - bh * edges[1])), 0, h - 1);
+  out.x1 = std::clamp(static_cast<int>(std::lround(b.x1 + bw * edges[2])), out.x0 + 1, w);
+  out.y1 = std::clamp(static_cast<int>(std::lround(b.y1 + bh * edges[3])), out.y0 + 1, h);
   return out;
 }
 
@@ -501,23 +500,26 @@ DetectionResult SimulatedDetector::detectRealistic(const core::Observation& obs,
     const int dx = rng.uniformInt(-config_.max_shift_px, config_.max_shift_px);
     const int dy = rng.uniformInt(-config_.max_shift_px, config_.max_shift_px);
 
-    int label = -1;
-    double confidence = 0.0;
-    if (alias_fires && prompted[alias]) {
-      // The box is read as the alias (when prompted, it wins over the true label).
-      label = alias;
-      confidence = alias_confidence;
-    } else if (detected) {
-      label = confused ? lookalikes[pick] : in.label;
-      confidence = true_confidence;
+    const bool replaces = rng.uniform01() < m.alias_replace_probability;
+    std::array<double, 4> alias_edges{}, true_edges{};
+    for (auto& e : alias_edges) e = rng.normal(m.box_edge_bias_frac, m.box_edge_sd_frac);
+    for (auto& e : true_edges) e = rng.normal(m.box_edge_bias_frac, m.box_edge_sd_frac);
+
+    // The alias box, and the true label's (unless the alias took its place).
+    const bool alias_reported = alias_fires && prompted[alias];
+    const std::array<std::tuple<bool, int, double, const std::array<double, 4>*>, 2> outputs = {
+        {{alias_reported, alias, alias_confidence, &alias_edges},
+         {detected && !(alias_reported && replaces), confused ? lookalikes[pick] : in.label,
+          true_confidence, &true_edges}}};
+    for (const auto& [fires, label, confidence, edges] : outputs) {
+      if (!fires || !prompted[label] || confidence < m.report_threshold) continue;
+      core::Detection d;
+      d.label = label;
+      d.confidence = confidence;
+      if (!maskDetection(ids, in.id, in.box, dilation, dx, dy, d)) continue;
+      reframe(d, looseBox(d.box, *edges, w, h));
+      result.detections.push_back(std::move(d));
     }
-    if (label < 0 || !prompted[label] || confidence < m.report_threshold) continue;
-    core::Detection d;
-    d.label = label;
-    d.confidence = confidence;
-    if (!maskDetection(ids, in.id, in.box, dilation, dx, dy, d)) continue;
-    reframe(d, looseBox(d.box, m.box_edge_bias_frac, m.box_edge_sd_frac, rng, w, h));
-    result.detections.push_back(std::move(d));
   }
 
   // Background hallucinations: one independent draw per (frame, label), on a wall or floor patch.

@@ -36,29 +36,30 @@ struct CategoryDifficulty {
 /// confidence level ~ N(alias_confidence_mean, alias_confidence_instance_sd). In each frame it is
 /// visible it is then reported as that label with probability
 /// alias_report_probability · (geometric detection factors), confidence jittered by
-/// alias_confidence_frame_sd; when the alias is prompted it replaces the true label's detection.
+/// alias_confidence_frame_sd; when prompted it takes the true label's place with probability
+/// alias_replace_probability, else both are reported.
 /// Per-frame ones: a look-alike label with probability frame_confusion_probability ·
 /// confusion_scale at a true detection's confidence, and background hallucinations on a wall or
 /// floor patch, one draw per (frame, label) with probability
 /// background_hallucination_probability · hallucination_weight(label).
 struct RealisticDetectorConfig {
-  double p_max = 0.95;
-  double area_half_share = 0.004;  ///< area factor = a / (a + this), a = the instance's share.
-  double full_range_m = 2.5;       ///< range factor = 1 up to this median depth [m] ...
-  double range_slope_per_m = 0.3;  ///< ... then falls by this per metre ...
-  double range_floor = 0.25;       ///< ... down to this.
+  double p_max = 0.98;
+  double area_half_share = 0.0012;  ///< area factor = a / (a + this), a = the instance's share.
+  double full_range_m = 3.0;        ///< range factor = 1 up to this median depth [m] ...
+  double range_slope_per_m = 0.3;   ///< ... then falls by this per metre ...
+  double range_floor = 0.25;        ///< ... down to this.
   /// Truncation: an instance whose box touches the image border gets
   /// floor + (1 - floor) · min(1, a / truncation_full_share).
   double truncation_floor = 0.35;
-  double truncation_full_share = 0.04;
+  double truncation_full_share = 0.03;
   /// Occlusion from the frame: fill = visible pixels / box area; fill factor =
   /// floor + (1 - floor) · min(1, fill / occlusion_full_fill). Split masks: the largest
   /// 4-connected piece's share s of the instance's pixels gives split_floor + (1 - split_floor) ·
   /// s.
-  double occlusion_full_fill = 0.45;
+  double occlusion_full_fill = 0.35;
   double occlusion_floor = 0.35;
   double split_floor = 0.3;
-  double instance_recall_spread = 0.3;  ///< Per-instance detectability in [1 - this, 1].
+  double instance_recall_spread = 0.2;  ///< Per-instance detectability in [1 - this, 1].
   // Confidence of a true detection.
   double confidence_lo = 0.36;
   double confidence_hi = 0.82;
@@ -67,17 +68,20 @@ struct RealisticDetectorConfig {
   // Boxes: each edge moves outward by N(box_edge_bias_frac, box_edge_sd_frac) of the box's
   // width or height (loose boxes; the mask stays the dilated, shifted instance).
   double box_edge_bias_frac = 0.03;
-  double box_edge_sd_frac = 0.05;
+  double box_edge_sd_frac = 0.04;
   // Persistent, per-instance confusions ("seen as").
-  double alias_probability = 0.2;
+  double alias_probability = 0.3;
   double alias_lookalike_share = 0.6;
-  double alias_report_probability = 0.75;
-  double alias_confidence_mean = 0.52;
-  double alias_confidence_instance_sd = 0.1;
+  double alias_report_probability = 0.85;
+  /// When the alias fires and is prompted, it takes the true label's place with this
+  /// probability; otherwise both are reported (two boxes on one object, as GroundingDINO does).
+  double alias_replace_probability = 0.35;
+  double alias_confidence_mean = 0.58;
+  double alias_confidence_instance_sd = 0.13;
   double alias_confidence_frame_sd = 0.06;
   // Per-frame mistakes.
-  double frame_confusion_probability = 0.05;
-  double background_hallucination_probability = 0.012;
+  double frame_confusion_probability = 0.07;
+  double background_hallucination_probability = 0.03;
   double hallucination_confidence_mean = 0.43;
   double hallucination_confidence_sd = 0.08;
   int hallucination_min_px = 20;   ///< Side of a hallucinated patch [px], at least ...
@@ -91,7 +95,7 @@ struct RealisticDetectorConfig {
 struct SimulatedDetectorConfig {
   int min_pixels = 40;  ///< Instances smaller than this are never detected.
   // Detection probability: p_max · area_factor · distance_factor.
-  double p_max = 0.97;
+  double p_max = 0.98;
   double area_half_fraction = 0.0015;  ///< area_factor = a / (a + this), a = pixel share.
   double full_range_m = 3.0;           ///< distance_factor = 1 up to here (median depth) ...
   double range_slope_per_m = 0.35;     ///< ... then falls by this per metre ...
