@@ -148,7 +148,8 @@ AgentSetup makeAgent(const AgentOptions& o) {
                            "expected sonar, oracle, random or frontier, got '" + o.agent + "'");
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
-  const perception::SimulatedDetectorConfig detector = perception::detectorPreset(detectorName(o));
+  const perception::SimulatedDetectorConfig detector =
+      perception::detectorPreset(detectorName(o), "--detector");
   if (http && !http->detector.service.url.empty() && !o.detector.empty() &&
       o.detector != "default") {
     throw core::InputError("--detector", "",

@@ -4,7 +4,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 
+#include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
@@ -12,6 +14,7 @@
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/eval/dataset_maker.hpp"
+#include "sonar/perception/detection_metrics.hpp"
 #include "sonar/perception/simulated_detector.hpp"
 #include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/sim/house_generator.hpp"
@@ -68,6 +71,8 @@ struct Stats {
   int near_found = 0, near_total = 0;
   int dets = 0, dets_tp = 0, dets_hi = 0, dets_hi_tp = 0;
   double conf_tp = 0, conf_fp = 0;
+  perception::DetectionMetrics metrics;
+  std::vector<double> detect_ms;
   // VLM
   std::vector<std::pair<double, bool>> vlm_scores;
   std::map<int, std::array<double, 4>> by_room;  // target -> typical sum, n, unrelated sum, n
@@ -76,6 +81,9 @@ struct Stats {
 void accumulate(const core::Observation& obs, const perception::DetectionResult& det,
                 perception::SimulatedVlm& vlm, const perception::RelatednessTable& table,
                 Stats& st) {
+  st.metrics.addFrame(perception::frameTruth(obs.ground_truth, perception::kGroundTruthMinPixels),
+                      det.detections, core::allLabelIds());
+  st.detect_ms.push_back(det.latency_ms);
   const auto& ids = obs.ground_truth.object_id;
   const auto& labels = obs.ground_truth.object_label;
   const int n_pixels = ids.width * ids.height;
@@ -154,11 +162,14 @@ void accumulate(const core::Observation& obs, const perception::DetectionResult&
   }
 }
 
-nlohmann::json statsJson(const Stats& st, int frames, const std::string& split) {
+nlohmann::json statsJson(const Stats& st, int frames, const std::string& split,
+                         const std::string& detector,
+                         const perception::RelatednessTable& table) {
   nlohmann::json j;
   j["frames"] = frames;
   j["split"] = split;
   nlohmann::json det;
+  det["name"] = detector;
   det["recall_near"] = st.near_total ? static_cast<double>(st.near_found) / st.near_total : 0.0;
   det["near_objects"] = st.near_total;
   det["precision_conf_gt_0_7"] = st.dets_hi ? static_cast<double>(st.dets_hi_tp) / st.dets_hi : 0.0;
@@ -173,12 +184,31 @@ nlohmann::json statsJson(const Stats& st, int frames, const std::string& split) 
         {"objects", fr.second}};
   }
   det["recall_by_median_depth_objects_ge_1pct"] = by_range;
+  // AP@[.5:.95] against the goal-category instance boxes of >= kGroundTruthMinPixels pixels.
+  det["ap_mean"] = st.metrics.apMean();
+  det["ap50_mean"] = st.metrics.ap50Mean();
+  nlohmann::json by_category = nlohmann::json::object();
+  for (const auto& [c, r] : st.metrics.apByCategory()) {
+    by_category[core::goalCategories()[c]] = {{"ap", r.ap},
+                                              {"ap50", r.ap50},
+                                              {"ground_truth", r.ground_truth},
+                                              {"detections", r.detections}};
+  }
+  det["ap_by_category"] = by_category;
+  det["ap_ground_truth_min_pixels"] = perception::kGroundTruthMinPixels;
+  det["absent_confident_rate"] = st.metrics.absentConfidentRate();
+  det["absent_confident_pairs"] = st.metrics.absentPairs();
+  if (!st.detect_ms.empty()) {
+    std::vector<double> ms = st.detect_ms;
+    std::sort(ms.begin(), ms.end());
+    det["detect_ms_median"] = ms[ms.size() / 2];
+    det["detect_ms_mean"] = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
+  }
   j["detector"] = det;
   nlohmann::json vlm;
   vlm["auc_visible"] = rocAuc(st.vlm_scores);
   vlm["scored_pairs"] = st.vlm_scores.size();
   nlohmann::json rooms = nlohmann::json::object();
-  const auto table = defaultRelatedness();
   int higher = 0, compared = 0;
   for (const auto& [t, row] : st.by_room) {
     nlohmann::json r;
@@ -202,11 +232,12 @@ nlohmann::json statsJson(const Stats& st, int frames, const std::string& split) 
   return j;
 }
 
+
 }  // namespace
 
 void addPerceiveCommands(CLI::App& app, Action& action) {
   struct Options {
-    std::string scene, target, preset = "default", split = "val", out;
+    std::string scene, target, preset, detector, split = "val", out;
     double x = 0, y = 0, yaw_deg = 0;
     bool stats = false;
     int frames = 2000;
@@ -220,7 +251,8 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
   cmd->add_option("--y", o->y, "Camera y [m]");
   cmd->add_option("--yaw", o->yaw_deg, "Heading [deg]");
   cmd->add_option("--target", o->target, "Goal category for the VLM score");
-  cmd->add_option("--preset", o->preset, "Detector preset: default or clean");
+  cmd->add_option("--detector", o->detector, "Detector preset: default, clean or realistic");
+  cmd->add_option("--preset", o->preset, "The same as --detector");
   cmd->add_option("--seed", o->seed, "Perception seed");
   cmd->add_flag("--stats", o->stats, "Measure over random poses in a split's houses");
   cmd->add_option("--split", o->split, "Split for --stats (default val)");
@@ -229,7 +261,14 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       const auto table = defaultRelatedness();
-      perception::SimulatedDetector detector(perception::detectorPreset(o->preset));
+      if (!o->preset.empty() && !o->detector.empty() && o->preset != o->detector)
+        throw core::InputError("--detector", "", "and --preset disagree; give one of them");
+      const bool by_preset = !o->preset.empty();
+      const std::string preset = by_preset             ? o->preset
+                                 : o->detector.empty() ? "default"
+                                                       : o->detector;
+      perception::SimulatedDetector detector(
+          perception::detectorPreset(preset, by_preset ? "--preset" : "--detector"));
       perception::SimulatedVlm vlm(table);
       detector.reset(o->seed);
       vlm.reset(o->seed);
@@ -269,13 +308,17 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
       }
       if (o->frames < 1) throw core::InputError("--frames", "", "expected a positive integer");
       const auto split = eval::splitSpec(o->split);
+      // The VLM knows the commonsense of the split's houses (the mp3d priors on hard splits).
+      const auto split_table = relatednessForProfile(split.profile);
+      perception::SimulatedVlm split_vlm(split_table);
+      split_vlm.reset(o->seed);
       const int houses = static_cast<int>(split.house_seeds.size());
       Stats st;
       core::Rng rng(core::mixSeed(o->seed, 4242));
       int frame_index = 0;
       for (int h = 0; h < houses; ++h) {
         const int count = o->frames / houses + (h < o->frames % houses ? 1 : 0);
-        const sim::Scene scene = sim::generateHouse(split.house_seeds[h], {});
+        const sim::Scene scene = eval::splitHouse(split, h);
         const sim::Renderer renderer(scene, rconfig);
         const sim::NavGrid grid = sim::buildNavGrid(scene, {});
         const std::vector<core::CellIndex> cells = sim::mainComponentCells(grid);
@@ -287,12 +330,12 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
           pose.yaw_rad = rng.uniform(-M_PI, M_PI);
           renderer.render(pose, frame);
           const core::Observation obs = sim::observationFromFrame(frame, frame_index++);
-          accumulate(obs, detector.detect(obs, core::allLabelIds()), vlm, table, st);
+          accumulate(obs, detector.detect(obs, core::allLabelIds()), split_vlm, split_table, st);
         }
         std::cerr << "\rperceive: house " << h + 1 << "/" << houses << std::flush;
       }
       std::cerr << "\n";
-      emitJson(statsJson(st, frame_index, o->split), o->out);
+      emitJson(statsJson(st, frame_index, o->split, detector.name(), split_table), o->out);
       return 0;
     };
   });
