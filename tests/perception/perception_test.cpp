@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -153,6 +154,34 @@ TEST(SimulatedDetector, MasksBleedOntoTheBackgroundButMostlyCoverTheObject) {
   ASSERT_GT(total, 5);
   EXPECT_GT(bled, total / 2);
   EXPECT_GT(inside_share / total, 0.6);
+}
+
+TEST(SimulatedDetector, DefaultPresetOutputIsPinned) {
+  // Every number the project reports was measured with `default`: its output on five frames of
+  // house 1 (40 sets of draws each) is pinned (values from the preset as of docs/perception.md's
+  // measurements; a change of any default number or draw changes them). Update only on purpose,
+  // with the docs.
+  SimulatedDetector detector(detectorPreset("default"));
+  detector.reset(3);
+  long count = 0, area = 0, coords = 0;
+  double confidence = 0.0;
+  for (const auto& pose : poses()) {
+    core::Observation obs = render(house(), pose);
+    for (int step = 0; step < 40; ++step) {  // the same frame, 40 sets of draws
+      obs.step = step;
+      for (const auto& d : detector.detect(obs, core::allLabelIds()).detections) {
+        ++count;
+        area += d.maskArea();
+        coords += d.label + d.box.x0 + 3 * d.box.y0 + 5 * d.box.x1 + 7 * d.box.y1;
+        confidence += d.confidence;
+      }
+    }
+  }
+  std::printf("default fingerprint: %ld %ld %ld %.12f\n", count, area, coords, confidence);
+  EXPECT_EQ(count, 927);
+  EXPECT_EQ(area, 20680291);
+  EXPECT_EQ(coords, 4874160);
+  EXPECT_NEAR(confidence, 715.381316731766, 1e-8);
 }
 
 TEST(SimulatedVlm, ScoreIgnoresObjectsOutsideTheFrame) {

@@ -95,7 +95,7 @@ struct RealisticDetectorConfig {
 struct SimulatedDetectorConfig {
   int min_pixels = 40;  ///< Instances smaller than this are never detected.
   // Detection probability: p_max · area_factor · distance_factor.
-  double p_max = 0.98;
+  double p_max = 0.97;
   double area_half_fraction = 0.0015;  ///< area_factor = a / (a + this), a = pixel share.
   double full_range_m = 3.0;           ///< distance_factor = 1 up to here (median depth) ...
   double range_slope_per_m = 0.35;     ///< ... then falls by this per metre ...
