@@ -43,49 +43,47 @@ struct CategoryDifficulty {
 /// floor patch, one draw per (frame, label) with probability
 /// background_hallucination_probability · hallucination_weight(label).
 struct RealisticDetectorConfig {
-  double p_max = 0.98;
+  double p_max = 0.98;              ///< Detection probability of a perfectly seen easy object.
   double area_half_share = 0.0012;  ///< area factor = a / (a + this), a = the instance's share.
   double full_range_m = 3.0;        ///< range factor = 1 up to this median depth [m] ...
-  double range_slope_per_m = 0.3;   ///< ... then falls by this per metre ...
+  double range_slope_per_m = 0.3;   ///< ... then falls by this per metre [1/m] ...
   double range_floor = 0.25;        ///< ... down to this.
-  /// Truncation: an instance whose box touches the image border gets
-  /// floor + (1 - floor) · min(1, a / truncation_full_share).
+  /// Truncation: an instance whose box touches the image border gets the factor
+  /// truncation_floor + (1 - truncation_floor) · min(1, a / truncation_full_share).
   double truncation_floor = 0.35;
-  double truncation_full_share = 0.03;
-  /// Occlusion from the frame: fill = visible pixels / box area; fill factor =
-  /// floor + (1 - floor) · min(1, fill / occlusion_full_fill). Split masks: the largest
-  /// 4-connected piece's share s of the instance's pixels gives split_floor + (1 - split_floor) ·
-  /// s.
+  double truncation_full_share = 0.03;  ///< Share above which a cut-off instance is not harder.
+  /// Occlusion, from the frame: fill = visible pixels / box area; the fill factor is
+  /// occlusion_floor + (1 - occlusion_floor) · min(1, fill / occlusion_full_fill).
   double occlusion_full_fill = 0.35;
   double occlusion_floor = 0.35;
+  /// Split masks: with s the share of the instance's pixels in its largest 4-connected piece,
+  /// the split factor is split_floor + (1 - split_floor) · s.
   double split_floor = 0.3;
   double instance_recall_spread = 0.2;  ///< Per-instance detectability in [1 - this, 1].
-  // Confidence of a true detection.
-  double confidence_lo = 0.36;
-  double confidence_hi = 0.82;
-  double confidence_sd = 0.1;
-  double report_threshold = 0.35;  ///< GroundingDINO's default box threshold.
-  // Boxes: each edge moves outward by N(box_edge_bias_frac, box_edge_sd_frac) of the box's
-  // width or height (loose boxes; the mask stays the dilated, shifted instance).
+  double confidence_lo = 0.36;          ///< Mean confidence of a true detection at quality 0 ...
+  double confidence_hi = 0.82;          ///< ... and at quality 1 ...
+  double confidence_sd = 0.1;           ///< ... with this spread.
+  double report_threshold = 0.35;       ///< Not reported below (GroundingDINO's box threshold).
+  /// Loose boxes: each edge moves outward by N(bias, sd) of the box's width or height (the
+  /// mask stays the dilated, shifted instance).
   double box_edge_bias_frac = 0.03;
   double box_edge_sd_frac = 0.04;
-  // Persistent, per-instance confusions ("seen as").
-  double alias_probability = 0.3;
-  double alias_lookalike_share = 0.6;
-  double alias_report_probability = 0.85;
+  double alias_probability = 0.3;  ///< An instance is "seen as" another label (× confusion_scale).
+  double alias_lookalike_share = 0.6;      ///< Of those, a look-alike from `confusions` ...
+                                           ///< (else a goal category by hallucination_weight).
+  double alias_report_probability = 0.85;  ///< Per frame visible, × the geometric factors.
   /// When the alias fires and is prompted, it takes the true label's place with this
   /// probability; otherwise both are reported (two boxes on one object, as GroundingDINO does).
   double alias_replace_probability = 0.35;
-  double alias_confidence_mean = 0.58;
-  double alias_confidence_instance_sd = 0.13;
-  double alias_confidence_frame_sd = 0.06;
-  // Per-frame mistakes.
-  double frame_confusion_probability = 0.07;
-  double background_hallucination_probability = 0.03;
-  double hallucination_confidence_mean = 0.43;
-  double hallucination_confidence_sd = 0.08;
-  int hallucination_min_px = 20;   ///< Side of a hallucinated patch [px], at least ...
-  int hallucination_max_px = 140;  ///< ... and at most.
+  double alias_confidence_mean = 0.58;         ///< Mean of an instance's alias confidence level,
+  double alias_confidence_instance_sd = 0.13;  ///< its spread between instances,
+  double alias_confidence_frame_sd = 0.06;     ///< and its jitter from frame to frame.
+  double frame_confusion_probability = 0.07;   ///< Per frame: a look-alike (× confusion_scale).
+  double background_hallucination_probability = 0.03;  ///< Per (frame, label) × weight.
+  double hallucination_confidence_mean = 0.43;  ///< Confidence of a background hallucination,
+  double hallucination_confidence_sd = 0.08;    ///< and its spread.
+  int hallucination_min_px = 20;                ///< Side of a hallucinated patch [px], at least
+  int hallucination_max_px = 140;               ///< ... and at most.
   /// By label name; labels not listed have the neutral CategoryDifficulty{}.
   std::map<std::string, CategoryDifficulty> difficulty;
 };
