@@ -269,8 +269,12 @@ TEST(PerceptionCli, PerceiveStatsReportsApAndAbsentRateForEveryPreset) {
   const CliRun old =
       run("perceive --stats --split val --frames 20 --preset realistic --out " + dir + "/old.json");
   ASSERT_EQ(old.status, 0) << old.err;
-  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir + "/old.json"))["detector"],
-            by_preset["realistic"]);
+  auto same = nlohmann::json::parse(std::ifstream(dir + "/old.json"))["detector"];
+  for (auto* det : {&same, &by_preset["realistic"]}) {
+    det->erase("detect_ms_median");  // timings differ from run to run
+    det->erase("detect_ms_mean");
+  }
+  EXPECT_EQ(same, by_preset["realistic"]);
 }
 
 TEST(PerceptionCli, UnknownDetectorPresetsExitTwoWithOneLine) {

@@ -38,6 +38,30 @@ int poisson(core::Rng& rng, double mean) {
 
 double clampConfidence(double c) { return std::clamp(c, 0.05, 0.99); }
 
+// Median of an instance's depths [m] (reorders them); 5 m, the far clip, when the frame has none.
+double medianDepth(std::vector<float>& depths) {
+  if (depths.empty()) return 5.0;
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  return depths[depths.size() / 2];
+}
+
+// A hallucination: an ellipse filling `box` (hallucinated masks look like blobs, not rectangles).
+core::Detection blobDetection(int label, double confidence, const core::BoxPx& box) {
+  core::Detection d;
+  d.label = label;
+  d.confidence = confidence;
+  d.box = box;
+  const int bw = box.width(), bh = box.height();
+  d.mask = core::Image<std::uint8_t>(bw, bh, 1, 0);
+  for (int r = 0; r < bh; ++r) {
+    for (int c = 0; c < bw; ++c) {
+      const double u = (c + 0.5) / bw - 0.5, v = (r + 0.5) / bh - 0.5;
+      d.mask.at(r, c) = u * u + v * v <= 0.25 ? 1 : 0;
+    }
+  }
+  return d;
+}
+
 // Moves the detection's box to `box`, keeping the mask's image pixels (cropped or zero-padded).
 void reframe(core::Detection& d, const core::BoxPx& box) {
   core::Image<std::uint8_t> mask(box.width(), box.height(), 1, 0);
@@ -235,12 +259,7 @@ DetectionResult SimulatedDetector::detect(const core::Observation& obs,
     if (!config_.exact) {
       const double a = in.pixels / image_pixels;
       const double area_factor = a / (a + config_.area_half_fraction);
-      double depth = 5.0;
-      if (!in.depths.empty()) {
-        std::nth_element(in.depths.begin(), in.depths.begin() + in.depths.size() / 2,
-                         in.depths.end());
-        depth = in.depths[in.depths.size() / 2];
-      }
+      const double depth = medianDepth(in.depths);
       const double range_factor =
           std::max(config_.range_floor,
                    1.0 - config_.range_slope_per_m * std::max(0.0, depth - config_.full_range_m));
@@ -280,22 +299,14 @@ DetectionResult SimulatedDetector::detect(const core::Observation& obs,
   if (!config_.exact && !prompt_labels.empty()) {
     const int n = poisson(rng, config_.hallucinations_per_frame);
     for (int k = 0; k < n; ++k) {
-      core::Detection d;
-      d.label = prompt_labels[rng.uniformInt(0, static_cast<int>(prompt_labels.size()) - 1)];
-      d.confidence = clampConfidence(config_.hallucination_confidence_mean +
-                                     config_.hallucination_confidence_sd * rng.normal(0.0, 1.0));
+      const int label =
+          prompt_labels[rng.uniformInt(0, static_cast<int>(prompt_labels.size()) - 1)];
+      const double confidence =
+          clampConfidence(config_.hallucination_confidence_mean +
+                          config_.hallucination_confidence_sd * rng.normal(0.0, 1.0));
       const int bw = rng.uniformInt(20, 140), bh = rng.uniformInt(20, 140);
       const int x0 = rng.uniformInt(0, w - bw), y0 = rng.uniformInt(0, h - bh);
-      d.box = {x0, y0, x0 + bw, y0 + bh};
-      d.mask = core::Image<std::uint8_t>(bw, bh, 1, 0);
-      // An ellipse inside the box: hallucinated masks look like blobs, not rectangles.
-      for (int r = 0; r < bh; ++r) {
-        for (int c = 0; c < bw; ++c) {
-          const double u = (c + 0.5) / bw - 0.5, v = (r + 0.5) / bh - 0.5;
-          d.mask.at(r, c) = u * u + v * v <= 0.25 ? 1 : 0;
-        }
-      }
-      result.detections.push_back(std::move(d));
+      result.detections.push_back(blobDetection(label, confidence, {x0, y0, x0 + bw, y0 + bh}));
     }
   }
   result.latency_ms =
@@ -461,12 +472,7 @@ DetectionResult SimulatedDetector::detectRealistic(const core::Observation& obs,
     // What the frame shows of it.
     const double a = in.pixels / image_pixels;
     const double area_factor = a / (a + m.area_half_share);
-    double depth = 5.0;
-    if (!in.depths.empty()) {
-      std::nth_element(in.depths.begin(), in.depths.begin() + in.depths.size() / 2,
-                       in.depths.end());
-      depth = in.depths[in.depths.size() / 2];
-    }
+    const double depth = medianDepth(in.depths);
     const double range_factor =
         std::max(m.range_floor, 1.0 - m.range_slope_per_m * std::max(0.0, depth - m.full_range_m));
     const bool at_border = in.box.x0 == 0 || in.box.y0 == 0 || in.box.x1 == w || in.box.y1 == h;
@@ -542,18 +548,7 @@ DetectionResult SimulatedDetector::detectRealistic(const core::Observation& obs,
       y0 = rng.uniformInt(0, h - bh);
       if (ids.at(y0 + bh / 2, x0 + bw / 2) < 0) break;
     }
-    core::Detection d;
-    d.label = l;
-    d.confidence = confidence;
-    d.box = {x0, y0, x0 + bw, y0 + bh};
-    d.mask = core::Image<std::uint8_t>(bw, bh, 1, 0);
-    for (int r = 0; r < bh; ++r) {
-      for (int c = 0; c < bw; ++c) {
-        const double u = (c + 0.5) / bw - 0.5, v = (r + 0.5) / bh - 0.5;
-        d.mask.at(r, c) = u * u + v * v <= 0.25 ? 1 : 0;
-      }
-    }
-    result.detections.push_back(std::move(d));
+    result.detections.push_back(blobDetection(l, confidence, {x0, y0, x0 + bw, y0 + bh}));
   }
   result.latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
