@@ -6,11 +6,13 @@
 #
 # What differs from the default profile, and why (the numbers MP3D is known by are in
 # docs/benchmark.md):
-#   - 12-30 rooms (MP3D: about 20+ annotated regions per building), in up to three corridor
-#     wings around a public block, so paths are long and turn;
+#   - 14-30 rooms, about 23 on average (MP3D: about 23 annotated regions per building), in up
+#     to three corridor wings around a public block, so paths are long and turn; many small
+#     rooms (closets, toilets, utility rooms) that have to be visited one by one;
 #   - room types beyond the default ten, after MP3D's region labels: entryway/foyer, family/TV
 #     room, toilet, utility room, garage, porch/balcony, rec/game room, library;
-#   - bigger rooms (navigable area 120-450 m2 per house);
+#   - bigger rooms (navigable area 120-450 m2 per house, mean about 285; MP3D about 336 per
+#     scene over all its floors);
 #   - narrow doors (0.7-0.9 m; the body is 0.36 m across);
 #   - clutter: columns, partitions, tall free-standing shelves, boxes and small floor clutter
 #     (category `other`: obstacles the camera sees that no detector names), more plants.
@@ -22,20 +24,21 @@ kinds_from: room_objects.yaml
 program:
   always: [entryway, living_room, kitchen, dining_room, bathroom, bedroom, bedroom]
   hallway_from_rooms: 6
-  room_count: [12, 30]
-  rooms_per_corridor: 9          # one corridor wing per 9 rooms, at most 3 wings
+  room_count: [14, 30]
+  rooms_per_corridor: 8          # one corridor wing per 8 rooms, at most 3 wings
   max_corridors: 3
+  band_max_aspect: 3.0           # small band rooms (toilets, closets) at least depth / 3 wide
   public_rooms: [entryway, living_room, dining_room, family_room, rec_room, library, porch]
   kitchen_public_p: 0.7
   leaf_rooms: [closet, bathroom, toilet_room, porch]
   entry_rooms: [entryway, hallway, living_room]
   windowless_rooms: [closet, hallway, laundry, utility_room]
   high_sill_rooms: [bathroom, toilet_room]
-  extra_weights: {bedroom: 3.0, bathroom: 2.0, closet: 1.6, office: 1.2, laundry: 0.8, gym: 0.6,
-                  family_room: 1.0, toilet_room: 1.0, utility_room: 0.8, garage: 0.7, porch: 0.8,
+  extra_weights: {bedroom: 3.0, bathroom: 2.2, closet: 2.0, office: 1.2, laundry: 1.0, gym: 0.6,
+                  family_room: 1.0, toilet_room: 1.4, utility_room: 1.0, garage: 0.7, porch: 0.8,
                   rec_room: 0.6, library: 0.5}
-  extra_caps: {bedroom: 7, bathroom: 6, closet: 5, office: 2, laundry: 1, gym: 1, family_room: 1,
-               toilet_room: 2, utility_room: 2, garage: 1, porch: 2, rec_room: 1, library: 1}
+  extra_caps: {bedroom: 7, bathroom: 6, closet: 6, office: 2, laundry: 1, gym: 1, family_room: 1,
+               toilet_room: 3, utility_room: 2, garage: 1, porch: 2, rec_room: 1, library: 1}
   corridor_width_m: [1.3, 1.8]
   band_depth_m: [3.8, 5.6]
   wall_height_m: [2.5, 3.2]
@@ -43,26 +46,26 @@ program:
   interior_wall_thickness_m: 0.1
   door_width_m: [0.7, 0.9]
   door_height_m: 2.05
-  floor_area_m2: [150, 900]
+  floor_area_m2: [150, 1100]
 
 room_types:
-  living_room:  {area_m2: [32, 56], min_side_m: 3.8}
-  family_room:  {area_m2: [22, 40], min_side_m: 3.4}
-  kitchen:      {area_m2: [15, 28], min_side_m: 2.8}
-  dining_room:  {area_m2: [16, 28], min_side_m: 3.0}
+  living_room:  {area_m2: [37, 64], min_side_m: 3.8}
+  family_room:  {area_m2: [25, 46], min_side_m: 3.4}
+  kitchen:      {area_m2: [17, 32], min_side_m: 2.8}
+  dining_room:  {area_m2: [18, 32], min_side_m: 3.0}
   entryway:     {area_m2: [8, 18],  min_side_m: 2.0}
-  bedroom:      {area_m2: [15, 28], min_side_m: 2.8}
+  bedroom:      {area_m2: [17, 32], min_side_m: 2.8}
   bathroom:     {area_m2: [5.5, 12], min_side_m: 1.8}
   toilet_room:  {area_m2: [2.0, 3.5], min_side_m: 1.2}
   closet:       {area_m2: [3, 7],   min_side_m: 1.4}
-  office:       {area_m2: [11, 19], min_side_m: 2.6}
+  office:       {area_m2: [13, 22], min_side_m: 2.6}
   laundry:      {area_m2: [4.5, 9], min_side_m: 1.8}
   utility_room: {area_m2: [4, 9],   min_side_m: 1.7}
-  gym:          {area_m2: [16, 26], min_side_m: 3.0}
+  gym:          {area_m2: [18, 30], min_side_m: 3.0}
   garage:       {area_m2: [28, 42], min_side_m: 4.0}
-  porch:        {area_m2: [10, 22], min_side_m: 2.2}
-  rec_room:     {area_m2: [20, 36], min_side_m: 3.4}
-  library:      {area_m2: [12, 22], min_side_m: 2.8}
+  porch:        {area_m2: [12, 25], min_side_m: 2.2}
+  rec_room:     {area_m2: [23, 41], min_side_m: 3.4}
+  library:      {area_m2: [14, 25], min_side_m: 2.8}
   hallway:      {area_m2: [0, 0],   min_side_m: 1.2}   # sized by the corridor
 
 kinds:
@@ -109,8 +112,8 @@ rooms:
     side_table: {p: 0.5, count: [1, 2]}
     side_chair: {p: 0.25, count: [1, 2]}
     column: {p: 0.25, count: [1, 2]}
-    partition: {p: 0.15, count: [1, 1]}
-    divider_shelf: {p: 0.15, count: [1, 1]}
+    partition: {p: 0.35, count: [1, 2]}
+    divider_shelf: {p: 0.3, count: [1, 2]}
     floor_plant: {p: 0.7, count: [1, 3]}
     floor_lamp: {p: 0.6, count: [1, 2]}
     footstool: {p: 0.3, count: [1, 1]}

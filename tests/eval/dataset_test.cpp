@@ -173,7 +173,7 @@ TEST(Splits, AHardSplitRegeneratesByteIdenticallyAndItsStatisticsAddUp) {
       sim::sceneInfo(sim::loadScene(a + "/scenes/house_3002.json"))["navigable_area_m2"];
   EXPECT_NEAR(st["navigable_area_m2"]["mean"].get<double>(), 0.5 * (area0 + area1), 1e-9);
   EXPECT_GE(st["navigable_area_m2"]["min"].get<double>(), 120.0);
-  EXPECT_GE(st["rooms"]["min"].get<double>(), 12.0);
+  EXPECT_GE(st["rooms"]["min"].get<double>(), 14.0);
 }
 
 TEST(Splits, HardSplitsUseTheMp3dProfileAndRealisticPerception) {

@@ -145,9 +145,9 @@ namespace {
 TEST(HouseGeneratorMp3d, SeedsOneToTwentyHaveMp3dScaleAreaRoomsDoorsAndClutter) {
   const HousePriors& priors = housePriorsForProfile("mp3d");
   const HouseGeneratorConfig config = houseConfigForPriors(priors);
-  EXPECT_EQ(config.min_rooms, 12);
+  EXPECT_EQ(config.min_rooms, 14);
   EXPECT_EQ(config.max_rooms, 30);
-  double navigable_sum = 0.0;
+  double navigable_sum = 0.0, rooms_sum = 0.0;
   int multi_wing = 0, clutter_houses = 0;
   std::set<RoomType> types_seen;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
@@ -156,8 +156,9 @@ TEST(HouseGeneratorMp3d, SeedsOneToTwentyHaveMp3dScaleAreaRoomsDoorsAndClutter) 
     EXPECT_EQ(house.generator.name, "sonar-house-generator-v1-mp3d");
     const auto check = checkScene(house);
     EXPECT_TRUE(check.valid) << (check.problems.empty() ? "" : check.problems.front());
-    EXPECT_GE(house.rooms.size(), 12u);
+    EXPECT_GE(house.rooms.size(), 14u);
     EXPECT_LE(house.rooms.size(), 30u);
+    rooms_sum += static_cast<double>(house.rooms.size());
     EXPECT_GE(check.navigable_area_m2, 120.0);
     EXPECT_LE(check.navigable_area_m2, 450.0);
     navigable_sum += check.navigable_area_m2;
@@ -181,8 +182,9 @@ TEST(HouseGeneratorMp3d, SeedsOneToTwentyHaveMp3dScaleAreaRoomsDoorsAndClutter) 
     clutter_houses += clutter;
   }
   EXPECT_GE(navigable_sum / 20.0, 200.0);
-  EXPECT_GE(multi_wing, 10);      // most houses have two or three corridor wings
-  EXPECT_GE(clutter_houses, 18);  // columns, partitions, boxes, floor clutter
+  EXPECT_GE(rooms_sum / 20.0, 20.0);  // MP3D: about 23 regions per building
+  EXPECT_GE(multi_wing, 10);          // most houses have two or three corridor wings
+  EXPECT_GE(clutter_houses, 18);      // columns, partitions, boxes, floor clutter
   for (RoomType t : {RoomType::kEntryway, RoomType::kFamilyRoom, RoomType::kToilet,
                      RoomType::kGarage, RoomType::kPorch}) {
     EXPECT_TRUE(types_seen.count(t)) << roomTypeName(t);

@@ -47,7 +47,7 @@ TEST(HousePriors, Mp3dProfileHasEveryRoomTypeFurnishedAndTheDefaultKinds) {
   EXPECT_EQ(p.kind("bar_stool").parents.size(), 2u);
   EXPECT_DOUBLE_EQ(p.program.door_width_m.lo, 0.7);
   EXPECT_DOUBLE_EQ(p.program.door_width_m.hi, 0.9);
-  EXPECT_DOUBLE_EQ(p.program.room_count.lo, 12.0);
+  EXPECT_DOUBLE_EQ(p.program.room_count.lo, 14.0);
   EXPECT_DOUBLE_EQ(p.program.room_count.hi, 30.0);
   EXPECT_EQ(errorOf([] { housePriorsForProfile("hm3d"); }),
             "--profile: expected default or mp3d, got 'hm3d'");
@@ -73,6 +73,12 @@ TEST(HousePriors, BadFieldsAreNamed) {
                                "p.yaml");
             }),
             "p.yaml: program.rooms_per_corridor: expected >= 0");
+  EXPECT_EQ(errorOf([&] {
+              parseHousePriors(replaced("floor_area_m2: [40, 300]",
+                                        "floor_area_m2: [40, 300]\n  band_max_aspect: 0.5"),
+                               "p.yaml");
+            }),
+            "p.yaml: program.band_max_aspect: expected 0 (off) or a ratio >= 1");
   EXPECT_EQ(errorOf([&] {
               parseHousePriors(replaced("format_version: 1", "format_version: 1\nkinds_from: x"),
                                "p.yaml");

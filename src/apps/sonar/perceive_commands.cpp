@@ -163,8 +163,7 @@ void accumulate(const core::Observation& obs, const perception::DetectionResult&
 }
 
 nlohmann::json statsJson(const Stats& st, int frames, const std::string& split,
-                         const std::string& detector,
-                         const perception::RelatednessTable& table) {
+                         const std::string& detector, const perception::RelatednessTable& table) {
   nlohmann::json j;
   j["frames"] = frames;
   j["split"] = split;
@@ -231,7 +230,6 @@ nlohmann::json statsJson(const Stats& st, int frames, const std::string& split,
   j["vlm"] = vlm;
   return j;
 }
-
 
 }  // namespace
 

@@ -181,9 +181,13 @@ struct Wing {
 Wing layWing(const std::vector<PlanRoom>& band, PlanRoom hall, int corridor, double depth_m,
              const HousePriors& priors) {
   const int depth = toCm(depth_m);
+  // A room no narrower than its type allows, nor (where the profile says) so narrow against the
+  // band's depth that the plan would be rejected as too elongated.
+  const int min_width =
+      priors.program.band_max_aspect > 0.0 ? toCm(depth_m / priors.program.band_max_aspect) : 0;
   auto width_of = [&](const PlanRoom& r) {
     const double min_side = priors.room_types.at(r.type).min_side_m;
-    return std::max(toCm(r.target_area_m2 / depth_m), toCm(min_side));
+    return std::max({toCm(r.target_area_m2 / depth_m), toCm(min_side), min_width});
   };
   // Split the ordered band rooms into south and north rows of balanced length.
   int total_w = 0;

@@ -138,6 +138,11 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     if (pg.max_corridors < 1 || pg.max_corridors > 3)
       rd.fail("program.max_corridors", "expected 1, 2 or 3");
   }
+  if (program["band_max_aspect"]) {
+    pg.band_max_aspect = rd.number(program["band_max_aspect"], "program.band_max_aspect");
+    if (pg.band_max_aspect != 0.0 && pg.band_max_aspect < 1.0)
+      rd.fail("program.band_max_aspect", "expected 0 (off) or a ratio >= 1");
+  }
   if (program["kitchen_public_p"]) {
     pg.kitchen_public_p = rd.number(program["kitchen_public_p"], "program.kitchen_public_p");
     if (pg.kitchen_public_p < 0.0 || pg.kitchen_public_p > 1.0)

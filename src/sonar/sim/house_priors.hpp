@@ -67,6 +67,9 @@ struct ProgramPrior {
   /// many rooms (rounded up), at most max_corridors, each with its own hallway.
   int rooms_per_corridor = 0;
   int max_corridors = 1;
+  /// > 0: a room in a corridor band is at least band depth / this wide, so small rooms (a
+  /// toilet, a closet) are not drawn as strips the plan check rejects. 0: off (default profile).
+  double band_max_aspect = 0.0;
   /// Room types laid out in the public block at one end of the corridors; the kitchen joins
   /// them with probability kitchen_public_p.
   std::vector<RoomType> public_rooms{RoomType::kLivingRoom, RoomType::kDiningRoom};
