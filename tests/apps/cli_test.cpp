@@ -155,6 +155,38 @@ TEST(Cli, DatasetMakeValAndValMini) {
             "train_hard, dev_hard, got 'test'\n");
 }
 
+// The hard benchmark's command contract: val_hard_mini is written where the checks look, and
+// its evaluations use the realistic detector and the mp3d relatedness unless told otherwise.
+TEST(Cli, HardSplitDatasetAndItsDefaultPerception) {
+  const std::string dir = ::testing::TempDir() + "/cli_hard";
+  const CliRun make = run("dataset make --split val_hard_mini --out " + dir);
+  ASSERT_EQ(make.status, 0) << make.err;
+  EXPECT_NE(make.out.find(": 220 episodes in 11 houses"), std::string::npos) << make.out;
+  EXPECT_TRUE(fs::exists(dir + "/scenes/house_4001.json"));
+  const CliRun info = run("scene info " + dir + "/scenes/house_4001.json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  const double navigable = nlohmann::json::parse(info.out)["navigable_area_m2"].get<double>();
+  EXPECT_GE(navigable, 120.0);
+  EXPECT_LE(navigable, 450.0);
+  const std::string dataset = dir + "/val_hard_mini.json.gz";
+  const CliRun stats = run("dataset stats " + dataset);
+  ASSERT_EQ(stats.status, 0) << stats.err;
+  EXPECT_EQ(nlohmann::json::parse(stats.out)["episodes"], 220);
+
+  auto agent_config = [&](const std::string& flags, const std::string& out) {
+    const CliRun ev = run("eval --dataset " + dataset + " --agent frontier --episodes 1 " +
+                          "--max-steps 3 --no-progress --video none " + flags + " --out " + out);
+    EXPECT_EQ(ev.status, 0) << ev.err;
+    return nlohmann::json::parse(fileText(out + "/run.json"))["agent_config"];
+  };
+  const auto realistic = agent_config("", dir + "/run_default");
+  EXPECT_EQ(realistic["detector"], "realistic");
+  EXPECT_EQ(realistic["profile"], "mp3d");
+  EXPECT_EQ(agent_config("--detector clean", dir + "/run_clean")["detector"], "clean");
+  const CliRun bad = run("dataset stats " + dir + "/missing.json.gz");
+  EXPECT_EQ(bad.status, 2);
+}
+
 TEST(Cli, EvalKilledMidwayThenResumedGivesTheSameSummary) {
   const std::string dir = ::testing::TempDir() + "/cli_kill";
   ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
