@@ -19,55 +19,56 @@ namespace sonar::eval {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The fixed splits (splitSpec's doc comment says what each is for).
+struct SplitRow {
+  const char* name;
+  std::uint64_t first_seed, last_seed;
+  int episodes_per_house;
+  std::uint64_t episode_stream;
+  int keep_first;
+  bool hard;  // mp3d houses, realistic perception
+};
+constexpr SplitRow kSplits[] = {
+    {"val", 1001, 1011, 200, 7001, 0, false},
+    {"val_mini", 1001, 1011, 200, 7001, 20, false},
+    {"train", 1, 100, 20, 7002, 0, false},
+    {"dev", 1, 11, 20, 7003, 0, false},
+    {"val_hard", 4001, 4011, 200, 7101, 0, true},
+    {"val_hard_mini", 4001, 4011, 200, 7101, 20, true},
+    {"train_hard", 3001, 3100, 20, 7102, 0, true},
+    {"dev_hard", 3001, 3011, 20, 7103, 0, true},
+};
+
+}  // namespace
+
 SplitSpec splitSpec(const std::string& name) {
-  SplitSpec s;
-  s.name = name;
-  auto seeds = [](std::uint64_t first, std::uint64_t last) {
-    std::vector<std::uint64_t> v;
-    for (std::uint64_t x = first; x <= last; ++x) v.push_back(x);
-    return v;
-  };
-  if (name == "val" || name == "val_mini") {
-    s.house_seeds = seeds(1001, 1011);
-    s.episodes_per_house = 200;
-    s.episode_stream = 7001;
-    s.keep_first = name == "val_mini" ? 20 : 0;
-  } else if (name == "train") {
-    s.house_seeds = seeds(1, 100);
-    s.episodes_per_house = 20;
-    s.episode_stream = 7002;
-  } else if (name == "dev") {
-    s.house_seeds = seeds(1, 11);
-    s.episodes_per_house = 20;
-    s.episode_stream = 7003;
-  } else if (name == "val_hard" || name == "val_hard_mini") {
-    s.house_seeds = seeds(4001, 4011);
-    s.episodes_per_house = 200;
-    s.episode_stream = 7101;
-    s.keep_first = name == "val_hard_mini" ? 20 : 0;
-  } else if (name == "train_hard") {
-    s.house_seeds = seeds(3001, 3100);
-    s.episodes_per_house = 20;
-    s.episode_stream = 7102;
-  } else if (name == "dev_hard") {
-    s.house_seeds = seeds(3001, 3011);
-    s.episodes_per_house = 20;
-    s.episode_stream = 7103;
-  } else {
-    std::string names;
-    for (const auto& n : splitNames()) names += (names.empty() ? "" : ", ") + n;
-    throw core::InputError("--split", "", "expected one of " + names + ", got '" + name + "'");
+  for (const SplitRow& row : kSplits) {
+    if (name != row.name) continue;
+    SplitSpec s;
+    s.name = name;
+    for (std::uint64_t x = row.first_seed; x <= row.last_seed; ++x) s.house_seeds.push_back(x);
+    s.episodes_per_house = row.episodes_per_house;
+    s.episode_stream = row.episode_stream;
+    s.keep_first = row.keep_first;
+    if (row.hard) {
+      s.profile = "mp3d";
+      s.detector = "realistic";
+    }
+    return s;
   }
-  if (name.find("_hard") != std::string::npos) {
-    s.profile = "mp3d";
-    s.detector = "realistic";
-  }
-  return s;
+  std::string names;
+  for (const auto& n : splitNames()) names += (names.empty() ? "" : ", ") + n;
+  throw core::InputError("--split", "", "expected one of " + names + ", got '" + name + "'");
 }
 
 const std::vector<std::string>& splitNames() {
-  static const std::vector<std::string> kNames = {
-      "val", "val_mini", "train", "dev", "val_hard", "val_hard_mini", "train_hard", "dev_hard"};
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> names;
+    for (const SplitRow& row : kSplits) names.emplace_back(row.name);
+    return names;
+  }();
   return kNames;
 }
 
