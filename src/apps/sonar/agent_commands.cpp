@@ -174,8 +174,9 @@ void addAgentCommands(CLI::App& app, Action& action) {
       // Check every row's agent before running any.
       std::vector<eval::AgentFactory> factories;
       std::vector<nlohmann::json> configs;
-      const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       AgentOptions flags = o->agent_flags;
+      makeAgent(flags);  // bad flags fail before the dataset is read
+      const eval::EpisodeDataset ds = eval::loadDataset(o->dataset);
       applyDatasetDefaults(ds.info, flags);
       for (const auto& r : rows) {
         AgentOptions a = flags;

@@ -76,12 +76,14 @@ nlohmann::json runConfigJson(const AgentOptions& o, const policy::SonarAgentConf
 
 }  // namespace
 
-void applyDatasetDefaults(const nlohmann::json& info, AgentOptions& o) {
-  if (!info.is_object()) return;
+bool applyDatasetDefaults(const nlohmann::json& info, AgentOptions& o) {
+  if (!info.is_object()) return false;
+  const AgentOptions before = o;
   if (o.detector.empty() && info.contains("detector") && info["detector"].is_string())
     o.detector = info["detector"].get<std::string>();
   if (info.contains("profile") && info["profile"].is_string())
     o.profile = info["profile"].get<std::string>();
+  return o.detector != before.detector || o.profile != before.profile;
 }
 
 perception::RelatednessTable relatednessForProfile(const std::string& profile) {

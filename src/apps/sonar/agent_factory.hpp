@@ -58,7 +58,8 @@ struct AgentSetup {
 
 /// Fills what the options leave to the dataset: the detector preset (when --detector was not
 /// given) and the house profile, from the dataset's `info` (hard splits: realistic, mp3d).
-void applyDatasetDefaults(const nlohmann::json& dataset_info, AgentOptions& options);
+/// Returns whether it changed anything.
+bool applyDatasetDefaults(const nlohmann::json& dataset_info, AgentOptions& options);
 
 /// Checks the options (unknown agent or component, a bad checkpoint: core::InputError naming
 /// the flag or file) and sets the agent up, reading each settings file once.

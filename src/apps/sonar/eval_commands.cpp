@@ -145,12 +145,14 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.agent_name = eo->agent;
       config.disabled = splitList(eo->disable);
       applyRunFlags(eo->run, config);
-      const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
       AgentOptions agent = eo->agent_flags;
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
-      applyDatasetDefaults(ds.info, agent);
-      const AgentSetup setup = makeAgent(agent);
+      // Bad agent flags fail before the dataset is read; the dataset may then fill in the
+      // detector preset and house profile (hard splits), which needs the agent made again.
+      AgentSetup setup = makeAgent(agent);
+      const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
+      if (applyDatasetDefaults(ds.info, agent)) setup = makeAgent(agent);
       config.agent_config = setup.run_config;
       RecorderOptions recorder;
       recorder.mode = videoModeFromName(eo->video, "--video");
