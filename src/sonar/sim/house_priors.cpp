@@ -51,7 +51,7 @@ struct Reader {
     if (!type) fail(path, "unknown room type '" + name + "'");
     return *type;
   }
-  // An optional list of room types; `fallback` stays when the key is absent.
+  // An optional list of room types: `out` keeps its default when the key is absent.
   void roomTypes(const YAML::Node& parent, const std::string& key, const std::string& path,
                  std::vector<RoomType>& out) const {
     const YAML::Node node = parent[key];
