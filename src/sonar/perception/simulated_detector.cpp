@@ -36,6 +36,21 @@ int poisson(core::Rng& rng, double mean) {
   return k;
 }
 
+// Index of instance `id` (first seen with `label`) in `instances`, which it joins in order of
+// first appearance.
+template <class Entry>
+std::size_t instanceIndex(std::unordered_map<int, std::size_t>& index,
+                          std::vector<Entry>& instances, int id, int label) {
+  auto it = index.find(id);
+  if (it == index.end()) {
+    it = index.emplace(id, instances.size()).first;
+    instances.push_back({});
+    instances.back().id = id;
+    instances.back().label = label;
+  }
+  return it->second;
+}
+
 double clampConfidence(double c) { return std::clamp(c, 0.05, 0.99); }
 
 // Median of an instance's depths [m] (reorders them); 5 m, the far clip, when the frame has none.
@@ -231,14 +246,7 @@ DetectionResult SimulatedDetector::detect(const core::Observation& obs,
     for (int c = 0; c < w; ++c) {
       const int id = ids.at(r, c);
       if (id < 0) continue;
-      auto it = index.find(id);
-      if (it == index.end()) {
-        it = index.emplace(id, instances.size()).first;
-        instances.push_back({});
-        instances.back().id = id;
-        instances.back().label = labels.at(r, c);
-      }
-      Instance& in = instances[it->second];
+      Instance& in = instances[instanceIndex(index, instances, id, labels.at(r, c))];
       ++in.pixels;
       in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, c + 1),
                 std::max(in.box.y1, r + 1)};
@@ -364,14 +372,8 @@ std::vector<RealisticInstance> realisticInstances(const core::Observation& obs) 
       int end = c + 1;
       while (end < w && row[end] == id) ++end;
       if (id >= 0) {
-        auto it = index.find(id);
-        if (it == index.end()) {
-          it = index.emplace(id, instances.size()).first;
-          instances.push_back({});
-          instances.back().id = id;
-          instances.back().label = labels.at(r, c);
-        }
-        RealisticInstance& in = instances[it->second];
+        const std::size_t k = instanceIndex(index, instances, id, labels.at(r, c));
+        RealisticInstance& in = instances[k];
         in.pixels += end - c;
         in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, end),
                   std::max(in.box.y1, r + 1)};
@@ -379,7 +381,7 @@ std::vector<RealisticInstance> realisticInstances(const core::Observation& obs) 
           const float* d = &obs.depth.at(r, 0);
           in.depths.insert(in.depths.end(), d + c, d + end);
         }
-        runs.push_back({r, c, end, it->second});
+        runs.push_back({r, c, end, k});
       }
       c = end;
     }
