@@ -29,10 +29,7 @@ namespace sonar::apps {
 
 namespace fs = std::filesystem;
 
-perception::RelatednessTable defaultRelatedness() {
-  return perception::RelatednessTable::fromLabelGivenRoom(
-      sim::labelGivenRoomType(sim::defaultHousePriors()));
-}
+perception::RelatednessTable defaultRelatedness() { return relatednessForProfile("default"); }
 
 namespace {
 
