@@ -1,6 +1,11 @@
 add_library(sonar_policy
   dar_scorer.cpp
   navigation_map.cpp
+  phase_approach.cpp
+  phase_end_game.cpp
+  phase_explore.cpp
+  phase_recover.cpp
+  phase_verify.cpp
   random_agent.cpp
   sonar_agent.cpp
   target_locker.cpp)

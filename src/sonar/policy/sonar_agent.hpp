@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
@@ -80,9 +81,26 @@ struct SonarAgentConfig {
   double reject_radius_m = 0.75;       ///< Cells this close to a rejected lock never lock again.
 };
 
+/// The phases of an episode (docs/agent.md, "Phases"). Each step one of them chooses the action,
+/// asked in this order: a lock is approached, or verified from the closest point the map lets
+/// the body reach; else the agent looks around (the first steps) or explores; with nothing
+/// reachable left it recovers on the narrow-passage map, then plays the end game.
+enum class Phase {
+  kLookAround,  ///< The initial turn in place.
+  kApproach,    ///< Path to a locked target; STOP in range with the target in the frame.
+  kVerify,      ///< At the closest reachable point: face the lock until it shows or is rejected.
+  kExplore,     ///< Path to a frontier goal (DAR or nearest).
+  kRecover,     ///< Switching to the narrow-passage map (for the episode or for a lock).
+  kEndGame,     ///< Nothing left to explore: second chance, weaker evidence, then STOP.
+};
+inline constexpr int kNumPhases = 6;
+/// "look_around", "approach", "verify", "explore", "recover", "end_game".
+const char* phaseName(Phase phase);
+
 /// What the agent did in the last step, for panels, benchmarks and tests.
 struct StepTrace {
   core::Action action = core::Action::kStop;
+  Phase phase = Phase::kLookAround;  ///< The phase that chose the action.
   mapping::MapUpdateInfo map;
   DarWeights weights;
   bool locked = false;
@@ -110,7 +128,8 @@ struct FrontierChoice {
 /// fusion maps, target locking; without a lock, DAR chooses a frontier (re-chosen when reached,
 /// stale, unreachable or at an interval); A* on the inflated obstacle map gives a path whose
 /// 1 m waypoint the local planner follows. Sees only the observation's sensor fields; the
-/// ground-truth frame goes to the perception backends, which may be simulated.
+/// ground-truth frame goes to the perception backends, which may be simulated. decide() asks
+/// the phases (Phase) in order; each lives in its own file, phase_<name>.cpp, with its state.
 class SonarAgent : public Agent {
  public:
   /// `predictor` may be null only when the TPM is unused (TPM disabled, or the frontier mode).
@@ -141,29 +160,79 @@ class SonarAgent : public Agent {
     int best_cost_step = 0;
     DarWeights weights;  ///< The DAR weights it was chosen with.
   };
+  /// What every phase of a step reads: the observation, the pose and the path cost from the
+  /// agent to every cell of this step's planning map (nav_).
+  struct StepContext {
+    const core::Observation& obs;
+    const perception::DetectionResult& det;
+    core::Pose2 pose;
+    std::vector<float> reach;
+  };
+  /// The locked target and how its approach and verification stand (approach, verify).
+  struct LockState {
+    std::optional<TargetLock> target;
+    bool confirmed = false;  ///< Seen at the lock in some frame from within verify range.
+    bool seen_now = false;   ///< A detection of the target at the lock in this frame.
+    int misses = 0;          ///< In-view frames without it.
+    float best_cost = 0.0f;  ///< Smallest path cost to the lock's goal so far ...
+    int best_step = 0;       ///< ... and when.
+    int acquired_step = 0;
+    bool narrow = false;  ///< Approached on the narrow-passage map.
+  };
+  /// Exploration's goal and the goals given up (explore).
+  struct ExploreState {
+    std::optional<Goal> goal;
+    std::vector<Eigen::Vector2d> blacklist_m;
+  };
+  /// The end game (end_game).
+  struct EndGameState {
+    int no_frontier_steps = 0;
+    bool second_chance_used = false;
+  };
 
   core::Action decide(const core::Observation& obs, const perception::DetectionResult& det);
-  void updateLock(const core::Observation& obs, const perception::DetectionResult& det,
-                  const core::Pose2& pose);
-  void rejectLock(const char* why);
+  /// Marks `phase` as the one that chose `action`.
+  core::Action in(Phase phase, core::Action action);
+  core::Action stop(Phase phase, const std::string& reason);
+
+  // Lock tracking and verification (phase_verify.cpp).
+  /// Every step: finds or refines the lock, checks it against this frame, rejects a false one.
+  void trackLock(const StepContext& ctx);
   /// Takes `found` as the lock (a new one, or the current one moved or refined).
   void adoptLock(TargetLock found);
+  void rejectLock(const char* why);
+  /// At the closest point the map lets the body reach: STOP if the lock is in the frame, else
+  /// face it; nullopt when it was rejected.
+  std::optional<core::Action> verifyFromClosestPoint(const StepContext& ctx, double distance_m);
+
+  // Approach (phase_approach.cpp).
+  /// The action toward a locked target, or nullopt when the lock was rejected on the way.
+  std::optional<core::Action> approachLock(const StepContext& ctx);
+  std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
+
+  // Exploration (phase_explore.cpp).
+  /// The action toward a frontier goal, or nullopt when no frontier can be reached.
+  std::optional<core::Action> explore(const StepContext& ctx);
   bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
                       const DarWeights& weights);
   bool goalIsStale() const;
-  std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
-  /// The action toward a locked target, or nullopt when the lock was rejected on the way.
-  std::optional<core::Action> approachLock(const core::Observation& obs, const core::Pose2& pose,
-                                           const std::vector<float>& reach);
-  core::Action followPath(const core::Observation& obs, const core::Pose2& pose,
-                          const Eigen::Vector2d& goal_m, bool* failed);
-  core::Action stop(const std::string& reason);
-  const NavigationMapConfig& navigationConfig() const;
-  /// Planning in the narrow-passage mode: for the rest of the episode, or for the current lock.
-  bool narrow() const { return narrow_step_ >= 0 || narrow_lock_; }
+
+  // Recovery on the narrow-passage map (phase_recover.cpp).
+  /// With no frontier reachable on the usual map: the narrow-passage map from the next step, or
+  /// nullopt when it is already on (or disabled).
+  std::optional<core::Action> recoverOnNarrowMap();
   /// Before a lock is given up because the usual planning map lets the body nowhere near it:
   /// true if the lock now gets the narrow-passage map instead (its progress clock restarts).
   bool approachOnNarrowMap();
+  /// Planning in the narrow-passage mode: for the rest of the episode, or for the current lock.
+  bool narrow() const { return narrow_step_ >= 0 || lock_.narrow; }
+  const NavigationMapConfig& navigationConfig() const;
+
+  // End game (phase_end_game.cpp).
+  core::Action endGame(const StepContext& ctx);
+
+  core::Action followPath(const core::Observation& obs, const core::Pose2& pose,
+                          const Eigen::Vector2d& goal_m, bool* failed);
 
   SonarAgentConfig config_;
   std::unique_ptr<perception::Detector> detector_;
@@ -184,27 +253,18 @@ class SonarAgent : public Agent {
   perception::DetectionResult last_detection_;
   NavigationMap nav_;
   std::vector<Eigen::Vector2d> visited_m_;
-  std::optional<Goal> goal_;
-  std::vector<Eigen::Vector2d> blacklist_m_;
-  std::optional<TargetLock> lock_;
-  bool lock_confirmed_ = false;
-  bool lock_seen_now_ = false;  // a detection of the target at the lock in this frame
-  int lock_misses_ = 0;
-  float lock_best_cost_ = 0.0f;  // smallest path cost to the lock's goal so far
-  int lock_best_step_ = 0;
-  int lock_step_ = 0;                   // when the current lock was acquired
+  LockState lock_;
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
-  int no_frontier_steps_ = 0;
-  bool second_chance_used_ = false;
-  int narrow_step_ = -1;      // when the narrow-passage mode was switched on; -1: not (yet)
-  bool narrow_lock_ = false;  // the current lock is approached on the narrow-passage map
-  std::vector<core::Action> spin_;
+  ExploreState explore_;
+  int narrow_step_ = -1;  // when the narrow-passage mode was switched on; -1: not (yet)
+  EndGameState end_;
 
   // Episode statistics (episodeInfo()).
   int locks_ = 0, endgame_locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0,
       blacklisted_ = 0;
   int first_lock_step_ = -1, perception_failures_ = 0, narrow_lock_approaches_ = 0;
   double sci_sum_ = 0.0;
+  std::array<int, kNumPhases> phase_steps_{};
   std::map<std::string, int> reject_reasons_;
   std::string stop_reason_;
 };

@@ -1,0 +1,80 @@
+// The approach phase: a path to the nearest reachable point of the explored area to the lock,
+// STOP in range while the target is in the frame; the lock is given up when it cannot be
+// reached, makes no progress or takes too long.
+
+#include <cmath>
+#include <limits>
+
+#include "sonar/policy/sonar_agent.hpp"
+#include "sonar/policy/sonar_agent_detail.hpp"
+
+namespace sonar::policy {
+
+using detail::Clock;
+using detail::msSince;
+
+std::optional<Eigen::Vector2d> SonarAgent::lockGoal(const std::vector<float>& reach) const {
+  // Paper §3.4.6: the nearest navigable point of the explored area to the lock centre.
+  const auto& g = nav_.grid.geometry;
+  const core::CellIndex c = nav_.cell(lock_.target->centre_m);
+  const int radius = static_cast<int>(std::ceil(3.0 / g.resolution()));
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector2d> goal;
+  for (int r = c.row - radius; r <= c.row + radius; ++r) {
+    for (int col = c.col - radius; col <= c.col + radius; ++col) {
+      const core::CellIndex n{r, col};
+      if (!g.contains(n) || !nav_.explored(r, col) || nav_.grid.blocked(n)) continue;
+      if (!(reach[g.linear(n)] < std::numeric_limits<float>::infinity())) continue;
+      const double d = (g.position(n) - lock_.target->centre_m).norm();
+      if (d < best) {
+        best = d;
+        goal = g.position(n);
+      }
+    }
+  }
+  return goal;
+}
+
+std::optional<core::Action> SonarAgent::approachLock(const StepContext& ctx) {
+  const core::Pose2& pose = ctx.pose;
+  const double distance = detail::nearestDistance(pose.position_m, lock_.target->cells_m);
+  // Stop in range only while the target is in this very frame: then it is visible from here,
+  // which is what makes a position a view point (close to a low or high object it is not).
+  if (distance <= config_.stop_distance_m && lock_.seen_now)
+    return stop(Phase::kApproach, "target_reached");
+  const auto goal = lockGoal(ctx.reach);
+  if (!goal) {
+    // The map is rebuilt next step.
+    if (approachOnNarrowMap()) return in(Phase::kRecover, core::Action::kTurnLeft);
+    rejectLock("no reachable point near the lock");
+    return std::nullopt;
+  }
+  // Progress is measured along the path (a detour may first lead away from the object).
+  const float cost = ctx.reach[nav_.grid.geometry.linear(nav_.cell(*goal))];
+  if (cost < lock_.best_cost - 1.0f) {
+    lock_.best_cost = cost;
+    lock_.best_step = step_;
+  }
+  if (step_ - lock_.best_step >= config_.no_progress_steps) {
+    rejectLock("no progress toward the lock");
+    return std::nullopt;
+  }
+  if (step_ - lock_.acquired_step >= config_.max_approach_steps) {
+    rejectLock("approach took too long");
+    return std::nullopt;
+  }
+  trace_.goal_m = *goal;
+  if ((*goal - pose.position_m).norm() <= 1.5 * nav_.grid.geometry.resolution())
+    return verifyFromClosestPoint(ctx, distance);
+  bool failed = false;
+  const auto t0 = Clock::now();
+  const core::Action a = followPath(ctx.obs, pose, *goal, &failed);
+  trace_.planning_ms += msSince(t0);
+  if (failed) {
+    rejectLock("no path to the lock");
+    return std::nullopt;
+  }
+  return in(Phase::kApproach, a);
+}
+
+}  // namespace sonar::policy

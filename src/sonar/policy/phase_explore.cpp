@@ -1,0 +1,149 @@
+// The explore phase: a frontier goal (DAR's arg max, or the nearest for the frontier baseline),
+// re-chosen when reached, stale, not approached for a while or at an interval, and followed
+// along the A* path; goals that cannot be reached are blacklisted.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sonar/policy/sonar_agent.hpp"
+#include "sonar/policy/sonar_agent_detail.hpp"
+#include "sonar/prediction/target_prediction_module.hpp"
+
+namespace sonar::policy {
+
+using detail::Clock;
+using detail::msSince;
+
+bool SonarAgent::goalIsStale() const {
+  const auto& m = builder_.maps();
+  const core::GridGeometry& g = m.geometry;
+  const core::CellIndex c = g.index(explore_.goal->position_m);
+  const int radius = static_cast<int>(std::ceil(config_.still_frontier_m / g.resolution()));
+  for (int r = c.row - radius; r <= c.row + radius; ++r) {
+    for (int col = c.col - radius; col <= c.col + radius; ++col) {
+      if (g.contains({r, col}) && m.frontier(r, col)) return false;
+    }
+  }
+  return true;
+}
+
+bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
+                                const DarWeights& weights) {
+  const auto& maps = builder_.maps();
+  const core::GridGeometry& g = maps.geometry;
+  std::vector<core::CellIndex> candidates;
+  std::vector<float> cost;
+  for (const mapping::Frontier& f : builder_.frontiers()) {
+    for (const core::CellIndex& c : f.cells) {
+      const Eigen::Vector2d p = g.position(c);
+      if ((p - pose.position_m).norm() <= config_.goal_reached_m) continue;
+      const core::CellIndex n = nav_.cell(p);
+      if (!nav_.grid.geometry.contains(n)) continue;
+      const float d = reach[nav_.grid.geometry.linear(n)];
+      if (!(d < std::numeric_limits<float>::infinity())) continue;
+      if (detail::nearestDistance(p, explore_.blacklist_m) <= config_.blacklist_radius_m) continue;
+      candidates.push_back(c);
+      cost.push_back(d);
+    }
+  }
+  if (candidates.empty()) {
+    explore_.goal.reset();
+    return false;
+  }
+  int best = 0;
+  if (config_.exploration == Exploration::kNearestFrontier) {
+    best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  } else {
+    auto t0 = Clock::now();
+    std::vector<Eigen::Vector2d> predicted;
+    if (config_.components.tpm)
+      predicted.push_back(predictor_->predictTarget(maps, pose.position_m, target_));
+    trace_.tpm_ms = msSince(t0);
+    t0 = Clock::now();
+    const auto [lo, hi] = builder_.touchedBounds();
+    const mapping::FusionMaps::FloatLayer value =
+        config_.components.vm ? builder_.smoothedValue()
+                              : mapping::FusionMaps::FloatLayer::Zero(g.rows(), g.cols());
+    last_choice_ = {};
+    last_choice_.step = step_;
+    last_choice_.weights = weights;
+    last_choice_.sci = trace_.map.sci;
+    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights);
+    // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path.
+    for (int i = 1; i < static_cast<int>(candidates.size()); ++i) {
+      const double a = last_choice_.scores[i].dar, b = last_choice_.scores[best].dar;
+      if (a > b + 1e-9 || (std::abs(a - b) <= 1e-9 && cost[i] < cost[best])) best = i;
+    }
+    last_choice_.predicted_m = std::move(predicted);
+    last_choice_.chosen = best;
+    trace_.dar_ms = msSince(t0);
+  }
+  Goal goal;
+  goal.position_m = g.position(candidates[best]);
+  goal.chosen_step = step_;
+  goal.best_cost = cost[best];
+  goal.best_cost_step = step_;
+  goal.weights = weights;
+  // The same goal again (the interval re-choice keeps landing there): its progress clock and
+  // failures carry over, or an agent that cannot get closer would never give it up.
+  std::optional<Goal>& current = explore_.goal;
+  if (current && (current->position_m - goal.position_m).norm() <= config_.blacklist_radius_m) {
+    goal.best_cost = std::min(goal.best_cost, current->best_cost);
+    goal.best_cost_step = current->best_cost_step;
+    goal.failures = current->failures;
+  }
+  current = goal;
+  ++frontier_choices_;
+  return true;
+}
+
+std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
+  const core::Pose2& pose = ctx.pose;
+  std::optional<Goal>& goal = explore_.goal;
+  auto t0 = Clock::now();
+  bool rechoose = !goal.has_value();
+  DarWeights weights = trace_.weights;
+  if (goal) {
+    const core::CellIndex gc = nav_.cell(goal->position_m);
+    const float d = nav_.grid.geometry.contains(gc) ? ctx.reach[nav_.grid.geometry.linear(gc)]
+                                                    : std::numeric_limits<float>::infinity();
+    if (d < goal->best_cost - 1.0f) {
+      goal->best_cost = d;
+      goal->best_cost_step = step_;
+    }
+    const bool no_progress = step_ - goal->best_cost_step >= config_.no_progress_steps;
+    if (no_progress) {
+      explore_.blacklist_m.push_back(goal->position_m);
+      ++blacklisted_;
+    }
+    const bool done = no_progress ||
+                      (goal->position_m - pose.position_m).norm() <= config_.goal_reached_m ||
+                      goalIsStale();
+    rechoose = done || step_ - goal->chosen_step >= config_.rechoose_interval_steps;
+    if (!done && config_.rechoose_keeps_weights) weights = goal->weights;
+  }
+  trace_.planning_ms += msSince(t0);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (rechoose && !chooseFrontier(pose, ctx.reach, weights)) break;
+    rechoose = true;
+    weights = trace_.weights;  // a goal that cannot be planned to is replaced from this frame
+    trace_.goal_m = goal->position_m;
+    bool failed = false;
+    t0 = Clock::now();
+    const core::Action a = followPath(ctx.obs, pose, goal->position_m, &failed);
+    trace_.planning_ms += msSince(t0);
+    if (!failed) {
+      end_.no_frontier_steps = 0;
+      return in(Phase::kExplore, a);
+    }
+    if (++goal->failures >= config_.goal_failures_to_blacklist) {
+      explore_.blacklist_m.push_back(goal->position_m);
+      ++blacklisted_;
+    }
+  }
+  goal.reset();
+  return std::nullopt;
+}
+
+}  // namespace sonar::policy

@@ -1,0 +1,116 @@
+// The verify phase: every step the lock is found or refined and checked against the frame; at the
+// closest point the map lets the body reach, the agent faces the lock until it shows or is
+// rejected.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sonar/policy/sonar_agent.hpp"
+#include "sonar/policy/sonar_agent_detail.hpp"
+
+namespace sonar::policy {
+
+using detail::bearingTo;
+
+void SonarAgent::rejectLock(const char* why) {
+  ++reject_reasons_[why];
+  const core::GridGeometry& g = builder_.maps().geometry;
+  const int radius = static_cast<int>(std::ceil(config_.reject_radius_m / g.resolution()));
+  const core::CellIndex c = g.index(lock_.target->centre_m);
+  for (int r = c.row - radius; r <= c.row + radius; ++r) {
+    for (int col = c.col - radius; col <= c.col + radius; ++col) {
+      if (!g.contains({r, col})) continue;
+      if ((g.position({r, col}) - lock_.target->centre_m).norm() <= config_.reject_radius_m)
+        rejected_[g.linear({r, col})] = 1;
+    }
+  }
+  ++false_locks_;
+  lock_.target.reset();
+  lock_.narrow = false;
+  lock_.confirmed = false;
+  lock_.misses = 0;
+  explore_.goal.reset();
+}
+
+void SonarAgent::adoptLock(TargetLock found) {
+  const bool moved = !lock_.target || (found.centre_m - lock_.target->centre_m).norm() > 1.0;
+  if (!lock_.target) {
+    ++locks_;
+    lock_.acquired_step = step_;
+    if (first_lock_step_ < 0) first_lock_step_ = step_;
+    explore_.goal.reset();
+  }
+  if (moved) {
+    lock_.narrow = false;
+    lock_.confirmed = false;
+    lock_.misses = 0;
+    lock_.best_cost = std::numeric_limits<float>::infinity();
+    lock_.best_step = step_;
+  }
+  lock_.target = std::move(found);
+}
+
+void SonarAgent::trackLock(const StepContext& ctx) {
+  lock_.seen_now = false;
+  const auto [lo, hi] = builder_.touchedBounds();
+  if (auto found = locker_.find(builder_.maps(), target_, lo, hi, rejected_))
+    adoptLock(std::move(*found));
+  if (!lock_.target) return;
+
+  // Near the lock, the target must show up in the frame where the lock is.
+  const core::Pose2& pose = ctx.pose;
+  const double distance = (lock_.target->centre_m - pose.position_m).norm();
+  if (distance > config_.verify_distance_m) return;
+  const auto k = core::CameraIntrinsics::fromConfig(config_.map.camera);
+  const double bearing = bearingTo(pose, lock_.target->centre_m);
+  const double tolerance = core::degToRad(config_.verify_bearing_deg);
+  for (const core::Detection& d : ctx.det.detections) {
+    if (d.label != target_ || d.confidence < config_.verify_confidence) continue;
+    // Bearings of the box edges (left of the image centre is positive).
+    const double left = std::atan((k.cx - d.box.x0) / k.fx);
+    const double right = std::atan((k.cx - d.box.x1) / k.fx);
+    if (bearing <= left + tolerance && bearing >= right - tolerance) {
+      lock_.confirmed = true;
+      lock_.seen_now = true;
+      lock_.misses = 0;
+      return;
+    }
+  }
+  if (lock_.confirmed || distance < config_.verify_min_distance_m) return;
+  const double half_fov = 0.5 * core::degToRad(config_.map.camera.hfov_deg) - tolerance / 2;
+  const core::Observation& obs = ctx.obs;
+  if (std::abs(bearing) > half_fov || obs.depth.empty()) return;
+  // Counts as a miss only if the line of sight to the lock is open: the depth column toward
+  // it reaches at least as far as the lock (less a margin).
+  const int col =
+      std::clamp(static_cast<int>(k.cx - k.fx * std::tan(bearing)), 0, obs.depth.width - 1);
+  float reach = 0.0f;
+  for (int row = 0; row < obs.depth.height; row += 4)
+    reach = std::max(reach, obs.depth.at(row, col));
+  if (reach + 0.3 < distance * std::cos(bearing)) return;
+  if (++lock_.misses >= config_.false_lock_misses) rejectLock("not seen when approached");
+}
+
+std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext& ctx,
+                                                               double distance_m) {
+  // As close as the map lets the body get: stop on a lock in view if that is near enough to be
+  // a view point, else face the lock so that the frame decides.
+  const double bearing = bearingTo(ctx.pose, lock_.target->centre_m);
+  const core::Action face = bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
+  if (distance_m > config_.closest_point_max_distance_m) {
+    if (approachOnNarrowMap()) return in(Phase::kRecover, face);  // the finer map, next step
+    rejectLock("no navigable point near enough");
+    return std::nullopt;
+  }
+  if (lock_.seen_now) return stop(Phase::kVerify, "closest_reachable_point");
+  if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) &&
+      ++lock_.misses >= config_.false_lock_misses) {
+    // Facing it from here and not seeing it: no view point here, or no object.
+    rejectLock("not visible from the closest point");
+    return std::nullopt;
+  }
+  return in(Phase::kVerify, face);
+}
+
+}  // namespace sonar::policy
