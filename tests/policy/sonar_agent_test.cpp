@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "policy/agent_test_util.hpp"
 #include "sim/test_worlds.hpp"
 #include "sonar/core/categories.hpp"
 #include "sonar/perception/simulated_detector.hpp"
@@ -22,65 +23,10 @@
 namespace sonar::policy {
 namespace {
 
-std::unique_ptr<SonarAgent> makeAgent(const SonarAgentConfig& config) {
-  auto tpm = std::make_shared<prediction::TargetPredictor>(
-      std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt", 1);
-  return std::make_unique<SonarAgent>(
-      config,
-      std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("default")),
-      std::make_unique<perception::SimulatedVlm>(perception::RelatednessTable::fromLabelGivenRoom(
-          sim::labelGivenRoomType(sim::defaultHousePriors()))),
-      tpm);
-}
-
-struct Outcome {
-  bool stopped = false;
-  int steps = 0;
-  double view_point_distance_m = 1e9;
-};
-
-/// Called after each of the agent's steps with the step's index.
-using StepObserver = std::function<void(int step)>;
-
-/// Runs the agent in `scene` from `start` until STOP or `max_steps`; the distance is to the
-/// nearest view point of the scene's goal objects of `category` (the success criterion).
-Outcome run(SonarAgent& agent, const sim::Scene& scene, const core::Pose2& start,
-            const std::string& category, int max_steps, std::uint64_t seed = 7,
-            const StepObserver& observe = {}) {
-  sim::Simulator sim({});
-  const int goal = *core::labelId(category);
-  const auto shared = std::make_shared<const sim::Scene>(scene);
-  const core::Observation* obs = &sim.reset(shared, start, goal);
-  agent.reset(goal, seed);
-  Outcome out;
-  for (; out.steps < max_steps; ++out.steps) {
-    const core::Action a = agent.act(*obs);
-    if (observe) observe(out.steps);
-    obs = &sim.step(a);
-    if (a == core::Action::kStop) {
-      out.stopped = true;
-      break;
-    }
-  }
-  const sim::NavGrid grid = sim::buildNavGrid(scene, {});
-  const sim::VisibilityOracle oracle(scene);
-  for (const auto& o : scene.objects) {
-    if (o.category != category) continue;
-    for (const auto& v : sim::objectViewPoints(o, grid, oracle, {})) {
-      out.view_point_distance_m =
-          std::min(out.view_point_distance_m, (v - sim.pose().position_m).norm());
-    }
-  }
-  return out;
-}
-
-/// An 8 m x 5 m bathroom with a toilet against the far wall, in view from x = 1 m.
-sim::Scene bathroomWithToilet() {
-  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "toilet", {7.2, 2.5, 0.25}, {0.7, 0.45, 0.5}));
-  return room;
-}
+using test::bathroomWithToilet;
+using test::makeAgent;
+using test::Outcome;
+using test::run;
 
 TEST(SonarAgent, WalksToAVisibleObjectAndStopsAtAViewPoint) {
   const sim::Scene room = bathroomWithToilet();
@@ -155,6 +101,9 @@ TEST(SonarAgent, SqueezesThroughAGapTheUsualPlanningMapCloses) {
   EXPECT_GT(r.without.view_point_distance_m, 2.0);
   EXPECT_GE(r.with_info["narrow_passage_step"].get<int>(), 0);
   EXPECT_EQ(r.with_info["narrow_lock_approaches"].get<int>(), 0);
+  // The recover phase took the one step that switched the map; without it there is none.
+  EXPECT_EQ(r.with_info["phase_steps"]["recover"].get<int>(), 1);
+  EXPECT_EQ(r.without_info["phase_steps"]["recover"].get<int>(), 0);
   EXPECT_TRUE(r.with.stopped);
   EXPECT_LE(r.with.view_point_distance_m, 0.1);
 }
@@ -171,6 +120,7 @@ TEST(SonarAgent, ApproachesALockOnTheNarrowPassageMapWhenTheUsualOneCannotGetNea
   EXPECT_GT(r.without.view_point_distance_m, 0.1);
   EXPECT_EQ(r.with_info["narrow_lock_approaches"].get<int>(), 1);
   EXPECT_LT(r.with_info["narrow_passage_step"].get<int>(), 0);  // not for the episode
+  EXPECT_EQ(r.with_info["phase_steps"]["recover"].get<int>(), 1);  // the lock's switch
   EXPECT_TRUE(r.with.stopped);
   EXPECT_LE(r.with.view_point_distance_m, 0.1);
 }

@@ -1,0 +1,172 @@
+// The SONAR agent's episode phases (Phase), each in a room built to need it.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "policy/agent_test_util.hpp"
+#include "sim/test_worlds.hpp"
+#include "sonar/core/categories.hpp"
+#include "sonar/perception/simulated_detector.hpp"
+#include "sonar/policy/sonar_agent.hpp"
+
+namespace sonar::policy {
+namespace {
+
+using test::makeAgent;
+using test::Outcome;
+using test::run;
+
+struct PhaseLog {
+  Outcome outcome;
+  std::vector<Phase> phases;  // per step
+  nlohmann::json info;
+};
+
+PhaseLog runLogged(SonarAgent& agent, const sim::Scene& room, const core::Pose2& start,
+                   const std::string& category, int max_steps) {
+  PhaseLog log;
+  log.outcome = run(agent, room, start, category, max_steps, 7,
+                    [&](int) { log.phases.push_back(agent.lastStep().phase); });
+  log.info = agent.episodeInfo();
+  return log;
+}
+
+int count(const std::vector<Phase>& phases, Phase p) {
+  return static_cast<int>(std::count(phases.begin(), phases.end(), p));
+}
+
+/// The phase steps of agent_info add up to the episode and match the per-step trace.
+void expectPhaseStepsMatch(const PhaseLog& log) {
+  int total = 0;
+  for (int p = 0; p < kNumPhases; ++p) {
+    const Phase phase = static_cast<Phase>(p);
+    EXPECT_EQ(log.info["phase_steps"][phaseName(phase)].get<int>(), count(log.phases, phase))
+        << phaseName(phase);
+    total += log.info["phase_steps"][phaseName(phase)].get<int>();
+  }
+  EXPECT_EQ(total, static_cast<int>(log.phases.size()));
+}
+
+/// An empty 14 m x 4 m room (no toilet in it), too long to see all of from one end.
+sim::Scene emptyRoom() {
+  sim::Scene room = sim::test::boxRoom(14.0, 4.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  return room;
+}
+
+TEST(AgentPhases, WithoutTheTargetItLooksAroundExploresRecoversOnceAndEndsTheGame) {
+  // The clean detector: no false toilet for the end game to try.
+  SonarAgentConfig config;
+  auto agent = makeAgent(
+      config, std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("clean")));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const PhaseLog log = runLogged(*agent, emptyRoom(), start, "toilet", 400);
+  ASSERT_TRUE(log.outcome.stopped);
+  ASSERT_GT(log.phases.size(), static_cast<std::size_t>(config.initial_spin_turns));
+  for (int i = 0; i < config.initial_spin_turns; ++i) EXPECT_EQ(log.phases[i], Phase::kLookAround);
+  EXPECT_GE(count(log.phases, Phase::kExplore), 1);
+  EXPECT_GE(log.info["frontier_choices"].get<int>(), 1);
+  // Nothing reachable left: one step switches to the narrow-passage map, then the end game turns
+  // in place for its patience and stops.
+  EXPECT_EQ(count(log.phases, Phase::kRecover), 1);
+  EXPECT_EQ(count(log.phases, Phase::kEndGame), config.no_frontier_patience_steps + 1);
+  EXPECT_EQ(log.phases.back(), Phase::kEndGame);
+  EXPECT_EQ(log.info["stop_reason"], "no_frontier");
+  EXPECT_EQ(count(log.phases, Phase::kApproach) + count(log.phases, Phase::kVerify), 0);
+  // The phases come in that order: no exploring after the end game began.
+  const auto first_end = std::find(log.phases.begin(), log.phases.end(), Phase::kEndGame);
+  EXPECT_EQ(std::find(first_end, log.phases.end(), Phase::kExplore), log.phases.end());
+  expectPhaseStepsMatch(log);
+}
+
+TEST(AgentPhases, ApproachStopsInRangeWithTheTargetInTheFrame) {
+  auto agent = makeAgent({});
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const PhaseLog log = runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
+  ASSERT_TRUE(log.outcome.stopped);
+  EXPECT_EQ(log.phases.back(), Phase::kApproach);
+  EXPECT_EQ(log.info["stop_reason"], "target_reached");
+  EXPECT_GE(count(log.phases, Phase::kApproach), 10);  // ~6 m of walking
+  EXPECT_EQ(count(log.phases, Phase::kVerify), 0);
+  EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+  expectPhaseStepsMatch(log);
+}
+
+TEST(AgentPhases, VerifyStopsAtTheClosestReachablePointOnceTheTargetIsInTheFrame) {
+  // With no stop range the approach always ends at the closest point the map lets the body
+  // reach; from there the verify phase faces the lock and stops when the frame shows it.
+  SonarAgentConfig config;
+  config.stop_distance_m = 0.0;
+  auto agent = makeAgent(config);
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const PhaseLog log = runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
+  ASSERT_TRUE(log.outcome.stopped);
+  EXPECT_EQ(log.phases.back(), Phase::kVerify);
+  EXPECT_EQ(log.info["stop_reason"], "closest_reachable_point");
+  EXPECT_GE(count(log.phases, Phase::kApproach), 10);
+  EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+  expectPhaseStepsMatch(log);
+}
+
+/// Simulated for this test: the clean detector, except that for the first `frames` frames it
+/// reports every cabinet as a confident toilet (a hallucination that a nearer look undoes).
+class HallucinatingDetector : public perception::Detector {
+ public:
+  explicit HallucinatingDetector(int frames)
+      : inner_(perception::detectorPreset("clean")), frames_(frames) {}
+  void reset(std::uint64_t seed) override {
+    inner_.reset(seed);
+    frame_ = 0;
+  }
+  perception::DetectionResult detect(const core::Observation& obs,
+                                     const std::vector<int>& prompts) override {
+    perception::DetectionResult r = inner_.detect(obs, prompts);
+    if (frame_++ < frames_) {
+      for (core::Detection& d : r.detections) {
+        if (d.label != *core::labelId("cabinet")) continue;
+        d.label = *core::labelId("toilet");
+        d.confidence = 0.95;
+      }
+    }
+    return r;
+  }
+  std::string name() const override { return "hallucinating"; }
+
+ private:
+  perception::SimulatedDetector inner_;
+  int frames_ = 0, frame_ = 0;
+};
+
+TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
+  // A cabinet at the far wall is seen as a toilet during the look-around only.
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  auto agent = makeAgent({}, std::make_unique<HallucinatingDetector>(12));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.5};
+  const PhaseLog log = runLogged(*agent, room, start, "toilet", 400);
+  EXPECT_GE(log.info["locks"].get<int>(), 1);
+  EXPECT_GE(log.info["false_locks"].get<int>(), 1);
+  const auto& reasons = log.info["lock_rejections"];
+  EXPECT_GE(reasons.value("not seen when approached", 0) +
+                reasons.value("not visible from the closest point", 0),
+            1)
+      << reasons.dump();
+  EXPECT_NE(log.info["stop_reason"], "target_reached");
+  EXPECT_NE(log.info["stop_reason"], "closest_reachable_point");
+  // Locked during the look-around (a lock goes before it), approached, then faced from the
+  // closest point until the frames had shown no toilet often enough.
+  EXPECT_GE(count(log.phases, Phase::kApproach), 1);
+  EXPECT_GE(count(log.phases, Phase::kVerify), 1);
+  expectPhaseStepsMatch(log);
+}
+
+}  // namespace
+}  // namespace sonar::policy
