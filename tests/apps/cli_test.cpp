@@ -389,7 +389,20 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
                 .status,
             0);
   std::ifstream frontier_summary(dir + "/fr/summary.json");
-  EXPECT_FALSE(nlohmann::json::parse(frontier_summary)["agent_config"].contains("tpm_checkpoint"));
+  const nlohmann::json frontier_config = nlohmann::json::parse(frontier_summary)["agent_config"];
+  EXPECT_FALSE(frontier_config.contains("tpm_checkpoint"));
+  EXPECT_FALSE(frontier_config.contains("targeting"));  // recorded only for fbe
+  ASSERT_EQ(run("eval --dataset " + ds + " --agent fbe --episodes 1 --max-steps 5 --no-progress --out " +
+                dir + "/fbe")
+                .status,
+            0);
+  std::ifstream fbe_summary(dir + "/fbe/summary.json");
+  const nlohmann::json fbe = nlohmann::json::parse(fbe_summary);
+  EXPECT_EQ(fbe["agent_config"]["targeting"], "first_detection");
+  EXPECT_EQ(fbe["agent_config"]["exploration"], "nearest_frontier");
+  EXPECT_FALSE(fbe["agent_config"].contains("tpm_checkpoint"));
+  EXPECT_EQ(run("eval --dataset " + ds + " --agent fbe --disable TPM --out " + dir + "/fbe2").status,
+            2);
   const CliRun d = run("ablate --dataset " + ds + " --rows full,nonsense --out " + dir + "/t");
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("nonsense"), std::string::npos) << d.err;

@@ -168,5 +168,52 @@ TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
   expectPhaseStepsMatch(log);
 }
 
+SonarAgentConfig fbeConfig() {
+  SonarAgentConfig config;
+  config.exploration = Exploration::kNearestFrontier;
+  config.targeting = Targeting::kFirstDetection;
+  return config;
+}
+
+TEST(FbeBaseline, GoesToTheFirstDetectionAndStopsThereWithGeometryMapsOnly) {
+  auto agent = makeAgent(fbeConfig());
+  EXPECT_EQ(agent->name(), "fbe");
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const PhaseLog log = runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
+  ASSERT_TRUE(log.outcome.stopped);
+  EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+  EXPECT_EQ(log.info["locks"].get<int>(), 1);
+  // No detection reaches the semantic maps.
+  const auto& maps = agent->mapBuilder().maps();
+  EXPECT_EQ(maps.target_confidence.maxCoeff(), 0.0f);
+  EXPECT_EQ(maps.multi_confidence.maxCoeff(), 0.0f);
+  expectPhaseStepsMatch(log);
+}
+
+TEST(FbeBaseline, StopsAtAHallucinationThatFrontierRejects) {
+  // The cabinet seen as a toilet during the look-around (VerifyRejectsALockTheFrameNoLongerShows):
+  // fbe does not look again and stops at it; frontier, with SONAR's verification, does not.
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.5};
+  auto fbe = makeAgent(fbeConfig(), std::make_unique<HallucinatingDetector>(12));
+  const PhaseLog f = runLogged(*fbe, room, start, "toilet", 400);
+  ASSERT_TRUE(f.outcome.stopped);
+  EXPECT_TRUE(f.info["stop_reason"] == "target_reached" ||
+              f.info["stop_reason"] == "closest_reachable_point")
+      << f.info.dump();
+  EXPECT_EQ(f.info["false_locks"].get<int>(), 0);
+  EXPECT_LT(f.outcome.steps, 80);
+  SonarAgentConfig frontier;
+  frontier.exploration = Exploration::kNearestFrontier;
+  auto verified = makeAgent(frontier, std::make_unique<HallucinatingDetector>(12));
+  const PhaseLog v = runLogged(*verified, room, start, "toilet", 400);
+  EXPECT_GE(v.info["false_locks"].get<int>(), 1);
+  EXPECT_NE(v.info["stop_reason"], "target_reached");
+}
+
 }  // namespace
 }  // namespace sonar::policy

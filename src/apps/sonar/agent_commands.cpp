@@ -62,6 +62,7 @@ std::vector<AblationRow> ablationRows() {
       {"STL+MOL+VM", "sonar", {"TPM"}, 35.6, 15.3},
       {"full", "sonar", {}, 38.4, 17.7},
       {"frontier", "frontier", {}},
+      {"fbe", "fbe", {}},
       {"random", "random", {}},
       {"oracle", "oracle", {}},
   };

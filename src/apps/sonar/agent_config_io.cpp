@@ -79,6 +79,11 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   nlohmann::json out = settingsJson(params(copy));
   out["components_disabled"] = policy::disabledNames(config.components);
   out["exploration"] = config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
+  // Recorded only off the default, so runs from before the fbe baseline resume unchanged.
+  if (config.targeting == policy::Targeting::kFirstDetection) {
+    out["targeting"] = "first_detection";
+    out["first_detection_confidence"] = config.first_detection_confidence;
+  }
   return out;
 }
 

@@ -58,7 +58,7 @@ std::string fileFingerprint(const std::string& path) {
   return hex;
 }
 
-/// What a run records about a SONAR or frontier agent (see AgentSetup::run_config).
+/// What a run records about a SONAR, frontier or fbe agent (see AgentSetup::run_config).
 nlohmann::json runConfigJson(const AgentOptions& o, const policy::SonarAgentConfig& config,
                              const std::optional<PerceptionConfig>& http) {
   nlohmann::json out = agentConfigJson(config);
@@ -129,7 +129,9 @@ policy::SonarAgentConfig sonarAgentConfig(const AgentOptions& o) {
   policy::SonarAgentConfig config;
   if (!o.config_file.empty()) applyAgentConfigFile(o.config_file, config);
   config.components = policy::componentsWithout(o.disabled, "--disable");
-  if (o.agent == "frontier") config.exploration = policy::Exploration::kNearestFrontier;
+  if (o.agent == "frontier" || o.agent == "fbe")
+    config.exploration = policy::Exploration::kNearestFrontier;
+  if (o.agent == "fbe") config.targeting = policy::Targeting::kFirstDetection;
   return config;
 }
 
@@ -145,9 +147,9 @@ AgentSetup makeAgent(const AgentOptions& o) {
   if (o.agent == "oracle")
     return {[](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); },
             nullptr};
-  if (o.agent != "sonar" && o.agent != "frontier") {
+  if (o.agent != "sonar" && o.agent != "frontier" && o.agent != "fbe") {
     throw core::InputError("--agent", "",
-                           "expected sonar, oracle, random or frontier, got '" + o.agent + "'");
+                           "expected sonar, frontier, fbe, oracle or random, got '" + o.agent + "'");
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   const perception::SimulatedDetectorConfig detector =

@@ -130,7 +130,7 @@ void addEvalCommands(CLI::App& app, Action& action) {
   CLI::App* ev = app.add_subcommand(
       "eval", "Run an agent on episodes: episodes.jsonl, summary.json, summary.md");
   ev->add_option("--dataset", eo->dataset, "Episodes (.json.gz)")->required();
-  ev->add_option("--agent", eo->agent, "sonar, oracle, random or frontier");
+  ev->add_option("--agent", eo->agent, "sonar, frontier, fbe, oracle or random");
   ev->add_option("--disable", eo->disable,
                  "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
   addAgentFlags(*ev, eo->agent_flags);

@@ -119,11 +119,12 @@ class FusionMapBuilder {
   /// Declares cells [lo, hi] written from outside (tools, tests editing layers by hand), so the
   /// next frontier update covers them.
   void touchRegion(const core::CellIndex& lo, const core::CellIndex& hi);
-
- private:
-  /// Map cell of a pixel's 3-D point (nullopt for invalid depth), and its height [m].
+  /// Map cell of a pixel's 3-D point and its height [m]; false for clipped depth or a point off
+  /// the map.
   bool projectPixel(const core::Observation& observation, const core::Pose2& pose, int row, int col,
                     core::CellIndex& cell, double& height, bool accept_near_clip = false) const;
+
+ private:
   void touch(const core::CellIndex& c);
   /// Depth range [m] of a detection's mask pixels that belong to the object (see config).
   std::pair<float, float> maskDepthRange(const core::Observation& observation,

@@ -40,7 +40,8 @@ std::optional<core::Action> SonarAgent::approachLock(const StepContext& ctx) {
   const double distance = detail::nearestDistance(pose.position_m, lock_.target->cells_m);
   // Stop in range only while the target is in this very frame: then it is visible from here,
   // which is what makes a position a view point (close to a low or high object it is not).
-  if (distance <= config_.stop_distance_m && lock_.seen_now)
+  // (The FBE baseline stops in range without looking.)
+  if (distance <= config_.stop_distance_m && (lock_.seen_now || firstDetectionTargeting()))
     return stop(Phase::kApproach, "target_reached");
   const auto goal = lockGoal(ctx.reach);
   if (!goal) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "sonar/policy/sonar_agent.hpp"
 #include "sonar/policy/sonar_agent_detail.hpp"
@@ -51,8 +53,52 @@ void SonarAgent::adoptLock(TargetLock found) {
   lock_.target = std::move(found);
 }
 
+std::optional<TargetLock> SonarAgent::firstDetection(const StepContext& ctx) const {
+  const core::Detection* best = nullptr;
+  for (const core::Detection& d : ctx.det.detections) {
+    if (d.label != target_ || d.confidence < config_.first_detection_confidence) continue;
+    if (!best || d.confidence > best->confidence) best = &d;
+  }
+  if (!best || ctx.obs.depth.empty()) return std::nullopt;
+  // The mask's pixels near its median depth: a mask bleeding onto the wall behind does not
+  // drag the goal there.
+  const core::Detection& d = *best;
+  std::vector<std::pair<float, std::pair<int, int>>> pixels;
+  for (int r = d.box.y0; r < d.box.y1; r += 2) {
+    for (int c = d.box.x0; c < d.box.x1; c += 2) {
+      if (d.covers(r, c)) pixels.push_back({ctx.obs.depth.at(r, c), {r, c}});
+    }
+  }
+  if (pixels.empty()) return std::nullopt;
+  std::nth_element(pixels.begin(), pixels.begin() + pixels.size() / 2, pixels.end());
+  const float median = pixels[pixels.size() / 2].first;
+  const core::GridGeometry& g = builder_.maps().geometry;
+  TargetLock lock;
+  lock.confidence = d.confidence;
+  for (const auto& [depth, rc] : pixels) {
+    if (std::abs(depth - median) > 0.5f) continue;
+    core::CellIndex cell;
+    double height = 0.0;
+    if (!builder_.projectPixel(ctx.obs, ctx.pose, rc.first, rc.second, cell, height)) continue;
+    lock.cells_m.push_back(g.position(cell));
+    lock.centre_m += lock.cells_m.back();
+  }
+  if (lock.cells_m.empty()) return std::nullopt;
+  lock.centre_m /= static_cast<double>(lock.cells_m.size());
+  lock.peak = g.index(lock.centre_m);
+  if (rejected_[g.linear(lock.peak)]) return std::nullopt;
+  return lock;
+}
+
 void SonarAgent::trackLock(const StepContext& ctx) {
   lock_.seen_now = false;
+  if (firstDetectionTargeting()) {
+    // FBE: the first detection is the goal until it is reached or given up; never verified.
+    if (!lock_.target) {
+      if (auto found = firstDetection(ctx)) adoptLock(std::move(*found));
+    }
+    return;
+  }
   const auto [lo, hi] = builder_.touchedBounds();
   if (auto found = locker_.find(builder_.maps(), target_, lo, hi, rejected_))
     adoptLock(std::move(*found));
@@ -98,6 +144,7 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
   // a view point, else face the lock so that the frame decides.
   const double bearing = bearingTo(ctx.pose, lock_.target->centre_m);
   const core::Action face = bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight;
+  if (firstDetectionTargeting()) return stop(Phase::kVerify, "closest_reachable_point");
   if (distance_m > config_.closest_point_max_distance_m) {
     if (approachOnNarrowMap()) return in(Phase::kRecover, face);  // the finer map, next step
     rejectLock("no navigable point near enough");

@@ -58,7 +58,8 @@ SonarAgent::SonarAgent(const SonarAgentConfig& config,
 SonarAgent::~SonarAgent() = default;
 
 std::string SonarAgent::name() const {
-  return config_.exploration == Exploration::kNearestFrontier ? "frontier" : "sonar";
+  if (config_.exploration == Exploration::kDar) return "sonar";
+  return firstDetectionTargeting() ? "fbe" : "frontier";
 }
 
 void SonarAgent::reset(int goal_category, std::uint64_t seed) {
@@ -133,7 +134,9 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   trace_.perception_ms = msSince(t0);
 
   t0 = Clock::now();
-  trace_.map = builder_.update(obs, det.detections, score);
+  // The FBE baseline keeps geometry maps only: no detection reaches the semantic layers.
+  trace_.map = builder_.update(
+      obs, firstDetectionTargeting() ? std::vector<core::Detection>{} : det.detections, score);
   trace_.mapping_ms = msSince(t0);
   sci_sum_ += trace_.map.sci;
   trace_.weights = darWeights(trace_.map.sci, config_.components);

@@ -30,6 +30,13 @@ enum class Exploration {
   kNearestFrontier,  ///< Baseline: the frontier cell with the smallest path cost.
 };
 
+/// How the target is found and when the agent stops at it.
+enum class Targeting {
+  kFusedLock,       ///< SONAR: locks from the fused semantic maps, verified in the frame.
+  kFirstDetection,  ///< FBE baseline: the first detection of the target above a confidence is
+                    ///< the goal; no semantic maps, no verification, STOP on arrival.
+};
+
 /// When the usual planning map leaves no frontier reachable, the agent tries once more on a
 /// finer, tighter one before giving up: a gap that the 10 cm cells and their inflation close
 /// (a 0.5 m squeeze between a bed and a wardrobe) can still fit the body. Kept for the rest of
@@ -50,6 +57,10 @@ struct SonarAgentConfig {
   TargetLockerConfig lock;
   Components components;
   Exploration exploration = Exploration::kDar;
+  Targeting targeting = Targeting::kFusedLock;
+  /// kFirstDetection: a detection of the target at least this confident becomes the goal (the
+  /// threshold of the published FBE baselines).
+  double first_detection_confidence = 0.4;
 
   int initial_spin_turns = 12;       ///< Look around once (30° x 12) before planning.
   int rechoose_interval_steps = 20;  ///< Re-run the frontier choice at least this often.
@@ -123,8 +134,9 @@ struct FrontierChoice {
   std::vector<Eigen::Vector2d> predicted_m;  ///< Map frame.
 };
 
-/// The SONAR agent (paper §3.4–3.5) and, with Exploration::kNearestFrontier, the classic
-/// frontier baseline on the same maps, locking and navigation. Per step: perception, the
+/// The SONAR agent (paper §3.4–3.5); with Exploration::kNearestFrontier the `frontier` baseline
+/// on the same maps, locking and navigation; with that and Targeting::kFirstDetection the `fbe`
+/// baseline (nearest frontier, the first detection is the goal, geometry maps only). Per step: perception, the
 /// fusion maps, target locking; without a lock, DAR chooses a frontier (re-chosen when reached,
 /// stale, unreachable or at an interval); A* on the inflated obstacle map gives a path whose
 /// 1 m waypoint the local planner follows. Sees only the observation's sensor fields; the
@@ -201,6 +213,10 @@ class SonarAgent : public Agent {
   /// Takes `found` as the lock (a new one, or the current one moved or refined).
   void adoptLock(TargetLock found);
   void rejectLock(const char* why);
+  /// kFirstDetection: the most confident detection of the target in this frame at or above the
+  /// threshold, placed by its mask's depth (pixels near the median depth), outside rejected cells.
+  std::optional<TargetLock> firstDetection(const StepContext& ctx) const;
+  bool firstDetectionTargeting() const { return config_.targeting == Targeting::kFirstDetection; }
   /// At the closest point the map lets the body reach: STOP if the lock is in the frame, else
   /// face it; nullopt when it was rejected.
   std::optional<core::Action> verifyFromClosestPoint(const StepContext& ctx, double distance_m);
