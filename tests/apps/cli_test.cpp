@@ -331,6 +331,40 @@ TEST(Cli, TpmMakeDataTrainEvaluateSmoke) {
   EXPECT_EQ(lines(bad.err), 1);
 }
 
+TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
+  // The second dev_hard house (mp3d profile, realistic detector) at 0.6 m per TPM cell.
+  const std::string dir = ::testing::TempDir() + "/cli_tpm_hard";
+  fs::create_directories(dir);
+  const CliRun data = run("tpm make-data --split dev_hard --skip 1 --houses 1 --steps 40 --every 6 "
+                          "--cell-size 0.6 --out " + dir + "/hard.bin");
+  ASSERT_EQ(data.status, 0) << data.err;
+  EXPECT_NE(data.out.find("in 1 dev_hard houses"), std::string::npos) << data.out;
+  const CliRun train = run("tpm train --data " + dir + "/hard.bin --val " + dir +
+                           "/hard.bin --epochs 1 --out " + dir + "/model");
+  ASSERT_EQ(train.status, 0) << train.err;
+  std::ifstream manifest(dir + "/model/manifest.json");
+  const auto m = nlohmann::json::parse(manifest);
+  EXPECT_DOUBLE_EQ(m["input"]["cell_size_m"].get<double>(), 0.6);
+  EXPECT_EQ(m["input"]["crop_cells"], 64);
+  const CliRun ev =
+      run("tpm evaluate --data " + dir + "/hard.bin --checkpoint " + dir + "/model/tpm.pt");
+  EXPECT_EQ(ev.status, 0) << ev.err;
+  // Files of two encodings do not mix; nor is a split's whole house list skipped.
+  ASSERT_EQ(run("tpm make-data --split val --houses 1 --steps 20 --every 6 --out " + dir +
+                "/easy.bin")
+                .status,
+            0);
+  const CliRun mixed = run("tpm train --data " + dir + "/hard.bin " + dir + "/easy.bin --val " +
+                           dir + "/hard.bin --epochs 1 --out " + dir + "/mixed");
+  EXPECT_EQ(mixed.status, 2);
+  EXPECT_EQ(lines(mixed.err), 1) << mixed.err;
+  EXPECT_NE(mixed.err.find("easy.bin"), std::string::npos) << mixed.err;
+  const CliRun skip = run("tpm make-data --split dev_hard --skip 11 --out " + dir + "/none.bin");
+  EXPECT_EQ(skip.status, 2);
+  EXPECT_NE(skip.err.find("--skip"), std::string::npos) << skip.err;
+  EXPECT_FALSE(fs::exists(dir + "/none.bin"));
+}
+
 TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   const std::string dir = ::testing::TempDir() + "/cli_agent_bad";
   ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);

@@ -37,7 +37,6 @@ namespace sonar::apps {
 
 namespace fs = std::filesystem;
 
-perception::RelatednessTable defaultRelatedness();  // perceive_commands.cpp
 
 std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
 
@@ -45,15 +44,17 @@ namespace {
 
 struct DataOptions {
   std::string split = "train", out;
-  int runs = 1, steps = 400, every = 8, jobs = 2, houses = 0;
+  int runs = 1, steps = 400, every = 8, jobs = 2, houses = 0, skip = 0;
   std::uint64_t seed = 11;
+  prediction::TpmInputConfig input;
 };
 
 /// One exploring walk in a house: ground truth chooses where to walk (random goals followed
 /// along the geodesic field); the maps are built from the agent's own simulated perception.
-std::vector<prediction::TpmSample> collectHouse(std::uint64_t house_seed, int run,
-                                                const DataOptions& o) {
-  const sim::Scene scene = sim::generateHouse(house_seed, {});
+std::vector<prediction::TpmSample> collectHouse(const eval::SplitSpec& split, std::size_t house,
+                                                int run, const DataOptions& o) {
+  const std::uint64_t house_seed = split.house_seeds.at(house);
+  const sim::Scene scene = eval::splitHouse(split, house);
   sim::RendererConfig rconfig;
   rconfig.threads = 1;
   const sim::Renderer renderer(scene, rconfig);
@@ -67,8 +68,9 @@ std::vector<prediction::TpmSample> collectHouse(std::uint64_t house_seed, int ru
   auto random_cell = [&] {
     return grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
   };
-  perception::SimulatedDetector detector(perception::detectorPreset("default"));
-  perception::SimulatedVlm vlm(defaultRelatedness());
+  // The split's perception: the hard splits' maps come from the realistic detector.
+  perception::SimulatedDetector detector(perception::detectorPreset(split.detector));
+  perception::SimulatedVlm vlm(relatednessForProfile(split.profile));
   detector.reset(rng.nextU64());
   vlm.reset(rng.nextU64());
   const std::vector<int> prompts = core::allLabelIds();
@@ -105,7 +107,7 @@ std::vector<prediction::TpmSample> collectHouse(std::uint64_t house_seed, int ru
     if (step >= 15 && step % o.every == 0) {
       prediction::TpmSample s;
       const Eigen::Vector2d agent_map = obs.gps_m;
-      s.input = prediction::encodeMaps(builder.maps(), agent_map);
+      s.input = prediction::encodeMaps(builder.maps(), agent_map, o.input);
       s.house_seed = static_cast<std::uint32_t>(house_seed);
       const sim::GeodesicField from_agent(grid, {pose.position_m});
       std::array<double, core::kNumGoalCategories> best;
@@ -211,28 +213,40 @@ void addTpmCommands(CLI::App& app, Action& action) {
   auto d = std::make_shared<DataOptions>();
   CLI::App* make = tpm->add_subcommand(
       "make-data", "Map snapshots and nearest-target labels from exploring walks");
-  make->add_option("--split", d->split, "train or val houses (default train)");
+  make->add_option("--split", d->split,
+                   "Houses of this split (default train; train_hard for the hard benchmark)");
   make->add_option("--runs", d->runs, "Walks per house (default 1)");
   make->add_option("--steps", d->steps, "Steps per walk (default 400)");
   make->add_option("--every", d->every, "Snapshot every N steps (default 8)");
   make->add_option("--houses", d->houses, "Use only the first N houses of the split");
+  make->add_option("--skip", d->skip,
+                   "Leave out the split's first N houses (e.g. train_hard --skip 11: not the "
+                   "dev_hard houses)");
+  make->add_option("--crop-cells", d->input.crop_cells, "TPM crop side in cells (default 64)");
+  make->add_option("--cell-size", d->input.cell_size_m, "TPM cell size [m] (default 0.4)");
   make->add_option("--jobs", d->jobs,
                    "Worker threads (default 2; output is identical for any value)");
   make->add_option("--seed", d->seed, "Walk seed (default 11)");
   make->add_option("--out", d->out, "Sample file")->required();
   make->callback([d, &action] {
     action = [d] {
-      if (d->split != "train" && d->split != "val")
-        throw core::InputError("--split", "", "expected train or val");
-      if (d->runs < 1 || d->steps < 20 || d->every < 1 || d->jobs < 1) {
-        throw core::InputError("--runs/--steps/--every/--jobs", "",
-                               "expected positive values (steps >= 20)");
+      const eval::SplitSpec split = eval::splitSpec(d->split);
+      if (d->runs < 1 || d->steps < 20 || d->every < 1 || d->jobs < 1 || d->skip < 0) {
+        throw core::InputError("--runs/--steps/--every/--jobs/--skip", "",
+                               "expected positive values (steps >= 20, skip >= 0)");
       }
-      auto seeds = eval::splitSpec(d->split).house_seeds;
-      if (d->houses > 0 && d->houses < static_cast<int>(seeds.size())) seeds.resize(d->houses);
-      std::vector<std::pair<std::uint64_t, int>> work;
-      for (auto s : seeds) {
-        for (int r = 0; r < d->runs; ++r) work.emplace_back(s, r);
+      if (d->input.crop_cells < 16 || d->input.crop_cells % 8 != 0 || d->input.crop_cells > 256)
+        throw core::InputError("--crop-cells", "", "expected a multiple of 8 in 16..256");
+      if (!(d->input.cell_size_m >= 0.05 && d->input.cell_size_m <= 2.0))
+        throw core::InputError("--cell-size", "", "expected 0.05..2 m");
+      const int count = static_cast<int>(split.house_seeds.size());
+      if (d->skip >= count)
+        throw core::InputError("--skip", "", "leaves none of the split's " + std::to_string(count) +
+                                                 " houses");
+      const int last = d->houses > 0 ? std::min(count, d->skip + d->houses) : count;
+      std::vector<std::pair<std::size_t, int>> work;
+      for (int h = d->skip; h < last; ++h) {
+        for (int r = 0; r < d->runs; ++r) work.emplace_back(static_cast<std::size_t>(h), r);
       }
       std::vector<std::vector<prediction::TpmSample>> parts(work.size());
       std::atomic<std::size_t> next{0};
@@ -240,7 +254,7 @@ void addTpmCommands(CLI::App& app, Action& action) {
       std::atomic<int> done{0};
       auto worker = [&] {
         for (std::size_t i = next++; i < work.size(); i = next++) {
-          parts[i] = collectHouse(work[i].first, work[i].second, *d);
+          parts[i] = collectHouse(split, work[i].first, work[i].second, *d);
           std::lock_guard<std::mutex> lock(print);
           std::cerr << "\rtpm make-data: " << ++done << "/" << work.size() << " walks"
                     << std::flush;
@@ -254,9 +268,9 @@ void addTpmCommands(CLI::App& app, Action& action) {
       std::vector<prediction::TpmSample> all;
       for (auto& p : parts)
         all.insert(all.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
-      prediction::writeSamples(all, {}, d->out);
+      prediction::writeSamples(all, d->input, d->out);
       std::cout << "wrote " << d->out << ": " << all.size() << " snapshots from " << work.size()
-                << " walks in " << seeds.size() << " " << d->split << " houses\n";
+                << " walks in " << last - d->skip << " " << d->split << " houses\n";
       return 0;
     };
   });
@@ -283,18 +297,20 @@ void addTpmCommands(CLI::App& app, Action& action) {
     action = [t] {
       if (t->config.epochs < 1 || t->config.batch_size < 1)
         throw core::InputError("--epochs/--batch-size", "", "expected positive integers");
+      // The encoding is the data's: every file must have been made for the same one.
+      const prediction::TpmInputConfig input = prediction::readSampleInput(t->data.front());
       std::vector<prediction::TpmSample> train_samples;
       for (const auto& file : t->data) {
-        auto part = prediction::readSamples(file, {});
+        auto part = prediction::readSamples(file, input);
         train_samples.insert(train_samples.end(), std::make_move_iterator(part.begin()),
                              std::make_move_iterator(part.end()));
       }
-      const auto val_samples = prediction::readSamples(t->val, {});
+      const auto val_samples = prediction::readSamples(t->val, input);
       fs::create_directories(t->out);
       const auto t0 = std::chrono::steady_clock::now();
       std::string csv = "epoch,train_loss,val_loss,val_median_error_m,seconds\n";
       const auto log = prediction::trainTpm(
-          train_samples, val_samples, {}, t->config, (fs::path(t->out) / "tpm.pt").string(),
+          train_samples, val_samples, input, t->config, (fs::path(t->out) / "tpm.pt").string(),
           [&](const prediction::EpochLog& e) {
             std::cerr << "epoch " << e.epoch << ": train " << e.train_loss << " val " << e.val_loss
                       << " median error " << e.val_median_error_m << " m (" << e.seconds << " s)\n";
@@ -321,8 +337,8 @@ void addTpmCommands(CLI::App& app, Action& action) {
       m["final_val_median_error_m"] = log.back().val_median_error_m;
       m["train_minutes"] =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
-      m["input"] = {{"crop_cells", prediction::TpmInputConfig{}.crop_cells},
-                    {"cell_size_m", prediction::TpmInputConfig{}.cell_size_m},
+      m["input"] = {{"crop_cells", input.crop_cells},
+                    {"cell_size_m", input.cell_size_m},
                     {"channels", prediction::TpmInputConfig::channels()}};
       nlohmann::json offs = nlohmann::json::object();
       for (int k = 0; k < core::kNumGoalCategories; ++k)

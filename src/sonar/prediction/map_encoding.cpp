@@ -98,25 +98,48 @@ void writeSamples(const std::vector<TpmSample>& samples, const TpmInputConfig& c
   core::writeFileAtomic(path, out.str());
 }
 
-std::vector<TpmSample> readSamples(const std::string& path, const TpmInputConfig& expected) {
-  std::ifstream in(path, std::ios::binary);
+namespace {
+
+struct SampleHeader {
+  TpmInputConfig input;
+  std::uint32_t channels = 0;
+  std::uint64_t count = 0;
+};
+
+SampleHeader readHeader(std::ifstream& in, const std::string& path) {
   if (!in) throw core::InputError(path, "", "cannot open file");
   char magic[8];
   in.read(magic, 8);
   if (!in || std::memcmp(magic, kMagic, 8) != 0)
     throw core::InputError(path, "header", "not a TPM sample file");
-  std::uint32_t version = 0, channels = 0, size = 0;
-  double cell = 0;
-  std::uint64_t count = 0;
+  std::uint32_t version = 0, size = 0;
+  SampleHeader h;
   get(in, version, path, "header");
   if (version != kVersion) throw core::InputError(path, "header.version", "unsupported version");
-  get(in, channels, path, "header");
+  get(in, h.channels, path, "header");
   get(in, size, path, "header");
-  get(in, cell, path, "header");
-  get(in, count, path, "header");
+  get(in, h.input.cell_size_m, path, "header");
+  get(in, h.count, path, "header");
+  h.input.crop_cells = static_cast<int>(size);
+  return h;
+}
+
+}  // namespace
+
+TpmInputConfig readSampleInput(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return readHeader(in, path).input;
+}
+
+std::vector<TpmSample> readSamples(const std::string& path, const TpmInputConfig& expected) {
+  std::ifstream in(path, std::ios::binary);
+  const SampleHeader h = readHeader(in, path);
+  const std::uint32_t channels = h.channels;
+  const std::uint32_t size = static_cast<std::uint32_t>(h.input.crop_cells);
+  const std::uint64_t count = h.count;
   if (static_cast<int>(channels) != TpmInputConfig::channels() ||
-      static_cast<int>(size) != expected.crop_cells ||
-      std::abs(cell - expected.cell_size_m) > 1e-9) {
+      h.input.crop_cells != expected.crop_cells ||
+      std::abs(h.input.cell_size_m - expected.cell_size_m) > 1e-9) {
     throw core::InputError(path, "header",
                            "made for another input encoding (channels, crop or cell size)");
   }

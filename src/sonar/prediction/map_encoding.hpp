@@ -55,6 +55,8 @@ struct TpmSample {
 void writeSamples(const std::vector<TpmSample>& samples, const TpmInputConfig& config,
                   const std::string& path);
 std::vector<TpmSample> readSamples(const std::string& path, const TpmInputConfig& expected);
+/// The input encoding a sample file was made for (its header), checked as readSamples does.
+TpmInputConfig readSampleInput(const std::string& path);
 
 /// Applies one of the 8 symmetries of the square (rotation by k·90°, then a mirror) to a
 /// sample's input and every offset, so maps and labels stay consistent. k in 0..3.
