@@ -474,7 +474,14 @@ TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {
   const auto sci = rows["full"]["success_ci"];
   EXPECT_LE(sci[0].get<double>(), rows["full"]["success"].get<double>());
   EXPECT_GE(sci[1].get<double>(), rows["full"]["success"].get<double>());
-  EXPECT_TRUE(fs::exists(out + "/table.md"));
+  ASSERT_TRUE(fs::exists(out + "/table.md"));
+  // The table's failure anatomy is each row's summary.json anatomy, in percent.
+  const std::string md = fileText(out + "/table.md");
+  EXPECT_NE(md.find("| row | timeout | false-positive STOP | STOP short of the goal | stuck |"),
+            std::string::npos);
+  const nlohmann::json oracle_anatomy = rows["oracle"]["failure_anatomy"];
+  EXPECT_DOUBLE_EQ(oracle_anatomy["timeout"].get<double>(), 0.0);
+  EXPECT_NE(md.find("| oracle | 0.0 | 0.0 | 0.0 | 0.0 |"), std::string::npos) << md;
   EXPECT_TRUE(fs::exists(out + "/full/episodes.jsonl"));
   // The sonar rows record what the agent did.
   std::ifstream ep(out + "/full/episodes.jsonl");

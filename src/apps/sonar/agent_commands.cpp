@@ -117,6 +117,16 @@ std::string tableMarkdown(const nlohmann::json& table) {
     }
     md << " |\n";
   }
+  md << "\nFailure anatomy per row (shares of all episodes, %; docs/evaluation.md):\n\n"
+     << "| row | timeout | false-positive STOP | STOP short of the goal | stuck |\n"
+     << "|---|---|---|---|---|\n";
+  for (const auto& r : table["rows"]) {
+    const nlohmann::json a = r.value("failure_anatomy", nlohmann::json::object());
+    auto share = [&](const char* k) { return percentText(a.value(k, 0.0)); };
+    md << "| " << r["name"].get<std::string>() << " | " << share("timeout") << " | "
+       << share("false_positive_stop") << " | " << share("stop_short_of_goal") << " | "
+       << share("stuck") << " |\n";
+  }
   return md.str();
 }
 
