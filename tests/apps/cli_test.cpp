@@ -16,6 +16,7 @@
 
 #include "apps/cli_run.hpp"
 #include "sonar/core/gzip_io.hpp"
+#include "sonar/core/json_reader.hpp"
 
 namespace {
 
@@ -442,6 +443,67 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_NE(d.err.find("nonsense"), std::string::npos) << d.err;
   EXPECT_FALSE(fs::exists(dir + "/o/summary.json"));
   EXPECT_FALSE(fs::exists(dir + "/t/table.json"));
+}
+
+TEST(Cli, ShardsMergeIntoWhatTheSingleRunWrites) {
+  const std::string dir = ::testing::TempDir() + "/cli_shards";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
+  const std::string ds = dir + "/val_mini.json.gz";
+  const std::string common = "eval --dataset " + ds + " --agent frontier --episodes 9 --max-steps 30 --no-progress";
+  ASSERT_EQ(run(common + " --jobs 1 --out " + dir + "/single").status, 0);
+  std::size_t total = 0;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string out = dir + "/s" + std::to_string(k);
+    ASSERT_EQ(run(common + " --jobs 2 --shard " + std::to_string(k) + "/3 --out " + out).status, 0);
+    total += countLines(out + "/episodes.jsonl");
+  }
+  EXPECT_EQ(total, 9u);  // a partition: every episode in exactly one shard
+  const std::string shards = dir + "/s1 " + dir + "/s2 " + dir + "/s3";
+  const CliRun m = run("merge " + shards + " --out " + dir + "/merged");
+  ASSERT_EQ(m.status, 0) << m.err;
+  for (const char* f : {"episodes.jsonl", "summary.json", "summary.md", "run.json"})
+    EXPECT_EQ(fileText(dir + "/merged/" + f), fileText(dir + "/single/" + f)) << f;
+
+  // A missing shard is named; nothing is written.
+  const CliRun missing = run("merge " + dir + "/s1 " + dir + "/s3 --out " + dir + "/partial");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(lines(missing.err), 1) << missing.err;
+  EXPECT_NE(missing.err.find("missing shard 2/3"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir + "/partial"));
+  // A shard of another run (another agent) is refused, and so is a shard given twice.
+  ASSERT_EQ(run("eval --dataset " + ds + " --agent random --episodes 9 --max-steps 30 --no-progress --shard 2/3 --out " +
+                dir + "/other")
+                .status,
+            0);
+  const CliRun other = run("merge " + dir + "/s1 " + dir + "/other " + dir + "/s3 --out " + dir + "/x");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("not a shard of the same run"), std::string::npos) << other.err;
+  EXPECT_EQ(run("merge " + shards + " " + dir + "/s2 --out " + dir + "/x").status, 2);
+  EXPECT_EQ(run("merge " + dir + "/single --out " + dir + "/x").status, 2);  // not a shard
+  EXPECT_FALSE(fs::exists(dir + "/x"));
+
+  // An unfinished episode is listed by id; --allow-partial writes the rest; --resume finishes
+  // the shard and the merge is the single run again.
+  const std::string s2 = dir + "/s2/episodes.jsonl";
+  const std::string full = fileText(s2);
+  const std::string first_line = full.substr(0, full.find('\n') + 1);
+  const std::string cut_id = nlohmann::json::parse(first_line)["episode_id"];
+  sonar::core::writeFileAtomic(s2, full.substr(first_line.size()));
+  const CliRun unfinished = run("merge " + shards + " --out " + dir + "/partial");
+  EXPECT_EQ(unfinished.status, 2);
+  EXPECT_NE(unfinished.err.find(cut_id), std::string::npos) << unfinished.err;
+  const CliRun partial = run("merge " + shards + " --allow-partial --out " + dir + "/partial");
+  ASSERT_EQ(partial.status, 0) << partial.err;
+  std::ifstream ps(dir + "/partial/summary.json");
+  const auto psum = nlohmann::json::parse(ps);
+  EXPECT_FALSE(psum["complete"].get<bool>());
+  EXPECT_EQ(psum["episodes"], 8);
+  ASSERT_EQ(run(common + " --shard 2/3 --resume --out " + dir + "/s2").status, 0);
+  ASSERT_EQ(run("merge " + shards + " --out " + dir + "/merged2").status, 0);
+  EXPECT_EQ(fileText(dir + "/merged2/summary.json"), fileText(dir + "/single/summary.json"));
+  EXPECT_EQ(run(common + " --shard 2/3 --resume --out " + dir + "/s1").status, 2);  // 1/3's
+  EXPECT_EQ(run(common + " --shard 4/3 --out " + dir + "/y").status, 2);
 }
 
 TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {

@@ -197,10 +197,12 @@ void addAgentCommands(CLI::App& app, Action& action) {
         factories.push_back(std::move(setup.factory));
         configs.push_back(std::move(setup.run_config));
       }
+      // The episodes every row runs: the first --episodes of the dataset, of this --shard.
       std::set<std::string> selected;
-      for (const auto& ep : ds.episodes) {
-        if (o->run.episodes > 0 && static_cast<int>(selected.size()) >= o->run.episodes) break;
-        selected.insert(ep.episode_id);
+      for (std::size_t i = 0; i < ds.episodes.size(); ++i) {
+        if (o->run.episodes > 0 && static_cast<int>(i) >= o->run.episodes) break;
+        if (eval::inShard(ds.episodes[i].episode_id, run_config.shard))
+          selected.insert(ds.episodes[i].episode_id);
       }
       std::signal(SIGINT, onAblateInterrupt);
       std::signal(SIGTERM, onAblateInterrupt);

@@ -110,6 +110,9 @@ void addRunFlags(CLI::App& command, RunFlags& f) {
   command.add_option("--jobs", f.jobs, "Worker threads (results are identical for any value)");
   command.add_option("--seed", f.seed, "Run seed");
   command.add_option("--max-steps", f.max_steps, "Step limit (default 500)");
+  command.add_option("--shard", f.shard,
+                     "Run only shard K of N (K/N), a fixed part of the episodes chosen by id; "
+                     "join the shards with sonar merge (docs/cluster.md)");
   command.add_flag("--resume", f.resume, "Keep finished episodes in --out and continue");
   command.add_flag("--no-progress", f.no_progress, "No progress line");
 }
@@ -117,6 +120,7 @@ void addRunFlags(CLI::App& command, RunFlags& f) {
 void applyRunFlags(const RunFlags& f, eval::RunnerConfig& config) {
   if (f.episodes < 0) throw core::InputError("--episodes", "", "expected a non-negative integer");
   if (f.max_steps <= 0) throw core::InputError("--max-steps", "", "expected a positive integer");
+  if (!f.shard.empty()) config.shard = eval::parseShard(f.shard);
   config.jobs = f.jobs;
   config.max_episodes = f.episodes;
   config.max_steps = f.max_steps;

@@ -37,8 +37,9 @@ struct RunFlags {
   int episodes = 0, jobs = 1, max_steps = 500;
   std::uint64_t seed = 0;
   bool resume = false, no_progress = false;
+  std::string shard;  ///< "K/N", empty: the whole run.
 };
-/// Adds --episodes, --jobs, --seed, --max-steps, --resume and --no-progress.
+/// Adds --episodes, --jobs, --seed, --max-steps, --shard, --resume and --no-progress.
 void addRunFlags(CLI::App& command, RunFlags& flags);
 /// Checks the flags (core::InputError naming the flag) and copies them into `config`.
 void applyRunFlags(const RunFlags& flags, eval::RunnerConfig& config);

@@ -14,6 +14,7 @@
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/dataset_stats.hpp"
 #include "sonar/eval/runner.hpp"
+#include "sonar/eval/sharding.hpp"
 
 namespace sonar::apps {
 
@@ -178,6 +179,26 @@ void addEvalCommands(CLI::App& app, Action& action) {
         std::cerr << "interrupted: finished episodes are kept; rerun with --resume to continue\n";
         return 130;
       }
+      return 0;
+    };
+  });
+
+  auto merge_options = std::make_shared<eval::MergeOptions>();
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Join the shard folders of one run (eval --shard K/N) into the single run's output");
+  merge->add_option("runs", merge_options->run_dirs, "Shard folders (each with run.json, episodes.jsonl)")
+      ->required();
+  merge->add_option("--out", merge_options->out_dir, "Output folder")->required();
+  merge->add_flag("--allow-partial", merge_options->allow_partial,
+                  "Write what the shards hold although shards or episodes are missing");
+  merge->callback([merge_options, &action] {
+    action = [merge_options] {
+      const eval::MergeReport r = eval::mergeShards(*merge_options);
+      std::cout << "merged " << merge_options->run_dirs.size() << " shards: " << r.episodes
+                << " episodes into " << merge_options->out_dir << "\n";
+      for (const auto& s : r.missing_shards) std::cout << "missing shard " << s << "\n";
+      if (!r.missing_episodes.empty())
+        std::cout << r.missing_episodes.size() << " episodes unfinished (summary: complete false)\n";
       return 0;
     };
   });

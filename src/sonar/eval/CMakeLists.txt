@@ -6,7 +6,8 @@ add_library(sonar_eval
   metrics.cpp
   oracle_agent.cpp
   report.cpp
-  runner.cpp)
+  runner.cpp
+  sharding.cpp)
 add_library(sonar::eval ALIAS sonar_eval)
 target_link_libraries(sonar_eval
   PUBLIC sonar::core sonar::sim sonar::policy

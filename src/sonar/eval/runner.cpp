@@ -110,15 +110,37 @@ std::string formatDuration(double seconds) {
 }
 
 // What decides a run's episode results: a resumed run must have the same.
-nlohmann::json runIdentity(const EpisodeDataset& dataset, const RunnerConfig& config) {
-  return {{"agent", config.agent_name},   {"disabled", config.disabled},
-          {"seed", config.seed},          {"max_steps", config.max_steps},
-          {"dataset_info", dataset.info}, {"agent_config", config.agent_config}};
+// A shard's run.json also records which shard it is and its episodes ([dataset index, id]).
+nlohmann::json runIdentity(const EpisodeDataset& dataset, const RunnerConfig& config,
+                           const std::vector<std::size_t>& selected) {
+  nlohmann::json id = {{"agent", config.agent_name},   {"disabled", config.disabled},
+                       {"seed", config.seed},          {"max_steps", config.max_steps},
+                       {"dataset_info", dataset.info}, {"agent_config", config.agent_config}};
+  if (config.shard.sharded()) {
+    nlohmann::json episodes = nlohmann::json::array();
+    for (std::size_t i : selected) episodes.push_back({i, dataset.episodes[i].episode_id});
+    id["shard"] = {{"index", config.shard.index},
+                   {"count", config.shard.count},
+                   {"max_episodes", config.max_episodes},
+                   {"episodes", episodes}};
+  }
+  return id;
 }
 
-// The first key path where `a` and `b` differ ("agent_config.tpm_checkpoint"), or "" if equal.
+// Refuses to resume into a folder whose finished episodes came from a different run.
+void checkSameRun(const std::string& path, const nlohmann::json& identity) {
+  const nlohmann::json stored = core::readJsonFile(path);
+  const std::string key = firstDifference(stored, identity);
+  if (key.empty()) return;
+  throw core::InputError(path, key,
+                         "the finished episodes here were run with other settings; use a new "
+                         "--out or run without --resume");
+}
+
+}  // namespace
+
 std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b,
-                            const std::string& prefix = "") {
+                            const std::string& prefix) {
   if (a.is_object() && b.is_object()) {
     std::set<std::string> keys;
     for (const auto& [k, v] : a.items()) keys.insert(k);
@@ -134,28 +156,35 @@ std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b,
   return a == b ? "" : (prefix.empty() ? "run" : prefix);
 }
 
-// Refuses to resume into a folder whose finished episodes came from a different run.
-void checkSameRun(const std::string& path, const nlohmann::json& identity) {
-  const nlohmann::json stored = core::readJsonFile(path);
-  const std::string key = firstDifference(stored, identity);
-  if (key.empty()) return;
-  throw core::InputError(path, key,
-                         "the finished episodes here were run with other settings; use a new "
-                         "--out or run without --resume");
-}
-
-}  // namespace
-
 void requestStop() { g_stop_requested.store(true); }
 void clearStopRequest() { g_stop_requested.store(false); }
 
 std::uint64_t episodeSeed(std::uint64_t run_seed, const std::string& episode_id) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char c : episode_id) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return core::mixSeed(run_seed, h);
+  return core::mixSeed(run_seed, hashId(episode_id));
+}
+
+void sortCanonically(std::vector<EpisodeResult>& results,
+                     const std::function<std::size_t(const std::string&)>& index) {
+  std::sort(results.begin(), results.end(), [&](const EpisodeResult& a, const EpisodeResult& b) {
+    if (a.scene_id != b.scene_id) return a.scene_id < b.scene_id;
+    return index(a.episode_id) < index(b.episode_id);
+  });
+}
+
+nlohmann::json writeRunSummary(const std::string& out_dir, const std::vector<EpisodeResult>& results,
+                               const nlohmann::json& identity, bool complete) {
+  nlohmann::json summary = summarize(results, identity.at("agent").get<std::string>(),
+                                     identity.at("disabled").get<std::vector<std::string>>());
+  summary["complete"] = complete;
+  summary["seed"] = identity.at("seed");
+  summary["max_steps"] = identity.at("max_steps");
+  summary["dataset_info"] = identity.at("dataset_info");
+  if (!identity.at("agent_config").is_null()) summary["agent_config"] = identity.at("agent_config");
+  core::writeFileAtomic((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
+  core::writeFileAtomic((fs::path(out_dir) / "summary.md").string(), summaryMarkdown(summary));
+  core::writeFileAtomic((fs::path(out_dir) / "summary.html").string(),
+                        summaryHtml(summary, results, out_dir));
+  return summary;
 }
 
 RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
@@ -166,8 +195,15 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   fs::create_directories(config.out_dir);
   const std::string results_path = (fs::path(config.out_dir) / "episodes.jsonl").string();
 
+  const std::size_t limit =
+      config.max_episodes > 0 ? std::min<std::size_t>(config.max_episodes, dataset.episodes.size())
+                              : dataset.episodes.size();
+  std::vector<std::size_t> selected_index;
+  for (std::size_t i = 0; i < limit; ++i) {
+    if (inShard(dataset.episodes[i].episode_id, config.shard)) selected_index.push_back(i);
+  }
   const std::string run_path = (fs::path(config.out_dir) / "run.json").string();
-  const nlohmann::json identity = runIdentity(dataset, config);
+  const nlohmann::json identity = runIdentity(dataset, config, selected_index);
   std::vector<EpisodeResult> results;
   if (config.resume) {
     // A folder from before run.json existed cannot be checked; it is taken as it is.
@@ -181,11 +217,8 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   for (const auto& r : results) done.insert(r.episode_id);
 
   std::vector<const Episode*> pending;
-  const std::size_t limit =
-      config.max_episodes > 0 ? std::min<std::size_t>(config.max_episodes, dataset.episodes.size())
-                              : dataset.episodes.size();
   std::set<std::string> selected;
-  for (std::size_t i = 0; i < limit; ++i) {
+  for (std::size_t i : selected_index) {
     selected.insert(dataset.episodes[i].episode_id);
     if (!done.count(dataset.episodes[i].episode_id)) pending.push_back(&dataset.episodes[i]);
   }
@@ -325,18 +358,8 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   for (const auto& r : results) {
     if (selected.count(r.episode_id)) chosen.push_back(r);
   }
-  outcome.summary = summarize(chosen, config.agent_name, config.disabled);
-  outcome.summary["complete"] = !outcome.interrupted && chosen.size() == selected.size();
-  outcome.summary["seed"] = config.seed;
-  outcome.summary["max_steps"] = config.max_steps;
-  outcome.summary["dataset_info"] = dataset.info;
-  if (!config.agent_config.is_null()) outcome.summary["agent_config"] = config.agent_config;
-  core::writeFileAtomic((fs::path(config.out_dir) / "summary.json").string(),
-                        outcome.summary.dump(2) + "\n");
-  core::writeFileAtomic((fs::path(config.out_dir) / "summary.md").string(),
-                        summaryMarkdown(outcome.summary));
-  core::writeFileAtomic((fs::path(config.out_dir) / "summary.html").string(),
-                        summaryHtml(outcome.summary, chosen, config.out_dir));
+  outcome.summary = writeRunSummary(config.out_dir, chosen, identity,
+                                    !outcome.interrupted && chosen.size() == selected.size());
   return outcome;
 }
 

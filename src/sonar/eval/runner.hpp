@@ -9,6 +9,7 @@
 
 #include "sonar/eval/dataset.hpp"
 #include "sonar/eval/metrics.hpp"
+#include "sonar/eval/sharding.hpp"
 #include "sonar/policy/agent.hpp"
 #include "sonar/sim/geodesic.hpp"
 #include "sonar/sim/simulator.hpp"
@@ -51,6 +52,7 @@ struct RunnerConfig {
   int jobs = 1;                       ///< Worker threads; results do not depend on it.
   int max_steps = 500;                ///< Habitat ObjectNav step limit.
   int max_episodes = 0;               ///< 0: all; else the first N episodes of the dataset.
+  Shard shard;                        ///< Only this shard of those episodes (sharding.hpp).
   std::uint64_t seed = 0;             ///< Mixed with each episode id into the agent's seed.
   bool resume = false;   ///< Keep finished episodes of out_dir/episodes.jsonl (same run.json).
   bool progress = true;  ///< Progress line on stderr when it is a terminal.
@@ -76,6 +78,22 @@ struct RunOutcome {
 /// results identical for any number of jobs. Throws core::InputError for unreadable scenes.
 RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
                          const RunnerConfig& config);
+
+/// Writes summary.json, summary.md and summary.html of `results` (the run's selected and
+/// finished episodes) into `out_dir`; `identity` is the run's run.json (agent, switches, seed,
+/// step limit, dataset info, agent config). Returns the summary.
+nlohmann::json writeRunSummary(const std::string& out_dir, const std::vector<EpisodeResult>& results,
+                               const nlohmann::json& identity, bool complete);
+
+/// The order a single-worker run finishes episodes in: by scene, then dataset order. `index`
+/// gives each episode's position in the dataset.
+void sortCanonically(std::vector<EpisodeResult>& results,
+                     const std::function<std::size_t(const std::string&)>& index);
+
+/// The first key path where two JSON documents differ ("agent_config.tpm_checkpoint"), or ""
+/// when they are equal; "run" (or the prefix) when they differ at the top.
+std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b,
+                            const std::string& prefix = "");
 
 /// Asks running evaluations to stop after their current step (async-signal-safe).
 void requestStop();
