@@ -360,6 +360,15 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
   EXPECT_EQ(mixed.status, 2);
   EXPECT_EQ(lines(mixed.err), 1) << mixed.err;
   EXPECT_NE(mixed.err.find("easy.bin"), std::string::npos) << mixed.err;
+  // The walks of a shard: the two shards of three val houses' walks hold them all between them.
+  std::size_t sharded = 0;
+  for (const char* k : {"1/2", "2/2"}) {
+    const CliRun part = run(std::string("tpm make-data --split val --houses 3 --steps 20 --every 6 --shard ") + k +
+                            " --out " + dir + "/part.bin");
+    ASSERT_EQ(part.status, 0) << part.err;
+    sharded += std::stoul(part.out.substr(part.out.find("snapshots from ") + 15));
+  }
+  EXPECT_EQ(sharded, 3u);
   const CliRun skip = run("tpm make-data --split dev_hard --skip 11 --out " + dir + "/none.bin");
   EXPECT_EQ(skip.status, 2);
   EXPECT_NE(skip.err.find("--skip"), std::string::npos) << skip.err;

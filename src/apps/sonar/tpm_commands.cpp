@@ -20,6 +20,7 @@
 #include "sonar/core/rng.hpp"
 #include "sonar/core/statistics.hpp"
 #include "sonar/eval/dataset_maker.hpp"
+#include "sonar/eval/sharding.hpp"
 #include "sonar/mapping/fusion_map_builder.hpp"
 #include "sonar/perception/simulated_detector.hpp"
 #include "sonar/perception/simulated_vlm.hpp"
@@ -46,6 +47,7 @@ struct DataOptions {
   std::string split = "train", out;
   int runs = 1, steps = 400, every = 8, jobs = 2, houses = 0, skip = 0;
   std::uint64_t seed = 11;
+  std::string shard;
   prediction::TpmInputConfig input;
 };
 
@@ -222,6 +224,9 @@ void addTpmCommands(CLI::App& app, Action& action) {
   make->add_option("--skip", d->skip,
                    "Leave out the split's first N houses (e.g. train_hard --skip 11: not the "
                    "dev_hard houses)");
+  make->add_option("--shard", d->shard,
+                   "Only shard K of N (K/N) of the walks, chosen by \"house seed:walk\" id; "
+                   "train on all shards' files together");
   make->add_option("--crop-cells", d->input.crop_cells, "TPM crop side in cells (default 64)");
   make->add_option("--cell-size", d->input.cell_size_m, "TPM cell size [m] (default 0.4)");
   make->add_option("--jobs", d->jobs,
@@ -244,9 +249,13 @@ void addTpmCommands(CLI::App& app, Action& action) {
         throw core::InputError("--skip", "", "leaves none of the split's " + std::to_string(count) +
                                                  " houses");
       const int last = d->houses > 0 ? std::min(count, d->skip + d->houses) : count;
+      const eval::Shard shard = d->shard.empty() ? eval::Shard{} : eval::parseShard(d->shard);
       std::vector<std::pair<std::size_t, int>> work;
       for (int h = d->skip; h < last; ++h) {
-        for (int r = 0; r < d->runs; ++r) work.emplace_back(static_cast<std::size_t>(h), r);
+        for (int r = 0; r < d->runs; ++r) {
+          const std::string id = std::to_string(split.house_seeds[h]) + ":" + std::to_string(r);
+          if (eval::inShard(id, shard)) work.emplace_back(static_cast<std::size_t>(h), r);
+        }
       }
       std::vector<std::vector<prediction::TpmSample>> parts(work.size());
       std::atomic<std::size_t> next{0};
@@ -270,7 +279,8 @@ void addTpmCommands(CLI::App& app, Action& action) {
         all.insert(all.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
       prediction::writeSamples(all, d->input, d->out);
       std::cout << "wrote " << d->out << ": " << all.size() << " snapshots from " << work.size()
-                << " walks in " << last - d->skip << " " << d->split << " houses\n";
+                << " walks in " << last - d->skip << " " << d->split << " houses"
+                << (shard.sharded() ? " (shard " + shard.text() + ")" : "") << "\n";
       return 0;
     };
   });
