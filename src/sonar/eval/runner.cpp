@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -187,11 +188,109 @@ nlohmann::json writeRunSummary(const std::string& out_dir, const std::vector<Epi
   return summary;
 }
 
-RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
-                         const RunnerConfig& config) {
+namespace {
+
+// One episode with a worker's simulator and agent; nullopt when a stop was requested midway
+// (an unfinished episode is not recorded).
+std::optional<EpisodeResult> playEpisode(const Episode& ep, SceneCache& cache, sim::Simulator& sim,
+                                         policy::Agent& agent, Privileged& privileged,
+                                         const RunnerConfig& config) {
+  SceneAssets& assets = cache.get(ep);
+  const sim::GeodesicField& field = cache.field(assets, ep);
+  privileged.goal_distance = &field;
+  const int goal = *core::labelId(ep.object_category);
+  core::Pose2 start;
+  start.position_m = ep.start_position;
+  start.yaw_rad = ep.start_yaw_rad;
+  const core::Observation* obs = &sim.reset(assets.scene, start, goal);
+  agent.reset(goal, episodeSeed(config.seed, ep.episode_id));
+
+  auto shows_goal = [&](const core::Observation& o) {
+    int pixels = 0;
+    for (std::int32_t id : o.ground_truth.object_id.data) {
+      if (id < 0) continue;
+      const auto it = assets.label_of_object.find(id);
+      if (it != assets.label_of_object.end() && it->second == goal &&
+          ++pixels >= config.target_seen_min_pixels) {
+        return true;
+      }
+    }
+    return false;
+  };
+  std::unique_ptr<EpisodeObserver> observer =
+      config.observer ? config.observer(ep, assets.scene, *assets.grid) : nullptr;
+  bool seen = shows_goal(*obs), stopped = false;
+  std::vector<Eigen::Vector2d> trail{start.position_m};
+  for (int step = 0; step < config.max_steps; ++step) {
+    if (g_stop_requested.load()) return std::nullopt;
+    const core::Action action = agent.act(*obs);
+    if (observer) observer->onStep(*obs, agent, action, sim);
+    obs = &sim.step(action);
+    trail.push_back(sim.pose().position_m);
+    seen = seen || shows_goal(*obs);
+    if (action == core::Action::kStop) {
+      stopped = true;
+      break;
+    }
+  }
+
+  EpisodeResult r;
+  r.episode_id = ep.episode_id;
+  r.scene_id = ep.scene_id;
+  r.object_category = ep.object_category;
+  const auto d_final = field.at(sim.pose().position_m);
+  const auto d_start = field.at(start.position_m);
+  r.geodesic_start_m = d_start.value_or(ep.geodesic_distance_m);
+  r.path_length_m = sim.pathLength();
+  r.scores = scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped);
+  r.steps = sim.steps();
+  r.collisions = sim.collisions();
+  r.stop_called = stopped;
+  r.target_seen = seen;
+  r.end_x_m = sim.pose().position_m.x();
+  r.end_y_m = sim.pose().position_m.y();
+  r.end_yaw_deg = core::radToDeg(sim.pose().yaw_rad);
+  r.target_in_view_at_end = shows_goal(*obs);
+  bool stuck = false;
+  if (!stopped && static_cast<int>(trail.size()) > config.stuck_window_steps) {
+    double spread = 0.0;
+    for (std::size_t i = trail.size() - config.stuck_window_steps; i < trail.size(); ++i) {
+      spread = std::max(spread, (trail[i] - trail.back()).norm());
+    }
+    stuck = spread < config.stuck_radius_m;
+  }
+  r.failure_reason = failureReason(r.scores.success, stopped, stuck, seen);
+  r.agent_info = agent.episodeInfo();
+  if (observer) observer->onEnd(r, trail);
+  return r;
+}
+
+// A worker's simulator and agent.
+struct Worker {
+  sim::Simulator sim;
+  Privileged privileged;
+  std::unique_ptr<policy::Agent> agent;
+  Worker(const RunnerConfig& config, const AgentFactory& factory) : sim([&] {
+    sim::SimulatorConfig c = config.simulator;
+    c.renderer.threads = std::max(1, c.renderer.threads / config.jobs);
+    return c;
+  }()) {
+    privileged.simulator = &sim;
+    agent = factory(privileged);
+  }
+};
+
+void checkRunFlags(const RunnerConfig& config) {
   if (config.jobs < 1) throw core::InputError("--jobs", "", "expected a positive integer");
   if (config.max_steps < 1)
     throw core::InputError("--max-steps", "", "expected a positive integer");
+}
+
+}  // namespace
+
+RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
+                         const RunnerConfig& config) {
+  checkRunFlags(config);
   fs::create_directories(config.out_dir);
   const std::string results_path = (fs::path(config.out_dir) / "episodes.jsonl").string();
 
@@ -216,15 +315,16 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   std::set<std::string> done;
   for (const auto& r : results) done.insert(r.episode_id);
 
-  std::vector<const Episode*> pending;
+  std::vector<std::size_t> pending;  // dataset indices
   std::set<std::string> selected;
   for (std::size_t i : selected_index) {
     selected.insert(dataset.episodes[i].episode_id);
-    if (!done.count(dataset.episodes[i].episode_id)) pending.push_back(&dataset.episodes[i]);
+    if (!done.count(dataset.episodes[i].episode_id)) pending.push_back(i);
   }
   // Episodes of one scene run together so workers reuse their renderer.
-  std::stable_sort(pending.begin(), pending.end(),
-                   [](const Episode* a, const Episode* b) { return a->scene_id < b->scene_id; });
+  std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) {
+    return dataset.episodes[a].scene_id < dataset.episodes[b].scene_id;
+  });
 
   SceneCache cache(dataset, config.simulator.body);
   std::ofstream out(results_path, std::ios::app | std::ios::binary);
@@ -237,106 +337,34 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   const bool show_progress = config.progress && ::isatty(STDERR_FILENO);
   double sum_success = 0, sum_spl = 0;
 
+  // Records a finished episode's line (from a local worker or a remote one).
+  auto record = [&](const EpisodeResult& r, const std::string& line) {
+    std::lock_guard<std::mutex> lock(out_mutex);
+    out << line << "\n";
+    out.flush();
+    results.push_back(r);
+    const int n = ++finished;
+    sum_success += r.scores.success;
+    sum_spl += r.scores.spl;
+    if (show_progress) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double eta = elapsed / n * (static_cast<double>(pending.size()) - n);
+      std::fprintf(stderr, "\r%s: %zu/%zu episodes  SR %.3f  SPL %.3f  ETA %s   ",
+                   config.agent_name.c_str(), done.size() + n, selected.size(), sum_success / n,
+                   sum_spl / n, formatDuration(eta).c_str());
+    }
+  };
   auto worker = [&]() {
     try {
-      sim::SimulatorConfig sim_config = config.simulator;
-      sim_config.renderer.threads = std::max(1, sim_config.renderer.threads / config.jobs);
-      sim::Simulator sim(sim_config);
-      Privileged privileged;
-      privileged.simulator = &sim;
-      auto agent = factory(privileged);
+      Worker w(config, factory);
       while (!g_stop_requested.load()) {
         const std::size_t index = next.fetch_add(1);
         if (index >= pending.size()) break;
-        const Episode& ep = *pending[index];
-        SceneAssets& assets = cache.get(ep);
-        const sim::GeodesicField& field = cache.field(assets, ep);
-        privileged.goal_distance = &field;
-        const int goal = *core::labelId(ep.object_category);
-        core::Pose2 start;
-        start.position_m = ep.start_position;
-        start.yaw_rad = ep.start_yaw_rad;
-        const core::Observation* obs = &sim.reset(assets.scene, start, goal);
-        agent->reset(goal, episodeSeed(config.seed, ep.episode_id));
-
-        auto shows_goal = [&](const core::Observation& o) {
-          int pixels = 0;
-          for (std::int32_t id : o.ground_truth.object_id.data) {
-            if (id < 0) continue;
-            const auto it = assets.label_of_object.find(id);
-            if (it != assets.label_of_object.end() && it->second == goal &&
-                ++pixels >= config.target_seen_min_pixels) {
-              return true;
-            }
-          }
-          return false;
-        };
-        std::unique_ptr<EpisodeObserver> observer =
-            config.observer ? config.observer(ep, assets.scene, *assets.grid) : nullptr;
-        bool seen = shows_goal(*obs), stopped = false, interrupted = false;
-        std::vector<Eigen::Vector2d> trail{start.position_m};
-        for (int step = 0; step < config.max_steps; ++step) {
-          if (g_stop_requested.load()) {
-            interrupted = true;
-            break;
-          }
-          const core::Action action = agent->act(*obs);
-          if (observer) observer->onStep(*obs, *agent, action, sim);
-          obs = &sim.step(action);
-          trail.push_back(sim.pose().position_m);
-          seen = seen || shows_goal(*obs);
-          if (action == core::Action::kStop) {
-            stopped = true;
-            break;
-          }
-        }
-        if (interrupted) break;  // an unfinished episode is not recorded
-
-        EpisodeResult r;
-        r.episode_id = ep.episode_id;
-        r.scene_id = ep.scene_id;
-        r.object_category = ep.object_category;
-        const auto d_final = field.at(sim.pose().position_m);
-        const auto d_start = field.at(start.position_m);
-        r.geodesic_start_m = d_start.value_or(ep.geodesic_distance_m);
-        r.path_length_m = sim.pathLength();
-        r.scores =
-            scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped);
-        r.steps = sim.steps();
-        r.collisions = sim.collisions();
-        r.stop_called = stopped;
-        r.target_seen = seen;
-        r.end_x_m = sim.pose().position_m.x();
-        r.end_y_m = sim.pose().position_m.y();
-        r.end_yaw_deg = core::radToDeg(sim.pose().yaw_rad);
-        r.target_in_view_at_end = shows_goal(*obs);
-        bool stuck = false;
-        if (!stopped && static_cast<int>(trail.size()) > config.stuck_window_steps) {
-          double spread = 0.0;
-          for (std::size_t i = trail.size() - config.stuck_window_steps; i < trail.size(); ++i) {
-            spread = std::max(spread, (trail[i] - trail.back()).norm());
-          }
-          stuck = spread < config.stuck_radius_m;
-        }
-        r.failure_reason = failureReason(r.scores.success, stopped, stuck, seen);
-        r.agent_info = agent->episodeInfo();
-        if (observer) observer->onEnd(r, trail);
-
-        std::lock_guard<std::mutex> lock(out_mutex);
-        out << resultToJson(r).dump() << "\n";
-        out.flush();
-        results.push_back(r);
-        const int n = ++finished;
-        sum_success += r.scores.success;
-        sum_spl += r.scores.spl;
-        if (show_progress) {
-          const double elapsed =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          const double eta = elapsed / n * (static_cast<double>(pending.size()) - n);
-          std::fprintf(stderr, "\r%s: %zu/%zu episodes  SR %.3f  SPL %.3f  ETA %s   ",
-                       config.agent_name.c_str(), done.size() + n, selected.size(), sum_success / n,
-                       sum_spl / n, formatDuration(eta).c_str());
-        }
+        const auto r = playEpisode(dataset.episodes[pending[index]], cache, w.sim, *w.agent,
+                                   w.privileged, config);
+        if (!r) break;
+        record(*r, resultToJson(*r).dump());
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(out_mutex);
@@ -345,10 +373,36 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
     }
   };
   std::vector<std::thread> threads;
-  for (int j = 1; j < config.jobs; ++j) threads.emplace_back(worker);
-  worker();
+  if (config.remote) {
+    // Local workers in threads; this thread serves the remote ones from the same queue.
+    for (int j = 0; j < config.jobs; ++j) threads.emplace_back(worker);
+    try {
+      config.remote->serve(
+          [&](std::size_t n) {
+            std::vector<std::size_t> block;
+            if (g_stop_requested.load()) return block;
+            for (std::size_t k = 0; k < n; ++k) {
+              const std::size_t index = next.fetch_add(1);
+              if (index >= pending.size()) break;
+              block.push_back(pending[index]);
+            }
+            return block;
+          },
+          [&](const std::string& line) {
+            record(resultFromLine(line, "a remote worker's result", 1), line);
+          });
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(out_mutex);
+      if (!failure) failure = std::current_exception();
+      requestStop();
+    }
+  } else {
+    for (int j = 1; j < config.jobs; ++j) threads.emplace_back(worker);
+    worker();
+  }
   for (auto& t : threads) t.join();
   if (show_progress) std::fprintf(stderr, "\n");
+  out.close();
   if (failure) std::rethrow_exception(failure);
 
   RunOutcome outcome;
@@ -358,9 +412,43 @@ RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& fact
   for (const auto& r : results) {
     if (selected.count(r.episode_id)) chosen.push_back(r);
   }
+  if (config.canonical_order && !outcome.interrupted) {
+    // Lines in the order a single-worker run writes them, whoever finished first.
+    std::map<std::string, std::size_t> index_of;
+    for (std::size_t i = 0; i < dataset.episodes.size(); ++i)
+      index_of[dataset.episodes[i].episode_id] = i;
+    std::vector<EpisodeResult> all = results;
+    sortCanonically(all, [&](const std::string& id) {
+      const auto it = index_of.find(id);
+      return it == index_of.end() ? dataset.episodes.size() : it->second;
+    });
+    std::string jsonl;
+    for (const auto& r : all) jsonl += resultToJson(r).dump() + "\n";
+    core::writeFileAtomic(results_path, jsonl);
+  }
   outcome.summary = writeRunSummary(config.out_dir, chosen, identity,
                                     !outcome.interrupted && chosen.size() == selected.size());
   return outcome;
+}
+
+void runRemoteWorker(const EpisodeDataset& dataset, const AgentFactory& factory,
+                     const RunnerConfig& config,
+                     const std::function<std::vector<std::size_t>()>& request,
+                     const std::function<void(const std::string&)>& send) {
+  checkRunFlags(config);
+  SceneCache cache(dataset, config.simulator.body);
+  Worker w(config, factory);
+  while (!g_stop_requested.load()) {
+    const std::vector<std::size_t> block = request();
+    if (block.empty()) return;
+    for (std::size_t i : block) {
+      if (i >= dataset.episodes.size())
+        throw core::InputError("mpi", "block", "episode index out of range");
+      const auto r = playEpisode(dataset.episodes[i], cache, w.sim, *w.agent, w.privileged, config);
+      if (!r) return;
+      send(resultToJson(*r).dump());
+    }
+  }
 }
 
 }  // namespace sonar::eval

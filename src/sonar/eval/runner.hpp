@@ -45,6 +45,18 @@ using ObserverFactory = std::function<std::unique_ptr<EpisodeObserver>(
     const Episode& episode, const std::shared_ptr<const sim::Scene>& scene,
     const sim::NavGrid& grid)>;
 
+/// Workers elsewhere (the MPI ranks of `sonar eval --mpi`) that take episodes from the same
+/// queue as the runner's own threads.
+class RemoteWorkers {
+ public:
+  virtual ~RemoteWorkers() = default;
+  /// Serves the remote workers until every one is done, on the runner's calling thread:
+  /// `take(n)` hands out up to n pending episodes (dataset indices; empty when none is left),
+  /// `finished(line)` records the results line a remote worker sent for one.
+  virtual void serve(const std::function<std::vector<std::size_t>(std::size_t)>& take,
+                     const std::function<void(const std::string&)>& finished) = 0;
+};
+
 struct RunnerConfig {
   std::string out_dir;  ///< run.json, episodes.jsonl, summary.json, summary.md go here.
   std::string agent_name = "random";
@@ -62,6 +74,10 @@ struct RunnerConfig {
   double stuck_radius_m = 0.5;       ///< this far over the last window count as "stuck".
   ObserverFactory observer;          ///< Optional per-episode observer (videos).
   nlohmann::json agent_config;       ///< Echoed into summary.json as `agent_config` if set.
+  /// Also run episodes on these (then `jobs` local threads run beside them); not owned.
+  RemoteWorkers* remote = nullptr;
+  /// At the end, rewrite episodes.jsonl in the order a single-worker run writes it.
+  bool canonical_order = false;
 };
 
 struct RunOutcome {
@@ -78,6 +94,14 @@ struct RunOutcome {
 /// results identical for any number of jobs. Throws core::InputError for unreadable scenes.
 RunOutcome runEvaluation(const EpisodeDataset& dataset, const AgentFactory& factory,
                          const RunnerConfig& config);
+
+/// A remote worker's side of runEvaluation with RunnerConfig::remote: `request()` returns the
+/// next block of dataset indices to run (empty: done), `send(line)` returns one result line.
+/// Writes nothing.
+void runRemoteWorker(const EpisodeDataset& dataset, const AgentFactory& factory,
+                     const RunnerConfig& config,
+                     const std::function<std::vector<std::size_t>()>& request,
+                     const std::function<void(const std::string&)>& send);
 
 /// Writes summary.json, summary.md and summary.html of `results` (the run's selected and
 /// finished episodes) into `out_dir`; `identity` is the run's run.json (agent, switches, seed,
