@@ -9,7 +9,7 @@ DEB_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev \
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev \
   libembree-dev zlib1g-dev libtorch-dev libopenblas0-openmp libgtest-dev libgmock-dev \
-  libcpp-httplib-dev chromium
+  libcpp-httplib-dev chromium openmpi-bin libopenmpi-dev
 
 .PHONY: deps build test demo clean format
 

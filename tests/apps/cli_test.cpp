@@ -7,6 +7,7 @@
 #include <array>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -513,6 +514,27 @@ TEST(Cli, ShardsMergeIntoWhatTheSingleRunWrites) {
   EXPECT_EQ(fileText(dir + "/merged2/summary.json"), fileText(dir + "/single/summary.json"));
   EXPECT_EQ(run(common + " --shard 2/3 --resume --out " + dir + "/s1").status, 2);  // 1/3's
   EXPECT_EQ(run(common + " --shard 4/3 --out " + dir + "/y").status, 2);
+}
+
+TEST(Cli, MpiRanksGiveWhatOneWorkerGives) {
+  // Open MPI is one of the README's packages: mpirun must be there.
+  ASSERT_EQ(std::system("command -v mpirun > /dev/null"), 0) << "mpirun not found (openmpi-bin)";
+  const std::string dir = ::testing::TempDir() + "/cli_mpi";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
+  const std::string args = "eval --dataset " + dir +
+                           "/val_mini.json.gz --agent frontier --episodes 20 --max-steps 80 "
+                           "--no-progress";
+  ASSERT_EQ(run(args + " --jobs 1 --out " + dir + "/single").status, 0);
+  const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe -np 2 " +
+                             std::string(SONAR_BINARY) + " " + args + " --mpi --mpi-block 3 --out " +
+                             dir + "/mpi > " + dir + "/mpi.log 2>&1";
+  ASSERT_EQ(std::system(mpirun.c_str()), 0) << fileText(dir + "/mpi.log");
+  for (const char* f : {"episodes.jsonl", "summary.json", "run.json"})
+    EXPECT_EQ(fileText(dir + "/mpi/" + f), fileText(dir + "/single/" + f)) << f;
+  // Rank 1 ran some of them and said how long its MPI calls took.
+  EXPECT_NE(fileText(dir + "/mpi.log").find("mpi rank 1: "), std::string::npos)
+      << fileText(dir + "/mpi.log");
 }
 
 TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {

@@ -16,6 +16,7 @@
 
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
+#include "apps/sonar/distributed.hpp"
 #include "apps/sonar/episode_recorder.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
@@ -223,7 +224,9 @@ void addAgentCommands(CLI::App& app, Action& action) {
         applyRunFlags(o->run, config);
         config.agent_config = configs[i];
         std::cerr << "ablate: row " << (i + 1) << "/" << rows.size() << " " << r.name << "\n";
-        const auto outcome = eval::runEvaluation(ds, factories[i], config);
+        const auto run = runDistributed(ds, factories[i], config, o->run.mpi, o->run.mpi_block);
+        if (!run) continue;  // an MPI rank other than 0 helps with every row, writes nothing
+        const eval::RunOutcome& outcome = *run;
         if (outcome.interrupted) {
           std::cerr << "interrupted: finished episodes are kept; rerun with --resume\n";
           return 130;
@@ -240,6 +243,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
         results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl", selected);
         table["rows"].push_back(row);
       }
+      if (table["rows"].empty() && !rows.empty()) return 0;  // not rank 0
       if (results.count("full")) {
         for (auto& row : table["rows"]) {
           const auto& mine = results[row["name"].get<std::string>()];

@@ -113,6 +113,10 @@ void addRunFlags(CLI::App& command, RunFlags& f) {
   command.add_option("--shard", f.shard,
                      "Run only shard K of N (K/N), a fixed part of the episodes chosen by id; "
                      "join the shards with sonar merge (docs/cluster.md)");
+  command.add_flag("--mpi", f.mpi,
+                   "Run on the ranks of mpirun: rank 0 writes the output and hands out episodes "
+                   "(docs/cluster.md)");
+  command.add_option("--mpi-block", f.mpi_block, "Episodes per MPI work request (default 4)");
   command.add_flag("--resume", f.resume, "Keep finished episodes in --out and continue");
   command.add_flag("--no-progress", f.no_progress, "No progress line");
 }

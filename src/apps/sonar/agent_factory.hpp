@@ -38,8 +38,11 @@ struct RunFlags {
   std::uint64_t seed = 0;
   bool resume = false, no_progress = false;
   std::string shard;  ///< "K/N", empty: the whole run.
+  bool mpi = false;   ///< Run on the MPI ranks of mpirun (distributed.hpp).
+  int mpi_block = 4;  ///< Episodes rank 0 hands out per request.
 };
-/// Adds --episodes, --jobs, --seed, --max-steps, --shard, --resume and --no-progress.
+/// Adds --episodes, --jobs, --seed, --max-steps, --shard, --mpi, --mpi-block, --resume and
+/// --no-progress.
 void addRunFlags(CLI::App& command, RunFlags& flags);
 /// Checks the flags (core::InputError naming the flag) and copies them into `config`.
 void applyRunFlags(const RunFlags& flags, eval::RunnerConfig& config);

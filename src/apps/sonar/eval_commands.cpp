@@ -6,6 +6,7 @@
 
 #include "apps/sonar/agent_factory.hpp"
 #include "apps/sonar/commands.hpp"
+#include "apps/sonar/distributed.hpp"
 #include "apps/sonar/episode_recorder.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
@@ -162,7 +163,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
       config.observer = makeRecorder(recorder, recorder_stats);
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);
-      const auto outcome = eval::runEvaluation(ds, setup.factory, config);
+      const auto run = runDistributed(ds, setup.factory, config, eo->run.mpi, eo->run.mpi_block);
+      if (!run) return 0;  // an MPI rank other than 0: rank 0 writes and reports
+      const eval::RunOutcome& outcome = *run;
       const auto& s = outcome.summary;
       std::cout << eo->agent << ": " << s["episodes"].get<int>() << " episodes, SR "
                 << s["success"].get<double>() << ", SPL " << s["spl"].get<double>() << ", SoftSPL "
