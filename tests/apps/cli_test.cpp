@@ -537,6 +537,42 @@ TEST(Cli, MpiRanksGiveWhatOneWorkerGives) {
       << fileText(dir + "/mpi.log");
 }
 
+TEST(Cli, SlurmArrayScriptRunsItsShardAndSubmitsTheMerge) {
+  // scripts/slurm/eval_array.sbatch as Slurm would run tasks 1 and 2 of a 2-task array, with an
+  // sbatch stand-in that records the merge job instead of submitting it.
+  const std::string dir = ::testing::TempDir() + "/cli_slurm";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
+  fs::create_directories(dir + "/bin");
+  {
+    std::ofstream stub(dir + "/bin/sbatch");
+    stub << "#!/bin/sh\nprintf '%s\\n' \"$@\" > " << dir << "/sbatch_args\n";
+  }
+  fs::permissions(dir + "/bin/sbatch", fs::perms::owner_all);
+  const std::string script = std::string(SONAR_SOURCE_DIR) + "/scripts/slurm/eval_array.sbatch";
+  const std::string ds = dir + "/val_mini.json.gz";
+  for (int k = 1; k <= 2; ++k) {
+    const std::string cmd = "PATH=" + dir + "/bin:$PATH SONAR=" + std::string(SONAR_BINARY) +
+                            " SLURM_ARRAY_TASK_ID=" + std::to_string(k) +
+                            " SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_JOB_ID=77 SLURM_CPUS_PER_TASK=1 bash " +
+                            script + " " + ds + " frontier " + dir + "/out --episodes 6 --max-steps 20 > " +
+                            dir + "/task.log 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << fileText(dir + "/task.log");
+    EXPECT_TRUE(fs::exists(dir + "/out/shard_" + std::to_string(k) + "/episodes.jsonl"));
+  }
+  // The last task submitted the merge, dependent on the whole array.
+  const std::string args = fileText(dir + "/sbatch_args");
+  EXPECT_NE(args.find("--dependency=afterok:77"), std::string::npos) << args;
+  const std::string wrap = args.substr(args.find("--wrap=") + 7);
+  ASSERT_EQ(std::system(wrap.c_str()), 0) << wrap;
+  ASSERT_EQ(run("eval --dataset " + ds + " --agent frontier --episodes 6 --max-steps 20 --no-progress --out " +
+                dir + "/single")
+                .status,
+            0);
+  EXPECT_EQ(fileText(dir + "/out/merged/episodes.jsonl"), fileText(dir + "/single/episodes.jsonl"));
+  EXPECT_EQ(fileText(dir + "/out/merged/summary.json"), fileText(dir + "/single/summary.json"));
+}
+
 TEST(Cli, AblateWritesTheTableWithIntervalsAndPairedDifferences) {
   const std::string dir = ::testing::TempDir() + "/cli_ablate";
   ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
