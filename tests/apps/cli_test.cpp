@@ -514,6 +514,19 @@ TEST(Cli, ShardsMergeIntoWhatTheSingleRunWrites) {
   EXPECT_EQ(fileText(dir + "/merged2/summary.json"), fileText(dir + "/single/summary.json"));
   EXPECT_EQ(run(common + " --shard 2/3 --resume --out " + dir + "/s1").status, 2);  // 1/3's
   EXPECT_EQ(run(common + " --shard 4/3 --out " + dir + "/y").status, 2);
+
+  // Ablate shards merge row by row into the single ablate's folders and table.
+  const std::string ab = "ablate --dataset " + ds +
+                         " --rows frontier,random --episodes 6 --max-steps 30 --no-progress";
+  ASSERT_EQ(run(ab + " --out " + dir + "/ab").status, 0);
+  ASSERT_EQ(run(ab + " --shard 1/2 --out " + dir + "/ab1").status, 0);
+  EXPECT_EQ(run("merge " + dir + "/ab1 --out " + dir + "/abm").status, 2);  // 2/2 missing
+  EXPECT_FALSE(fs::exists(dir + "/abm"));
+  ASSERT_EQ(run(ab + " --shard 2/2 --out " + dir + "/ab2").status, 0);
+  const CliRun abm = run("merge " + dir + "/ab1 " + dir + "/ab2 --out " + dir + "/abm");
+  ASSERT_EQ(abm.status, 0) << abm.err;
+  for (const char* f : {"table.json", "table.md", "frontier/episodes.jsonl", "random/summary.json"})
+    EXPECT_EQ(fileText(dir + "/abm/" + f), fileText(dir + "/ab/" + f)) << f;
 }
 
 TEST(Cli, MpiRanksGiveWhatOneWorkerGives) {

@@ -148,7 +148,96 @@ std::map<std::string, std::map<std::string, double>> perEpisode(
   return out;
 }
 
+/// A row of table.json: the row's summary with its name and the paper's numbers.
+nlohmann::json tableRow(nlohmann::json summary, const AblationRow& r) {
+  summary["name"] = r.name;
+  if (r.paper_sr >= 0) {
+    summary["paper_success"] = r.paper_sr;
+    summary["paper_spl"] = r.paper_spl;
+  }
+  summary.erase("per_category");
+  summary.erase("agent_config");
+  return summary;
+}
+
+using RowEpisodes = std::map<std::string, std::map<std::string, std::map<std::string, double>>>;
+
+/// Adds each row's paired differences to `full`, writes table.json and table.md into `out`
+/// and returns the Markdown.
+std::string finishTable(nlohmann::json& table, RowEpisodes& results, const std::string& out) {
+  int episodes = 0;
+  for (auto& row : table["rows"]) {
+    episodes = row["episodes"].get<int>();
+    if (!results.count("full")) continue;
+    const auto& mine = results[row["name"].get<std::string>()];
+    row["delta_success_vs_full"] =
+        eval::pairedDifference(mine.at("success"), results["full"].at("success"));
+    row["delta_spl_vs_full"] = eval::pairedDifference(mine.at("spl"), results["full"].at("spl"));
+  }
+  table["episodes"] = episodes;
+  core::writeFileAtomic((fs::path(out) / "table.json").string(), table.dump(2) + "\n");
+  const std::string md = tableMarkdown(table);
+  core::writeFileAtomic((fs::path(out) / "table.md").string(), md);
+  return md;
+}
+
+AblationRow ablationRow(const std::string& name, const std::string& where) {
+  for (const AblationRow& r : ablationRows()) {
+    if (r.name == name) return r;
+  }
+  throw core::InputError(where, "rows", "unknown row '" + name + "'");
+}
+
 }  // namespace
+
+int mergeAblation(const eval::MergeOptions& options) {
+  // The rows of the first shard's table, which every shard must have.
+  std::vector<std::string> names;
+  nlohmann::json first;
+  for (const auto& dir : options.run_dirs) {
+    const std::string path = (fs::path(dir) / "table.json").string();
+    if (!fs::exists(path)) throw core::InputError(path, "", "not an ablate folder (no table.json)");
+    const nlohmann::json t = core::readJsonFile(path);
+    std::vector<std::string> mine;
+    try {
+      for (const auto& r : t.at("rows")) mine.push_back(r.at("name").get<std::string>());
+    } catch (const nlohmann::json::exception&) {
+      throw core::InputError(path, "rows", "expected rows with names");
+    }
+    if (names.empty()) {
+      names = mine;
+      first = t;
+    } else if (mine != names) {
+      throw core::InputError(path, "rows", "other rows than " + options.run_dirs.front() + "'s");
+    }
+  }
+  auto rowOptions = [&](const std::string& name, bool check_only) {
+    eval::MergeOptions m = options;
+    m.run_dirs.clear();
+    for (const auto& dir : options.run_dirs) m.run_dirs.push_back((fs::path(dir) / name).string());
+    m.out_dir = (fs::path(options.out_dir) / name).string();
+    m.check_only = check_only;
+    return m;
+  };
+  // Every row is checked before any is written.
+  for (const auto& name : names) eval::mergeShards(rowOptions(name, true));
+  nlohmann::json table;
+  table["dataset"] = first.value("dataset", "");
+  table["detector"] = first.value("detector", "default");
+  table["seed"] = first.value("seed", nlohmann::json(0));
+  table["rows"] = nlohmann::json::array();
+  RowEpisodes results;
+  for (const auto& name : names) {
+    const eval::MergeReport report = eval::mergeShards(rowOptions(name, false));
+    table["rows"].push_back(tableRow(report.summary, ablationRow(name, options.run_dirs.front())));
+    std::set<std::string> all;
+    for (const auto& r : eval::readEpisodeResults(rowOptions(name, false).out_dir + "/episodes.jsonl"))
+      all.insert(r.episode_id);
+    results[name] = perEpisode(rowOptions(name, false).out_dir + "/episodes.jsonl", all);
+  }
+  std::cout << finishTable(table, results, options.out_dir);
+  return 0;
+}
 
 void addAgentCommands(CLI::App& app, Action& action) {
   struct AblateOptions {
@@ -213,8 +302,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
       table["detector"] = flags.detector.empty() ? "default" : flags.detector;
       table["seed"] = o->run.seed;
       table["rows"] = nlohmann::json::array();
-      std::map<std::string, std::map<std::string, std::map<std::string, double>>> results;
-      int episodes = 0;
+      RowEpisodes results;
       for (std::size_t i = 0; i < rows.size(); ++i) {
         const AblationRow& r = rows[i];
         eval::RunnerConfig config;
@@ -231,33 +319,11 @@ void addAgentCommands(CLI::App& app, Action& action) {
           std::cerr << "interrupted: finished episodes are kept; rerun with --resume\n";
           return 130;
         }
-        nlohmann::json row = outcome.summary;
-        row["name"] = r.name;
-        if (r.paper_sr >= 0) {
-          row["paper_success"] = r.paper_sr;
-          row["paper_spl"] = r.paper_spl;
-        }
-        row.erase("per_category");
-        row.erase("agent_config");
-        episodes = row["episodes"].get<int>();
+        table["rows"].push_back(tableRow(outcome.summary, r));
         results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl", selected);
-        table["rows"].push_back(row);
       }
       if (table["rows"].empty() && !rows.empty()) return 0;  // not rank 0
-      if (results.count("full")) {
-        for (auto& row : table["rows"]) {
-          const auto& mine = results[row["name"].get<std::string>()];
-          row["delta_success_vs_full"] =
-              eval::pairedDifference(mine.at("success"), results["full"].at("success"));
-          row["delta_spl_vs_full"] =
-              eval::pairedDifference(mine.at("spl"), results["full"].at("spl"));
-        }
-      }
-      table["episodes"] = episodes;
-      core::writeFileAtomic((fs::path(o->out) / "table.json").string(), table.dump(2) + "\n");
-      const std::string md = tableMarkdown(table);
-      core::writeFileAtomic((fs::path(o->out) / "table.md").string(), md);
-      std::cout << md;
+      std::cout << finishTable(table, results, o->out);
       return 0;
     };
   });

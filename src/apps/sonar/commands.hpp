@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "sonar/eval/sharding.hpp"
+
 namespace sonar::apps {
 
 /// A subcommand's action, run after parsing; returns the process exit status.
@@ -37,6 +39,9 @@ void addTpmBench(CLI::App& bench, Action& action);
 
 /// Registers `sonar ablate`.
 void addAgentCommands(CLI::App& app, Action& action);
+/// `sonar merge` of `sonar ablate --shard` folders: each row merged as eval::mergeShards does
+/// (every row checked before any is written), then table.json and table.md as one ablate run.
+int mergeAblation(const eval::MergeOptions& options);
 /// Registers `sonar demo`.
 void addDemoCommand(CLI::App& app, Action& action);
 /// Registers `sonar bench step` under `bench`.

@@ -196,6 +196,11 @@ void addEvalCommands(CLI::App& app, Action& action) {
                   "Write what the shards hold although shards or episodes are missing");
   merge->callback([merge_options, &action] {
     action = [merge_options] {
+      // Folders of `sonar ablate --shard`: every row, then the table.
+      if (!merge_options->run_dirs.empty() &&
+          fs::exists(fs::path(merge_options->run_dirs.front()) / "table.json") &&
+          !fs::exists(fs::path(merge_options->run_dirs.front()) / "run.json"))
+        return mergeAblation(*merge_options);
       const eval::MergeReport r = eval::mergeShards(*merge_options);
       std::cout << "merged " << merge_options->run_dirs.size() << " shards: " << r.episodes
                 << " episodes into " << merge_options->out_dir << "\n";

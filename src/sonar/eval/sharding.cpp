@@ -162,6 +162,8 @@ MergeReport mergeShards(const MergeOptions& options) {
                                   "with --allow-partial)");
   }
 
+  report.episodes = static_cast<int>(results.size());
+  if (options.check_only) return report;
   sortCanonically(results, [&](const std::string& id) { return index_of.at(id); });
   std::string jsonl;
   for (const EpisodeResult& r : results) jsonl += line_of[r.episode_id] + "\n";
@@ -170,8 +172,7 @@ MergeReport mergeShards(const MergeOptions& options) {
   fs::create_directories(options.out_dir);
   core::writeFileAtomic((fs::path(options.out_dir) / "run.json").string(), identity.dump(2) + "\n");
   core::writeFileAtomic((fs::path(options.out_dir) / "episodes.jsonl").string(), jsonl);
-  writeRunSummary(options.out_dir, results, identity, complete);
-  report.episodes = static_cast<int>(results.size());
+  report.summary = writeRunSummary(options.out_dir, results, identity, complete);
   return report;
 }
 

@@ -31,6 +31,7 @@ struct MergeOptions {
   std::vector<std::string> run_dirs;  ///< Shard folders of one `sonar eval` (or one ablate row).
   std::string out_dir;
   bool allow_partial = false;  ///< Write what there is although shards or episodes are missing.
+  bool check_only = false;     ///< Check (and throw) as usual, but write nothing.
 };
 
 /// What a merge found and wrote.
@@ -38,6 +39,7 @@ struct MergeReport {
   int episodes = 0;                     ///< Written to the merged episodes.jsonl.
   std::vector<std::string> missing_shards;    ///< "K/N" of shards not given.
   std::vector<std::string> missing_episodes;  ///< Episode ids no given shard finished.
+  nlohmann::json summary;                     ///< The merged summary.json (not with check_only).
 };
 
 /// `sonar merge`: checks the folders are shards of one run (their run.json equal but for the
