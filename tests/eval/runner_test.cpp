@@ -189,7 +189,9 @@ TEST(Runner, RecordsWhereTheAgentEndedAndWhetherItSawTheTarget) {
         core::radToDeg(core::wrapAngle(core::degToRad(r.end_yaw_deg) - ep.start_yaw_rad));
     EXPECT_NEAR(turned, 150.0, 1e-6) << ep.episode_id;
     // Seen at the end implies seen at some point.
-    if (r.target_in_view_at_end) EXPECT_TRUE(r.target_seen) << ep.episode_id;
+    if (r.target_in_view_at_end) {
+      EXPECT_TRUE(r.target_seen) << ep.episode_id;
+    }
   }
 }
 
