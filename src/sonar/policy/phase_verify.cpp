@@ -64,9 +64,10 @@ std::optional<TargetLock> SonarAgent::firstDetection(const StepContext& ctx) con
   // drag the goal there.
   const core::Detection& d = *best;
   std::vector<std::pair<float, std::pair<int, int>>> pixels;
-  for (int r = d.box.y0; r < d.box.y1; r += 2) {
-    for (int c = d.box.x0; c < d.box.x1; c += 2) {
-      if (d.covers(r, c)) pixels.push_back({ctx.obs.depth.at(r, c), {r, c}});
+  const core::ImageF32& depth = ctx.obs.depth;
+  for (int r = std::max(0, d.box.y0); r < std::min(d.box.y1, depth.height); r += 2) {
+    for (int c = std::max(0, d.box.x0); c < std::min(d.box.x1, depth.width); c += 2) {
+      if (d.covers(r, c)) pixels.push_back({depth.at(r, c), {r, c}});
     }
   }
   if (pixels.empty()) return std::nullopt;
@@ -75,8 +76,8 @@ std::optional<TargetLock> SonarAgent::firstDetection(const StepContext& ctx) con
   const core::GridGeometry& g = builder_.maps().geometry;
   TargetLock lock;
   lock.confidence = d.confidence;
-  for (const auto& [depth, rc] : pixels) {
-    if (std::abs(depth - median) > 0.5f) continue;
+  for (const auto& [d_m, rc] : pixels) {
+    if (std::abs(d_m - median) > 0.5f) continue;
     core::CellIndex cell;
     double height = 0.0;
     if (!builder_.projectPixel(ctx.obs, ctx.pose, rc.first, rc.second, cell, height)) continue;
