@@ -132,16 +132,16 @@ std::string tableMarkdown(const nlohmann::json& table) {
 }
 
 /// Per-episode success and SPL of a row's episodes.jsonl, restricted to the run's episodes
-/// (a row folder may hold more from an earlier, longer run).
+/// (a row folder may hold more from an earlier, longer run); null `selected`: every line.
 std::map<std::string, std::map<std::string, double>> perEpisode(
-    const std::string& path, const std::set<std::string>& selected) {
+    const std::string& path, const std::set<std::string>* selected) {
   std::map<std::string, std::map<std::string, double>> out;  // metric -> episode -> value
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const auto r = eval::resultFromJson(nlohmann::json::parse(line));
-    if (!selected.count(r.episode_id)) continue;
+    if (selected && !selected->count(r.episode_id)) continue;
     out["success"][r.episode_id] = r.scores.success ? 1.0 : 0.0;
     out["spl"][r.episode_id] = r.scores.spl;
   }
@@ -228,12 +228,10 @@ int mergeAblation(const eval::MergeOptions& options) {
   table["rows"] = nlohmann::json::array();
   RowEpisodes results;
   for (const auto& name : names) {
-    const eval::MergeReport report = eval::mergeShards(rowOptions(name, false));
+    const eval::MergeOptions row = rowOptions(name, false);
+    const eval::MergeReport report = eval::mergeShards(row);
     table["rows"].push_back(tableRow(report.summary, ablationRow(name, options.run_dirs.front())));
-    std::set<std::string> all;
-    for (const auto& r : eval::readEpisodeResults(rowOptions(name, false).out_dir + "/episodes.jsonl"))
-      all.insert(r.episode_id);
-    results[name] = perEpisode(rowOptions(name, false).out_dir + "/episodes.jsonl", all);
+    results[name] = perEpisode(row.out_dir + "/episodes.jsonl", nullptr);  // exactly the run's
   }
   std::cout << finishTable(table, results, options.out_dir);
   return 0;
@@ -320,7 +318,7 @@ void addAgentCommands(CLI::App& app, Action& action) {
           return 130;
         }
         table["rows"].push_back(tableRow(outcome.summary, r));
-        results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl", selected);
+        results[r.name] = perEpisode(config.out_dir + "/episodes.jsonl", &selected);
       }
       if (table["rows"].empty() && !rows.empty()) return 0;  // not rank 0
       std::cout << finishTable(table, results, o->out);
