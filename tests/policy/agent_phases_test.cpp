@@ -83,11 +83,16 @@ TEST(AgentPhases, WithoutTheTargetItLooksAroundExploresRecoversOnceAndEndsTheGam
   expectPhaseStepsMatch(log);
 }
 
-TEST(AgentPhases, ApproachStopsInRangeWithTheTargetInTheFrame) {
-  auto agent = makeAgent({});
+/// The toilet episode of test::bathroomWithToilet from x = 1 m, with `config`.
+PhaseLog toiletEpisode(const SonarAgentConfig& config) {
+  auto agent = makeAgent(config);
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
-  const PhaseLog log = runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
+  return runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
+}
+
+TEST(AgentPhases, ApproachStopsInRangeWithTheTargetInTheFrame) {
+  const PhaseLog log = toiletEpisode({});
   ASSERT_TRUE(log.outcome.stopped);
   EXPECT_EQ(log.phases.back(), Phase::kApproach);
   EXPECT_EQ(log.info["stop_reason"], "target_reached");
@@ -102,10 +107,7 @@ TEST(AgentPhases, VerifyStopsAtTheClosestReachablePointOnceTheTargetIsInTheFrame
   // reach; from there the verify phase faces the lock and stops when the frame shows it.
   SonarAgentConfig config;
   config.stop_distance_m = 0.0;
-  auto agent = makeAgent(config);
-  core::Pose2 start;
-  start.position_m = {1.0, 2.0};
-  const PhaseLog log = runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
+  const PhaseLog log = toiletEpisode(config);
   ASSERT_TRUE(log.outcome.stopped);
   EXPECT_EQ(log.phases.back(), Phase::kVerify);
   EXPECT_EQ(log.info["stop_reason"], "closest_reachable_point");
