@@ -5,6 +5,7 @@ blacklist_radius_m: 0.5
 closest_point_max_distance_m: 1.0
 dar:
   epsilon: 0.5
+  travel_cost_per_m: 0.0
 endgame_min_confidence: 0.0
 false_lock_misses: 3
 goal_failures_to_blacklist: 2
@@ -35,6 +36,7 @@ map:
   sci_sparse: 0.3
   semantic_depth_bin_m: 0.25
   semantic_depth_min_bin_fraction: 0.01
+  value_confidence_weighted: false
   value_max_range_m: 5.0
 max_approach_steps: 150
 narrow:

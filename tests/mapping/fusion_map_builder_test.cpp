@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../sim/test_worlds.hpp"
+#include "sonar/core/rng.hpp"
 #include "sonar/sim/renderer.hpp"
 
 namespace sonar::mapping {
@@ -77,6 +78,55 @@ TEST(ValueMap, RaysStopAtTheFirstObstacle) {
   const double a = 30.0 * M_PI / 180.0, half = 39.5 * M_PI / 180.0;
   const auto off = g.index({1.5 * std::cos(a), 1.5 * std::sin(a)});
   EXPECT_NEAR(maps.value(off.row, off.col), 0.9 * std::pow(std::cos(a / half * M_PI / 2), 2), 0.03);
+}
+
+TEST(MapRules, ConfidenceWeightedValueUpdate) {
+  float v = 0.0f, c = 0.0f;
+  updateValueCellWeighted(v, c, 0.8f, 1.0f);  // the first view is taken whole
+  EXPECT_FLOAT_EQ(v, 0.8f);
+  EXPECT_FLOAT_EQ(c, 1.0f);
+  updateValueCellWeighted(v, c, 0.2f, 1.0f);  // an equal view: the mean
+  EXPECT_FLOAT_EQ(v, 0.5f);
+  EXPECT_FLOAT_EQ(c, 1.0f);
+  updateValueCellWeighted(v, c, 1.0f, 0.25f);  // a view from the edge counts a fifth
+  EXPECT_FLOAT_EQ(v, (1.0f * 0.5f + 0.25f * 1.0f) / 1.25f);
+  EXPECT_FLOAT_EQ(c, (1.0f + 0.0625f) / 1.25f);
+  float v0 = 0.3f, c0 = 0.0f;
+  updateValueCellWeighted(v0, c0, 0.9f, 0.0f);  // no weight on either side: unchanged
+  EXPECT_FLOAT_EQ(v0, 0.3f);
+}
+
+/// Two regions of a constructed map, each seen in `views` frames from the origin with VLM
+/// scores of noise sd 0.15: A (2 m ahead, +x) with scores averaging 0.6 but always 30° off the
+/// optical axis, B (2 m behind) averaging 0.4 and on the axis. Returns V(A) − V(B).
+double regionValueLead(bool confidence_weighted, int views) {
+  FusionMapConfig config;
+  config.value_confidence_weighted = confidence_weighted;
+  FusionMapBuilder b(config);
+  b.reset(0);
+  const auto& maps = b.maps();
+  const auto& g = maps.geometry;
+  core::Rng rng(5);
+  core::Pose2 a_off_axis, b_on_axis;
+  a_off_axis.yaw_rad = -30.0 * M_PI / 180.0;
+  b_on_axis.yaw_rad = M_PI;
+  auto noisy = [&](double mean) { return std::clamp(mean + 0.15 * rng.normal(0.0, 1.0), 0.0, 1.0); };
+  for (int i = 0; i < views; ++i) {
+    b.updateValue(a_off_axis, noisy(0.6));
+    b.updateValue(b_on_axis, noisy(0.4));
+  }
+  const auto a = g.index({2.0, 0.0}), c = g.index({-2.0, 0.0});
+  return maps.value(a.row, a.col) - maps.value(c.row, c.col);
+}
+
+TEST(ValueMap, ConfidenceWeightedFusionRanksRegionsByScoreNotByViewingAngle) {
+  // Averaged, the better region leads by about the difference of the means (0.2), wherever in
+  // the view it was; the paper's update stores S times the ray weight (0.13 at 30° of a 39.5°
+  // half-FOV), so a region seen only off the axis ranks below a worse one seen straight on.
+  const double weighted = regionValueLead(true, 20);
+  EXPECT_GT(weighted, 0.12);
+  EXPECT_LT(weighted, 0.28);
+  EXPECT_LT(regionValueLead(false, 20), -0.2);
 }
 
 TEST(Sci, ShareOfViewPixelsOnConfidentLabels) {

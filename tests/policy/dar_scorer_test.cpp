@@ -62,6 +62,31 @@ TEST(Dar, ScoreIsThePaperFormula) {
   }
 }
 
+TEST(Dar, TravelCostIsChargedPerMetreOfPath) {
+  const TwoFrontiers w;
+  const DarWeights weights{0.05, 0.95};  // dense: the value map picks B
+  const std::vector<float> path{12.0f, 3.0f};
+  const auto paper = DarScorer().score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights,
+                                       path);
+  EXPECT_EQ(paper[DarScorer::best(paper)].cell, w.b);
+  DarConfig config;
+  config.travel_cost_per_m = 0.05;
+  const auto charged =
+      DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, path);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_FLOAT_EQ(charged[i].path_m, path[i]);
+    EXPECT_NEAR(charged[i].dar, paper[i].dar - 0.05 * path[i], 1e-9);
+  }
+  // B 27 m farther by path costs it 1.35, more than its lead in DAR (about 0.8): A wins.
+  const std::vector<float> far_b{3.0f, 30.0f};
+  const auto s = DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi,
+                                         weights, far_b);
+  EXPECT_EQ(s[DarScorer::best(s)].cell, w.a);
+  EXPECT_THROW(DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights,
+                                       {1.0f}),
+               std::invalid_argument);
+}
+
 TEST(Dar, WeightsFollowSciAndTheSwitches) {
   const DarWeights w = darWeights(0.25, {});
   EXPECT_DOUBLE_EQ(w.w_pred, 0.75);

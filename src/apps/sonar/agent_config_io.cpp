@@ -12,6 +12,7 @@ namespace {
 std::vector<Setting> params(policy::SonarAgentConfig& c) {
   return {
       {"dar.epsilon", &c.dar.epsilon},
+      {"dar.travel_cost_per_m", &c.dar.travel_cost_per_m},
       {"lock.lock_confidence", &c.lock.lock_confidence},
       {"lock.neighbourhood_radius_m", &c.lock.neighbourhood_radius_m},
       {"lock.trigger_radius_m", &c.lock.trigger_radius_m},
@@ -62,6 +63,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"map.semantic_depth_min_bin_fraction", &c.map.semantic_depth_min_bin_fraction},
       {"map.min_frontier_cells", &c.map.min_frontier_cells},
       {"map.value_max_range_m", &c.map.value_max_range_m},
+      {"map.value_confidence_weighted", &c.map.value_confidence_weighted},
       {"map.sci_confidence", &c.map.sci_confidence},
       {"map.sci_dense", &c.map.sci_dense},
       {"map.sci_sparse", &c.map.sci_sparse},

@@ -38,6 +38,7 @@ void FusionMapBuilder::reset(int target_label) {
   maps_.multi_label = FusionMaps::LabelLayer::Constant(n, m, kNoLabel);
   maps_.multi_confidence = FusionMaps::FloatLayer::Zero(n, m);
   maps_.value = FusionMaps::FloatLayer::Zero(n, m);
+  maps_.value_confidence = FusionMaps::FloatLayer::Zero(n, m);
   stamp_.assign(static_cast<std::size_t>(n) * m, 0);
   best_weight_.assign(stamp_.size(), 0.0f);
   stamp_value_ = 0;
@@ -219,7 +220,8 @@ int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
     // Weight of a ray: cos^2 of its angle from the optical axis scaled so the FOV edge is at
     // 90° (VLFM's confidence weighting): 1 on the axis, 0 at the edges.
     const double w = std::pow(std::cos(a / half_fov * 0.5 * M_PI), 2);
-    const auto sw = static_cast<float>(score * w);
+    // What the cell keeps of its best ray: the weight (confidence-weighted) or S * w (paper).
+    const auto kept = static_cast<float>(config_.value_confidence_weighted ? w : score * w);
     const double yaw = pose.yaw_rad + a;
     const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));
     for (double t = 0.0; t <= config_.value_max_range_m; t += 0.5 * g.resolution()) {
@@ -228,17 +230,22 @@ int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
       const int i = cell.row * cols + cell.col;
       if (stamp_[i] != stamp_value_) {
         stamp_[i] = stamp_value_;
-        best_weight_[i] = sw;
+        best_weight_[i] = kept;
         cells.push_back(i);
       } else {
-        best_weight_[i] = std::max(best_weight_[i], sw);
+        best_weight_[i] = std::max(best_weight_[i], kept);
       }
     }
   }
   // One update per cell per frame, with the best-weighted ray through it.
+  const auto s = static_cast<float>(score);
   for (int i : cells) {
     float& v = maps_.value.data()[i];
-    v = updateValueCell(v, best_weight_[i]);
+    if (config_.value_confidence_weighted) {
+      updateValueCellWeighted(v, maps_.value_confidence.data()[i], s, best_weight_[i]);
+    } else {
+      v = updateValueCell(v, best_weight_[i]);
+    }
     touch(g.fromLinear(i));
   }
   return static_cast<int>(cells.size());

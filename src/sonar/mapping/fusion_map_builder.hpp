@@ -33,6 +33,12 @@ struct FusionMapConfig {
   int min_frontier_cells = 5;                     ///< Smaller frontiers are dropped.
   double value_max_range_m = 5.0;                 ///< d_max of Algorithm 2.
   double value_ray_step_deg = 0.5;                ///< Angular spacing of value-map rays.
+  /// false: the paper's update V <- (V^2 + S_w^2) / (V + S_w) with S_w = S * w, w the ray's
+  /// cos^2 weight; it leans to the larger of the two, so one noisy high score stays and a cell
+  /// seen at the edge of the view is pulled down whatever the score. true: VLFM's
+  /// confidence-weighted average, V <- (c V + w S) / (c + w) and c <- (c^2 + w^2) / (c + w), so
+  /// repeated views average the VLM's noise out and the weight says how much a view counts.
+  bool value_confidence_weighted = false;
   double sci_confidence = 0.6;                    ///< SCI counts CMap_multi > this (paper).
   double sci_dense = 0.6;  ///< SCI > dense: dense; >= sparse: moderate; else sparse.
   double sci_sparse = 0.3;
@@ -66,6 +72,7 @@ struct FusionMaps {
   LabelLayer multi_label;        ///< SMap_multi: label id, kNoLabel if none.
   FloatLayer multi_confidence;   ///< CMap_multi.
   FloatLayer value;              ///< V (raw, Algorithm 2).
+  FloatLayer value_confidence;   ///< c of V (FusionMapConfig::value_confidence_weighted only).
 };
 
 /// Per-step summary of what the update saw.

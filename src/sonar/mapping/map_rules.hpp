@@ -31,4 +31,13 @@ inline float updateValueCell(float v, float s) {
   return sum > 0.0f ? (v * v + s * s) / sum : 0.0f;
 }
 
+/// VLFM's confidence-weighted value fusion: the value moves to the score in proportion to the
+/// view's weight w against the cell's confidence c, which grows toward the larger weights.
+inline void updateValueCellWeighted(float& v, float& c, float s, float w) {
+  const float sum = c + w;
+  if (!(sum > 0.0f)) return;
+  v = (c * v + w * s) / sum;
+  c = (c * c + w * w) / sum;
+}
+
 }  // namespace sonar::mapping

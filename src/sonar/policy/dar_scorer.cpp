@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "sonar/core/error.hpp"
@@ -56,7 +57,10 @@ std::vector<FrontierScore> DarScorer::score(const core::GridGeometry& g,
                                             const std::vector<Eigen::Vector2d>& predicted,
                                             const mapping::FusionMaps::FloatLayer& value,
                                             const core::CellIndex& lo, const core::CellIndex& hi,
-                                            const DarWeights& w) const {
+                                            const DarWeights& w,
+                                            const std::vector<float>& path_m) const {
+  if (!path_m.empty() && path_m.size() != candidates.size())
+    throw std::invalid_argument("DarScorer::score: one path cost per candidate");
   auto nearest = [&](const Eigen::Vector2d& p) {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& q : predicted) best = std::min(best, (p - q).norm());
@@ -70,7 +74,8 @@ std::vector<FrontierScore> DarScorer::score(const core::GridGeometry& g,
   }
   std::vector<FrontierScore> out;
   out.reserve(candidates.size());
-  for (const core::CellIndex& c : candidates) {
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const core::CellIndex& c = candidates[i];
     FrontierScore s;
     s.cell = c;
     s.value = value(c.row, c.col);
@@ -81,6 +86,10 @@ std::vector<FrontierScore> DarScorer::score(const core::GridGeometry& g,
       s.d_norm = 1.0;  // no prediction: the TPM term is the same everywhere
     }
     s.dar = w.w_pred / (s.d_norm + config_.epsilon) + w.w_vlm * s.value;  // Eq. (DAR)
+    if (!path_m.empty()) {
+      s.path_m = path_m[i];
+      s.dar -= config_.travel_cost_per_m * s.path_m;
+    }
     out.push_back(s);
   }
   return out;

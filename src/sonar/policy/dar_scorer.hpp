@@ -35,6 +35,11 @@ DarWeights darWeights(double sci, const Components& components);
 struct DarConfig {
   /// ε of DAR = w_pred / (D + ε) + w_vlm · V, with D the distance map normalised to [0, 1].
   double epsilon = 0.5;
+  /// Not in the paper: DAR − travel_cost_per_m · (path cost to the cell [m]), the cost every
+  /// frontier explorer since Yamauchi weighs a goal's gain against. 0: the paper's DAR, which
+  /// may send the agent across a big house for a small gain in score and back at the next
+  /// choice.
+  double travel_cost_per_m = 0.0;
 };
 
 /// One candidate frontier cell and its score terms.
@@ -43,6 +48,7 @@ struct FrontierScore {
   double distance_m = 0.0;  ///< Euclidean distance to the nearest predicted target point.
   double d_norm = 0.0;      ///< D(x, y): distance_m over the largest distance in the map box.
   double value = 0.0;       ///< V_smoothed(x, y).
+  double path_m = 0.0;      ///< Path cost from the agent (0 when none was given).
   double dar = 0.0;
 };
 
@@ -50,6 +56,8 @@ struct FrontierScore {
 /// DAR(x, y) = w_pred · 1 / (D(x, y) + ε) + w_vlm · V_smoothed(x, y) for each candidate cell.
 /// D is the Euclidean distance to the nearest predicted point, normalised to [0, 1] by its
 /// largest value over the box [lo, hi] of mapped cells (the domain V is normalised over).
+/// With DarConfig::travel_cost_per_m > 0 the candidates' path costs `path_m` (one per candidate,
+/// or empty for none) are charged against the score.
 class DarScorer {
  public:
   explicit DarScorer(const DarConfig& config = {}) : config_(config) {}
@@ -59,7 +67,8 @@ class DarScorer {
                                    const std::vector<Eigen::Vector2d>& predicted_m,
                                    const mapping::FusionMaps::FloatLayer& smoothed_value,
                                    const core::CellIndex& lo, const core::CellIndex& hi,
-                                   const DarWeights& weights) const;
+                                   const DarWeights& weights,
+                                   const std::vector<float>& path_m = {}) const;
   /// Index of the highest DAR (the first on ties), or -1 for no candidates. Eq. (arg max).
   static int best(const std::vector<FrontierScore>& scores);
 

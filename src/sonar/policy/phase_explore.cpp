@@ -69,7 +69,7 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
     last_choice_.step = step_;
     last_choice_.weights = weights;
     last_choice_.sci = trace_.map.sci;
-    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights);
+    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights, cost);
     // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path.
     for (int i = 1; i < static_cast<int>(candidates.size()); ++i) {
       const double a = last_choice_.scores[i].dar, b = last_choice_.scores[best].dar;
