@@ -11,6 +11,22 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SONAR_BUILD_TESTS "Build the GoogleTest suite" ON)
+# Hardening builds (docs/hardening.md): `make check-sanitize` and `make fuzz`.
+set(SONAR_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined or thread (empty: none)")
+option(SONAR_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (Clang only)" OFF)
+if(SONAR_SANITIZE)
+  add_compile_options(-fsanitize=${SONAR_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SONAR_SANITIZE})
+endif()
+if(SONAR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SONAR_BUILD_FUZZERS needs Clang (CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage for libFuzzer in every library; only the fuzz targets link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -39,6 +55,10 @@ add_subdirectory(src/sonar/planning)
 add_subdirectory(src/sonar/policy)
 add_subdirectory(src/sonar/eval)
 add_subdirectory(src/apps/sonar)
+
+if(SONAR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(SONAR_BUILD_TESTS)
   enable_testing()

@@ -9,9 +9,10 @@ DEB_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev \
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev \
   libembree-dev zlib1g-dev libtorch-dev libopenblas0-openmp libgtest-dev libgmock-dev \
-  libcpp-httplib-dev chromium openmpi-bin libopenmpi-dev
+  libcpp-httplib-dev chromium openmpi-bin libopenmpi-dev \
+  clang-14 libfuzzer-14-dev
 
-.PHONY: deps build test demo clean format
+.PHONY: deps build test demo clean format check-sanitize fuzz
 
 deps:
 	@bash scripts/install-deps.sh $(DEB_PACKAGES)
@@ -23,6 +24,14 @@ build: deps
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
+# Hardening (docs/hardening.md): ASan + UBSan unit suite and TSan threaded tests; libFuzzer.
+check-sanitize: deps
+	JOBS=$(JOBS) bash scripts/check-sanitize.sh
+
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) bash scripts/fuzz.sh
+
 demo: build
 	$(SONAR) demo --out demo
 
@@ -30,4 +39,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build-asan build-tsan fuzz-out

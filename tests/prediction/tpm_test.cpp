@@ -68,7 +68,41 @@ TEST(MapEncoding, SampleFilesRoundTripAndRejectTruncation) {
   EXPECT_EQ(back[1].target_offset_m[*core::labelId("toilet")],
             samples[1].target_offset_m[*core::labelId("toilet")]);
   fs::resize_file(path, fs::file_size(path) - 100);
-  EXPECT_EQ(test::errorOf([&] { readSamples(path, cfg); }), path + ": samples: file is truncated");
+  EXPECT_EQ(test::errorOf([&] { readSamples(path, cfg); }),
+            path + ": header.count: 3 samples do not fit in the file (truncated?)");
+}
+
+/// The header as writeSamples lays it out, with fields to corrupt.
+std::string sampleHeader(std::uint32_t channels, std::uint32_t size, double cell,
+                         std::uint64_t count) {
+  std::string h = "SONARTPM";
+  auto put = [&](const auto& v) { h.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
+  put(std::uint32_t{1});
+  put(channels);
+  put(size);
+  put(cell);
+  put(count);
+  return h;
+}
+
+TEST(MapEncoding, CorruptSampleHeadersAreRejectedBeforeAnyAllocation) {
+  const std::string path = ::testing::TempDir() + "/bad_samples.bin";
+  const auto channels = static_cast<std::uint32_t>(TpmInputConfig::channels());
+  auto errorFor = [&](const std::string& bytes) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    return test::errorOf([&] { readSampleInput(path); });
+  };
+  // A count of 2^62 samples in a file of 36 bytes: refused, not allocated (it was).
+  EXPECT_EQ(errorFor(sampleHeader(channels, 64, 0.4, std::uint64_t{1} << 62)),
+            path + ": header.count: 4611686018427387904 samples do not fit in the file "
+                   "(truncated?)");
+  EXPECT_EQ(errorFor(sampleHeader(channels + 1, 64, 0.4, 0)),
+            path + ": header.channels: expected " + std::to_string(channels));
+  EXPECT_EQ(errorFor(sampleHeader(channels, 4000000000u, 0.4, 0)),
+            path + ": header.crop_cells: expected a multiple of 8 in 16..256");
+  EXPECT_EQ(errorFor(sampleHeader(channels, 64, std::nan(""), 0)),
+            path + ": header.cell_size_m: expected a size in (0, 10] m");
+  EXPECT_EQ(errorFor(sampleHeader(channels, 64, 0.4, 0)), "(no error)");  // no samples is fine
 }
 
 TEST(TargetPrediction, SmokeTrainingLowersTheLoss) {

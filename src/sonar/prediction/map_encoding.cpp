@@ -120,7 +120,26 @@ SampleHeader readHeader(std::ifstream& in, const std::string& path) {
   get(in, size, path, "header");
   get(in, h.input.cell_size_m, path, "header");
   get(in, h.count, path, "header");
+  if (h.channels != static_cast<std::uint32_t>(TpmInputConfig::channels()))
+    throw core::InputError(path, "header.channels",
+                           "expected " + std::to_string(TpmInputConfig::channels()));
+  if (size < 16 || size > 256 || size % 8 != 0)
+    throw core::InputError(path, "header.crop_cells", "expected a multiple of 8 in 16..256");
+  if (!(h.input.cell_size_m > 0.0 && h.input.cell_size_m <= 10.0))
+    throw core::InputError(path, "header.cell_size_m", "expected a size in (0, 10] m");
   h.input.crop_cells = static_cast<int>(size);
+  // The count must fit in what follows the header: no allocation on a corrupt count.
+  const std::uint64_t record = static_cast<std::uint64_t>(h.channels) * size * size +
+                               core::kNumGoalCategories * (2 * sizeof(float) + 1) +
+                               4 * sizeof(float) + 1 + sizeof(std::uint32_t);
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  if (here < 0 || end < here ||
+      h.count > static_cast<std::uint64_t>(end - here) / record)
+    throw core::InputError(path, "header.count",
+                           std::to_string(h.count) + " samples do not fit in the file (truncated?)");
   return h;
 }
 
@@ -154,6 +173,8 @@ std::vector<TpmSample> readSamples(const std::string& path, const TpmInputConfig
     for (auto& o : s.target_offset_m) {
       get(in, o.x(), path, "samples");
       get(in, o.y(), path, "samples");
+      if (!o.allFinite())
+        throw core::InputError(path, "samples", "a target offset is not a finite number");
     }
     in.read(reinterpret_cast<char*>(s.present.data()), s.present.size());
     get(in, s.nearest_frontier_m.x(), path, "samples");

@@ -385,11 +385,12 @@ std::vector<Wall> buildWalls(const std::vector<RectCm>& rects, const ProgramPrio
     };
     const std::vector<int> pts(cuts.begin(), cuts.end());
     int run_start = -1, cur_below = -2, cur_above = -2;
+    const auto& line_key = key;  // C++17 lambdas cannot capture a structured binding
     auto flush = [&](int end) {
       if (run_start < 0 || (cur_below < 0 && cur_above < 0)) return;
       Wall wall;
-      const double c = cmToM(key.second);
-      if (key.first == 0) {
+      const double c = cmToM(line_key.second);
+      if (line_key.first == 0) {
         // Horizontal, pointing +x: left side is +y (the room above).
         wall.start = {cmToM(run_start), c};
         wall.end = {cmToM(end), c};

@@ -1,9 +1,5 @@
-// libFuzzer entry point for the perception protocol's parsers (optional; not built by CMake):
-//   clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -Isrc \
-//     tests/perception/protocol_fuzzer.cpp src/sonar/perception/{perception_protocol,base64}.cpp \
-//     src/sonar/core/{gzip_io,error,categories}.cpp -lz -o protocol_fuzzer
-//   ./protocol_fuzzer -runs=1000000
-// Any crash, hang or sanitizer report is a bug; the parsers must reject what they cannot read.
+// HTTP replies and requests of the perception protocol (docs/perception-protocol.md): every
+// parser must return a value or an error, and what it accepts must be well-formed.
 
 #include <cstddef>
 #include <cstdint>
