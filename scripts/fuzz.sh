@@ -33,7 +33,7 @@ status=0
 for t in "${TARGETS[@]}"; do
   work="$OUT/$t"
   mkdir -p "$work/corpus"
-  cp fuzz/corpus/"$t"/* "$work/corpus/"
+  cp fuzz/corpus/"$t"/* "$work/corpus/" 2>/dev/null || true
   for f in ${EXTRA[$t]:-}; do cp "$f" "$work/corpus/"; done
   start=$(date +%s)
   if ! "$DIR/bin/${t}_fuzzer" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2560 \

@@ -14,7 +14,7 @@ endfunction()
 
 sonar_test(core_test
   SOURCES core/rng_test.cpp core/geometry_test.cpp core/grid_geometry_test.cpp
-          core/json_reader_test.cpp core/categories_test.cpp
+          core/json_reader_test.cpp core/categories_test.cpp core/error_test.cpp
   LIBS sonar::core)
 
 sonar_test(sim_test

@@ -400,6 +400,13 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
                        "/bad.yaml --out " + dir + "/o");
   EXPECT_EQ(e.status, 2);
   EXPECT_EQ(e.err, "sonar: " + dir + "/bad.yaml: dar.epsilonn: unknown setting\n");
+  // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
+  const CliRun e2 = run("eval --dataset " + ds + " --agent sonar --config " +
+                        std::string(SONAR_SOURCE_DIR) +
+                        "/fuzz/corpus/config/crash-bad-escape.yaml --out " + dir + "/o");
+  EXPECT_EQ(e2.status, 2);
+  EXPECT_EQ(lines(e2.err), 1) << e2.err;
+  EXPECT_NE(e2.err.find("crash-bad-escape.yaml: not valid YAML"), std::string::npos) << e2.err;
   // The shipped configs/sonar.yaml is a valid file of the defaults.
   const CliRun f = run("eval --dataset " + ds +
                        " --agent sonar --episodes 1 --max-steps 5 "

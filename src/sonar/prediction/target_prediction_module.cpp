@@ -205,7 +205,10 @@ std::vector<EpochLog> trainTpm(const std::vector<TpmSample>& train,
       for (std::size_t i = b; i < std::min(order.size(), b + config.batch_size); ++i) {
         const TpmSample& s = train[order[i]];
         if (config.augment) {
-          augmented.push_back(transformSample(s, rng.uniformInt(0, 3), rng.bernoulli(0.5)));
+          // Mirror first, then the turn (GCC's order of the former call arguments).
+          const bool mirror = rng.bernoulli(0.5);
+          const int quarter_turns = rng.uniformInt(0, 3);
+          augmented.push_back(transformSample(s, quarter_turns, mirror));
         } else {
           augmented.push_back(s);
         }

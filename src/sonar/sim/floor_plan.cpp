@@ -479,7 +479,11 @@ std::optional<FloorPlan> makeFloorPlan(int n_rooms, Rng& rng, const HousePriors&
                                     [](const PlanRoom& r) { return r.type == RoomType::kHallway; });
   rooms = has_hall ? layoutCorridor(std::move(rooms), rng, priors)
                    : layoutTreemap(std::move(rooms), rng);
-  transformPlan(rooms, rng.uniformInt(0, 3), rng.bernoulli(0.5));
+  // The mirror is drawn before the turn: the order GCC evaluated them in as call arguments
+  // (unspecified in C++), kept so that houses do not depend on the compiler.
+  const bool mirror = rng.bernoulli(0.5);
+  const int quarter_turns = rng.uniformInt(0, 3);
+  transformPlan(rooms, quarter_turns, mirror);
 
   FloorPlan plan;
   plan.wall_height_m =

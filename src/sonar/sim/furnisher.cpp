@@ -367,8 +367,11 @@ class RoomFurnisher {
       const double ex = 0.5 * (along_x ? size.x() : size.y()) + clearance;
       const double ey = 0.5 * (along_x ? size.y() : size.x()) + clearance;
       if (ctx_.lo.x() + ex > ctx_.hi.x() - ex || ctx_.lo.y() + ey > ctx_.hi.y() - ey) continue;
-      const Vector2d c(rng_.uniform(ctx_.lo.x() + ex, ctx_.hi.x() - ex),
-                       rng_.uniform(ctx_.lo.y() + ey, ctx_.hi.y() - ey));
+      // Drawn y first, then x: the order GCC gave the two arguments when they were drawn in
+      // the call (unspecified in C++, and Clang's is the other), so houses stay as they were.
+      const double cy = rng_.uniform(ctx_.lo.y() + ey, ctx_.hi.y() - ey);
+      const double cx = rng_.uniform(ctx_.lo.x() + ex, ctx_.hi.x() - ex);
+      const Vector2d c(cx, cy);
       const SceneObject o = makeObject(kind, size, {c.x(), c.y(), 0.5 * size.z()}, yaw);
       if (!fits(o, true, clearance, -1)) continue;
       commit(o, kind, true, -1);
