@@ -34,8 +34,8 @@ struct FusionMapConfig {
   double value_max_range_m = 5.0;                 ///< d_max of Algorithm 2.
   double value_ray_step_deg = 0.5;                ///< Angular spacing of value-map rays.
   /// false: the paper's update V <- (V^2 + S_w^2) / (V + S_w) with S_w = S * w, w the ray's
-  /// cos^2 weight; it leans to the larger of the two, so one noisy high score stays and a cell
-  /// seen at the edge of the view is pulled down whatever the score. true: VLFM's
+  /// cos^2 weight; it leans to the larger of the two and stores the score times the weight, so
+  /// a cell only ever seen off the axis stays low whatever the score. true: VLFM's
   /// confidence-weighted average, V <- (c V + w S) / (c + w) and c <- (c^2 + w^2) / (c + w), so
   /// repeated views average the VLM's noise out and the weight says how much a view counts.
   bool value_confidence_weighted = false;
