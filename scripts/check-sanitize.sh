@@ -5,11 +5,8 @@
 # third-party libraries (scripts/sanitizers/*.supp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-JOBS="${JOBS:-2}"
-ASAN_DIR="${ASAN_DIR:-build-asan}"
+source scripts/sanitizers/common.sh
 TSAN_DIR="${TSAN_DIR:-build-tsan}"
-SUPP="$PWD/scripts/sanitizers"
-export CC=clang-14 CXX=clang++-14
 
 # Too slow under ASan for the CI budget (each runs the same code as tests that do run):
 #   PerceptionCli.HttpPerceptionGivesTheSameEpisodesAsInProcess  two full evaluations over HTTP
@@ -20,9 +17,7 @@ export CC=clang-14 CXX=clang++-14
 #   Cli.SlurmArrayScriptRunsItsShardAndSubmitsTheMerge            three evaluations of a shard
 ASAN_SKIP='^(PerceptionCli\.HttpPerceptionGivesTheSameEpisodesAsInProcess|TargetPrediction\.SmokeTrainingLowersTheLoss|Cli\.AblateWritesTheTableWithIntervalsAndPairedDifferences|Cli\.MpiRanksGiveWhatOneWorkerGives|Cli\.SlurmArrayScriptRunsItsShardAndSubmitsTheMerge)$'
 
-cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSONAR_SANITIZE=address,undefined \
-  -DSONAR_BUILD_FUZZERS=ON >/dev/null
+configure_asan
 cmake --build "$ASAN_DIR" -j"$JOBS"
 (
   cd "$ASAN_DIR"

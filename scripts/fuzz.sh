@@ -7,17 +7,13 @@
 # in fuzz-out/<target>/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/sanitizers/common.sh
 SECONDS_EACH="${FUZZ_SECONDS:-60}"
-JOBS="${JOBS:-2}"
-DIR="${ASAN_DIR:-build-asan}"
 OUT="${FUZZ_OUT:-fuzz-out}"
-export CC=clang-14 CXX=clang++-14
 TARGETS=(scene procthor dataset config results tpm_samples tpm_checkpoint protocol)
 
-cmake -S . -B "$DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSONAR_SANITIZE=address,undefined \
-  -DSONAR_BUILD_FUZZERS=ON >/dev/null
-cmake --build "$DIR" -j"$JOBS" --target "${TARGETS[@]/%/_fuzzer}"
+configure_asan
+cmake --build "$ASAN_DIR" -j"$JOBS" --target "${TARGETS[@]/%/_fuzzer}"
 
 # The project's own files that seed each corpus besides fuzz/corpus/<target>.
 declare -A EXTRA=(
@@ -26,7 +22,7 @@ declare -A EXTRA=(
 )
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0"
+export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
 rm -rf "$OUT"
 printf '%-16s %12s %10s\n' target executions seconds
 status=0
@@ -36,7 +32,7 @@ for t in "${TARGETS[@]}"; do
   cp fuzz/corpus/"$t"/* "$work/corpus/" 2>/dev/null || true
   for f in ${EXTRA[$t]:-}; do cp "$f" "$work/corpus/"; done
   start=$(date +%s)
-  if ! "$DIR/bin/${t}_fuzzer" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2560 \
+  if ! "$ASAN_DIR/bin/${t}_fuzzer" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2560 \
       -malloc_limit_mb=1024 -dict="fuzz/dict/$t.dict" -print_final_stats=1 \
       -artifact_prefix="$work/" "$work/corpus" >"$work/log.txt" 2>&1; then
     status=1

@@ -156,11 +156,10 @@ std::vector<TpmSample> readSamples(const std::string& path, const TpmInputConfig
   const std::uint32_t channels = h.channels;
   const std::uint32_t size = static_cast<std::uint32_t>(h.input.crop_cells);
   const std::uint64_t count = h.count;
-  if (static_cast<int>(channels) != TpmInputConfig::channels() ||
-      h.input.crop_cells != expected.crop_cells ||
+  // readHeader checked the channels; the crop and cell size must be the ones asked for.
+  if (h.input.crop_cells != expected.crop_cells ||
       std::abs(h.input.cell_size_m - expected.cell_size_m) > 1e-9) {
-    throw core::InputError(path, "header",
-                           "made for another input encoding (channels, crop or cell size)");
+    throw core::InputError(path, "header", "made for another input encoding (crop or cell size)");
   }
   std::vector<TpmSample> samples(count);
   for (auto& s : samples) {
