@@ -15,17 +15,25 @@ option(SONAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 set(SONAR_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (empty: none)")
 option(SONAR_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (Clang only)" OFF)
+set(SONAR_SANITIZE_SKIP "" CACHE STRING
+    "Checks left out of SONAR_SANITIZE, e.g. alignment,null (docs/hardening.md says which and why)")
 if(SONAR_SANITIZE)
   add_compile_options(-fsanitize=${SONAR_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SONAR_SANITIZE})
+  if(SONAR_SANITIZE_SKIP)
+    add_compile_options(-fno-sanitize=${SONAR_SANITIZE_SKIP})
+  endif()
 endif()
 if(SONAR_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SONAR_BUILD_FUZZERS needs Clang (CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
-  # Coverage for libFuzzer in every library; only the fuzz targets link its main.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # libFuzzer's coverage only in the files that read outside input (fuzz/coverage.allowlist):
+  # the renderer, maps and planners stay uninstrumented, so the unit suite in the same build
+  # folder runs at sanitizer speed. Only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link
+                      -fsanitize-coverage-allowlist=${PROJECT_SOURCE_DIR}/fuzz/coverage.allowlist)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -240,8 +240,8 @@ void addTpmCommands(CLI::App& app, Action& action) {
         throw core::InputError("--runs/--steps/--every/--jobs/--skip", "",
                                "expected positive values (steps >= 20, skip >= 0)");
       }
-      if (d->input.crop_cells < 16 || d->input.crop_cells % 8 != 0 || d->input.crop_cells > 256)
-        throw core::InputError("--crop-cells", "", "expected a multiple of 8 in 16..256");
+      if (!prediction::TpmInputConfig::validCrop(d->input.crop_cells))
+        throw core::InputError("--crop-cells", "", prediction::TpmInputConfig::kCropRule);
       if (!(d->input.cell_size_m >= 0.05 && d->input.cell_size_m <= 2.0))
         throw core::InputError("--cell-size", "", "expected 0.05..2 m");
       const int count = static_cast<int>(split.house_seeds.size());

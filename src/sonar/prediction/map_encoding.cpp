@@ -12,6 +12,22 @@
 
 namespace sonar::prediction {
 
+bool TpmInputConfig::validCrop(double cells) {
+  return cells >= 16 && cells <= 256 && cells == std::floor(cells) &&
+         static_cast<int>(cells) % 8 == 0;
+}
+
+TpmInputConfig TpmInputConfig::fromFile(double crop_cells, double cell_size_m,
+                                        const std::string& file, const std::string& prefix) {
+  if (!validCrop(crop_cells)) throw core::InputError(file, prefix + ".crop_cells", kCropRule);
+  if (!(cell_size_m > 0.0 && cell_size_m <= 10.0))
+    throw core::InputError(file, prefix + ".cell_size_m", "expected a size in (0, 10] m");
+  TpmInputConfig input;
+  input.crop_cells = static_cast<int>(crop_cells);
+  input.cell_size_m = cell_size_m;
+  return input;
+}
+
 EncodedMap encodeMaps(const mapping::FusionMaps& maps, const Eigen::Vector2d& agent_m,
                       const TpmInputConfig& config) {
   const int n = config.crop_cells, channels = TpmInputConfig::channels();
@@ -123,11 +139,7 @@ SampleHeader readHeader(std::ifstream& in, const std::string& path) {
   if (h.channels != static_cast<std::uint32_t>(TpmInputConfig::channels()))
     throw core::InputError(path, "header.channels",
                            "expected " + std::to_string(TpmInputConfig::channels()));
-  if (size < 16 || size > 256 || size % 8 != 0)
-    throw core::InputError(path, "header.crop_cells", "expected a multiple of 8 in 16..256");
-  if (!(h.input.cell_size_m > 0.0 && h.input.cell_size_m <= 10.0))
-    throw core::InputError(path, "header.cell_size_m", "expected a size in (0, 10] m");
-  h.input.crop_cells = static_cast<int>(size);
+  h.input = TpmInputConfig::fromFile(size, h.input.cell_size_m, path, "header");
   // The count must fit in what follows the header: no allocation on a corrupt count.
   const std::uint64_t record = static_cast<std::uint64_t>(h.channels) * size * size +
                                core::kNumGoalCategories * (2 * sizeof(float) + 1) +

@@ -21,6 +21,15 @@ struct TpmInputConfig {
   /// CMap_multi among the cell's 5 cm cells with that label), last the agent's cell.
   static int channels() { return 2 + static_cast<int>(core::objectLabels().size()) + 1; }
   double halfExtentM() const { return 0.5 * crop_cells * cell_size_m; }
+
+  /// The crops the network takes: a multiple of 8 (its three 2x poolings) in 16..256.
+  static bool validCrop(double cells);
+  static constexpr const char* kCropRule = "expected a multiple of 8 in 16..256";
+  /// The (crop, cell size) a file states, checked before anything is sized from it: throws
+  /// core::InputError(file, "<prefix>.crop_cells" / "<prefix>.cell_size_m") unless the crop is
+  /// valid and the cell size in (0, 10] m.
+  static TpmInputConfig fromFile(double crop_cells, double cell_size_m, const std::string& file,
+                                 const std::string& prefix);
 };
 
 /// An encoded crop, channel-major [C][row][col] with row along +y; values 0..255 (x/255).

@@ -299,15 +299,8 @@ TargetPredictor::TargetPredictor(const std::string& path, int threads)
     throw core::InputError(path, "sonar_input",
                            "checkpoint expects another number of map channels");
   }
-  const double crop = meta[1].item<double>(), cell = meta[2].item<double>();
-  if (!(crop >= 16 && crop <= 256) || crop != std::floor(crop) ||
-      static_cast<int>(crop) % 8 != 0) {
-    throw core::InputError(path, "sonar_input.crop_cells", "expected a multiple of 8 in 16..256");
-  }
-  if (!(cell > 0.0 && cell <= 10.0))
-    throw core::InputError(path, "sonar_input.cell_size_m", "expected a size in (0, 10] m");
-  impl_->input.crop_cells = static_cast<int>(crop);
-  impl_->input.cell_size_m = cell;
+  impl_->input = TpmInputConfig::fromFile(meta[1].item<double>(), meta[2].item<double>(), path,
+                                          "sonar_input");
   impl_->net = TpmNet(TpmInputConfig::channels());
   // Loading replaces tensors wholesale, so compare every shape with a freshly built network.
   std::map<std::string, std::vector<int64_t>> expected;
