@@ -1,12 +1,13 @@
-// Scene JSON (sonar scene files): parse, then sceneFromJson.
-#include <nlohmann/json.hpp>
-
+// Scene JSON (sonar scene files): what loadScene does to a file's text, parseJsonText then
+// sceneFromJson, without the file.
 #include "fuzz_util.hpp"
+#include "sonar/core/json_reader.hpp"
 #include "sonar/sim/scene_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto json = nlohmann::json::parse(data, data + size, nullptr, false);
-  if (json.is_discarded()) return 0;  // loadScene reports unparsable JSON before this point
-  sonar::fuzz::acceptOrOneLineError([&] { sonar::sim::sceneFromJson(json, "fuzz.json"); });
+  const std::string text = sonar::fuzz::bytes(data, size);
+  sonar::fuzz::acceptOrOneLineError([&] {
+    sonar::sim::sceneFromJson(sonar::core::parseJsonText(text, "fuzz.json"), "fuzz.json");
+  });
   return 0;
 }

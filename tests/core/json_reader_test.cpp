@@ -39,5 +39,17 @@ TEST(JsonReader, ReadFileReportsSyntaxErrors) {
             std::string::npos);
 }
 
+// Found by dataset_fuzzer: nlohmann reports a number beyond a double's range as out_of_range,
+// not parse_error, and the reader let it escape as an uncaught exception.
+TEST(JsonReader, ANumberTooLargeForADoubleIsAnInputError) {
+  const std::string path = ::testing::TempDir() + "/huge.json";
+  writeFileAtomic(path, "{\"sofa\": 1e3085}");
+  EXPECT_EQ(errorOf([&] { readJsonFile(path); }),
+            path + ": invalid JSON: a number is too large for a double");
+  EXPECT_EQ(errorOf([&] { parseJsonText("[-1e400]", "x.json"); }),
+            "x.json: invalid JSON: a number is too large for a double");
+  EXPECT_EQ(parseJsonText("[1e300]", "x.json")[0].get<double>(), 1e300);
+}
+
 }  // namespace
 }  // namespace sonar::core

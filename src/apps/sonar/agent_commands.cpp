@@ -138,9 +138,9 @@ std::map<std::string, std::map<std::string, double>> perEpisode(
   std::map<std::string, std::map<std::string, double>> out;  // metric -> episode -> value
   std::ifstream in(path);
   std::string line;
-  while (std::getline(in, line)) {
+  for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    const auto r = eval::resultFromJson(nlohmann::json::parse(line));
+    const auto r = eval::resultFromLine(line, path, number);
     if (selected && !selected->count(r.episode_id)) continue;
     out["success"][r.episode_id] = r.scores.success ? 1.0 : 0.0;
     out["spl"][r.episode_id] = r.scores.spl;

@@ -124,10 +124,16 @@ nlohmann::json readJsonFile(const std::string& path) {
   if (!in) throw InputError(path, "", "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  return parseJsonText(buffer.str(), path);
+}
+
+nlohmann::json parseJsonText(const std::string& text, const std::string& path) {
   try {
-    return nlohmann::json::parse(buffer.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, "", "invalid JSON at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range&) {
+    throw InputError(path, "", "invalid JSON: a number is too large for a double");
   }
 }
 

@@ -49,6 +49,10 @@ class JsonReader {
   std::string path_;
 };
 
+/// Parses JSON text read from `path`; throws InputError naming the file on a syntax error or
+/// a number too large for a double (nlohmann throws out_of_range for that, not parse_error).
+nlohmann::json parseJsonText(const std::string& text, const std::string& path);
+
 /// Parses a JSON file; throws InputError naming the file on I/O or syntax errors.
 nlohmann::json readJsonFile(const std::string& path);
 

@@ -151,14 +151,7 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
 }
 
 EpisodeDataset loadDataset(const std::string& path) {
-  const std::string text = core::readMaybeGzipFile(path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw core::InputError(path, "", "invalid JSON at byte " + std::to_string(e.byte));
-  }
-  EpisodeDataset ds = datasetFromJson(j, path);
+  EpisodeDataset ds = datasetFromJson(core::parseJsonText(core::readMaybeGzipFile(path), path), path);
   ds.base_dir = fs::path(path).parent_path().string();
   return ds;
 }
