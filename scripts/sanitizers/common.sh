@@ -7,7 +7,7 @@ ASAN_DIR="${ASAN_DIR:-build-asan}"
 SUPP="$PWD/scripts/sanitizers"
 
 # UBSan without the four checks that stop Clang inlining and vectorising Eigen's small vectors
-# (the renderer runs 3.8x slower with them; docs/hardening.md): object-size and null, which
+# (the renderer runs over 4x slower with them; docs/hardening.md): object-size and null, which
 # ASan catches itself, and alignment and pointer-overflow.
 UBSAN_SKIP="alignment,null,object-size,pointer-overflow"
 

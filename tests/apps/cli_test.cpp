@@ -235,7 +235,8 @@ TEST(Cli, EvalRejectsBadInputWithOneLine) {
   EXPECT_NE(b.err.find("--agent"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir + "/o/summary.json"));
   // A number beyond a double's range (found by dataset_fuzzer) is an exit-2 error, not a crash.
-  const std::string huge = std::string(SONAR_SOURCE_DIR) + "/fuzz/corpus/dataset/crash-number-overflow.json";
+  const std::string huge =
+      std::string(SONAR_SOURCE_DIR) + "/fuzz/corpus/dataset/crash-number-overflow.json";
   const CliRun c = run("eval --dataset " + huge + " --agent random --out " + dir + "/o");
   EXPECT_EQ(c.status, 2);
   EXPECT_EQ(c.err, "sonar: " + huge + ": invalid JSON: a number is too large for a double\n");

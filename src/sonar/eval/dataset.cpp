@@ -151,7 +151,8 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
 }
 
 EpisodeDataset loadDataset(const std::string& path) {
-  EpisodeDataset ds = datasetFromJson(core::parseJsonText(core::readMaybeGzipFile(path), path), path);
+  EpisodeDataset ds =
+      datasetFromJson(core::parseJsonText(core::readMaybeGzipFile(path), path), path);
   ds.base_dir = fs::path(path).parent_path().string();
   return ds;
 }
