@@ -151,9 +151,9 @@ TEST(Sci, ShareOfViewPixelsOnConfidentLabels) {
     }
   }
   // 3 of 8 columns are labelled with confidence > 0.6.
-  EXPECT_NEAR(b.computeSci(obs, pose), 3.0 / 8.0, 1e-12);
+  EXPECT_NEAR(b.computeSci(obs, b.projection(obs, pose)), 3.0 / 8.0, 1e-12);
   obs.depth = core::ImageF32(8, 4, 1, 5.0f);  // beyond range: nothing seen
-  EXPECT_EQ(b.computeSci(obs, pose), 0.0);
+  EXPECT_EQ(b.computeSci(obs, b.projection(obs, pose)), 0.0);
 }
 
 TEST(FusionMap, FullTurnInABoxRoomMapsTheWallsAndTheRoom) {

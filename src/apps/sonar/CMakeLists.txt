@@ -1,6 +1,7 @@
 add_executable(sonar
   agent_commands.cpp
   agent_config_io.cpp
+  bench_all.cpp
   agent_factory.cpp
   distributed.cpp
   episode_recorder.cpp

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "apps/sonar/agent_factory.hpp"
+#include "apps/sonar/benches.hpp"
 #include "apps/sonar/commands.hpp"
 #include "apps/sonar/distributed.hpp"
 #include "apps/sonar/episode_recorder.hpp"
@@ -328,115 +329,117 @@ void addAgentCommands(CLI::App& app, Action& action) {
 }
 
 void addStepBench(CLI::App& bench, Action& action) {
-  struct StepOptions {
-    std::string dataset, out;
-    AgentOptions agent_flags;
-    int episodes = 6, max_steps = 200;
-    std::string profile = "default";
+  struct Options {
+    StepBenchOptions bench;
+    std::string out;
   };
-  auto o = std::make_shared<StepOptions>();
+  auto o = std::make_shared<Options>();
   CLI::App* st = bench.add_subcommand(
       "step", "Time one SONAR agent step (perception, mapping, TPM, DAR, planning) on one core");
-  st->add_option("--dataset", o->dataset,
+  st->add_option("--dataset", o->bench.dataset,
                  "Episodes (.json.gz); default: 3 episodes in each of train houses 1-2");
-  st->add_option("--profile", o->profile,
+  st->add_option("--profile", o->bench.profile,
                  "House profile of the default episodes: default or mp3d (seeds 1-2)");
-  st->add_option("--episodes", o->episodes, "Episodes to run");
-  st->add_option("--max-steps", o->max_steps, "Step limit per episode");
-  addAgentFlags(*st, o->agent_flags);
+  st->add_option("--episodes", o->bench.episodes, "Episodes to run");
+  st->add_option("--max-steps", o->bench.max_steps, "Step limit per episode");
+  addAgentFlags(*st, o->bench.agent_flags);
   st->add_option("--out", o->out, "Also write the JSON here");
   st->callback([o, &action] {
     action = [o] {
-      if (o->episodes <= 0 || o->max_steps <= 0)
-        throw core::InputError("--episodes/--max-steps", "", "expected positive values");
-      eval::EpisodeDataset ds;
-      fs::path temp;
-      if (o->dataset.empty()) {
-        temp = fs::temp_directory_path() / ("sonar_bench_step_" + std::to_string(::getpid()));
-        eval::SplitSpec spec;
-        spec.name = "bench";
-        spec.house_seeds = {1, 2};
-        spec.episodes_per_house = 3;
-        spec.episode_stream = 7;
-        spec.profile = o->profile;
-        if (o->profile != "default") spec.detector = "realistic";  // as on the hard splits
-        ds = eval::makeSplit(spec, temp.string(), {});
-        ds.base_dir = temp.string();
-      } else {
-        ds = eval::loadDataset(o->dataset);
-      }
-      AgentOptions flags = o->agent_flags;
-      applyDatasetDefaults(ds.info, flags);
-      // One core: one renderer thread (timed apart), one libtorch thread.
-      const eval::AgentFactory factory = makeAgent(flags).factory;
-      sim::SimulatorConfig sim_config;
-      sim_config.renderer.threads = 1;
-      sim::Simulator sim(sim_config);
-      eval::Privileged privileged;
-      privileged.simulator = &sim;
-      auto agent_base = factory(privileged);
-      auto* agent = dynamic_cast<policy::SonarAgent*>(agent_base.get());
-      std::map<std::string, std::vector<double>> ms;
-      std::map<std::string, std::shared_ptr<const sim::Scene>> scenes;
-      using Clock = std::chrono::steady_clock;
-      const int n = std::min<int>(o->episodes, static_cast<int>(ds.episodes.size()));
-      int steps = 0;
-      for (int e = 0; e < n; ++e) {
-        const eval::Episode& ep = ds.episodes[e];
-        auto& scene = scenes[ep.scene_id];
-        if (!scene) {
-          scene = std::make_shared<const sim::Scene>(
-              sim::loadScene((fs::path(ds.base_dir) / ep.scene_id).string()));
-        }
-        core::Pose2 start;
-        start.position_m = ep.start_position;
-        start.yaw_rad = ep.start_yaw_rad;
-        const int goal = *core::labelId(ep.object_category);
-        const core::Observation* obs = &sim.reset(scene, start, goal);
-        agent->reset(goal, eval::episodeSeed(0, ep.episode_id));
-        for (int s = 0; s < o->max_steps; ++s) {
-          auto t0 = Clock::now();
-          const core::Action a = agent->act(*obs);
-          ms["step"].push_back(
-              std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-          const auto& tr = agent->lastStep();
-          ms["perception"].push_back(tr.perception_ms);
-          ms["mapping"].push_back(tr.mapping_ms);
-          ms["tpm"].push_back(tr.tpm_ms);
-          ms["dar"].push_back(tr.dar_ms);
-          ms["planning"].push_back(tr.planning_ms);
-          ++steps;
-          if (a == core::Action::kStop) break;
-          t0 = Clock::now();
-          obs = &sim.step(a);
-          ms["render"].push_back(
-              std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-        }
-      }
-      if (!temp.empty()) fs::remove_all(temp);
-      nlohmann::json j;
-      j["episodes"] = n;
-      j["steps"] = steps;
-      j["width"] = 640;
-      j["height"] = 480;
-      j["threads"] = 1;
-      j["step_ms_median"] = core::quantile(ms["step"], 0.5);
-      j["step_ms_p90"] = core::quantile(ms["step"], 0.9);
-      j["render_ms_median"] = core::quantile(ms["render"], 0.5);
-      j["render_ms_p90"] = core::quantile(ms["render"], 0.9);
-      nlohmann::json parts;
-      for (const char* k : {"perception", "mapping", "tpm", "dar", "planning"}) {
-        double sum = 0.0;
-        for (double v : ms[k]) sum += v;
-        parts[k] = {{"median_ms", core::quantile(ms[k], 0.5)},
-                    {"p90_ms", core::quantile(ms[k], 0.9)},
-                    {"mean_ms", ms[k].empty() ? 0.0 : sum / ms[k].size()}};
-      }
-      j["parts"] = parts;
-      emitJson(j, o->out);
+      emitJson(stepBench(o->bench), o->out);
       return 0;
     };
   });
+}
+
+nlohmann::json stepBench(const StepBenchOptions& o) {
+  if (o.episodes <= 0 || o.max_steps <= 0)
+    throw core::InputError("--episodes/--max-steps", "", "expected positive values");
+  eval::EpisodeDataset ds;
+  fs::path temp;
+  if (o.dataset.empty()) {
+    temp = fs::temp_directory_path() / ("sonar_bench_step_" + std::to_string(::getpid()));
+    eval::SplitSpec spec;
+    spec.name = "bench";
+    spec.house_seeds = {1, 2};
+    spec.episodes_per_house = 3;
+    spec.episode_stream = 7;
+    spec.profile = o.profile;
+    if (o.profile != "default") spec.detector = "realistic";  // as on the hard splits
+    ds = eval::makeSplit(spec, temp.string(), {});
+    ds.base_dir = temp.string();
+  } else {
+    ds = eval::loadDataset(o.dataset);
+  }
+  AgentOptions flags = o.agent_flags;
+  applyDatasetDefaults(ds.info, flags);
+  // One core: one renderer thread (timed apart), one libtorch thread.
+  const eval::AgentFactory factory = makeAgent(flags).factory;
+  sim::SimulatorConfig sim_config;
+  sim_config.renderer.threads = 1;
+  sim::Simulator sim(sim_config);
+  eval::Privileged privileged;
+  privileged.simulator = &sim;
+  auto agent_base = factory(privileged);
+  auto* agent = dynamic_cast<policy::SonarAgent*>(agent_base.get());
+  std::map<std::string, std::vector<double>> ms;
+  std::map<std::string, std::shared_ptr<const sim::Scene>> scenes;
+  using Clock = std::chrono::steady_clock;
+  const int n = std::min<int>(o.episodes, static_cast<int>(ds.episodes.size()));
+  int steps = 0;
+  for (int e = 0; e < n; ++e) {
+    const eval::Episode& ep = ds.episodes[e];
+    auto& scene = scenes[ep.scene_id];
+    if (!scene) {
+      scene = std::make_shared<const sim::Scene>(
+          sim::loadScene((fs::path(ds.base_dir) / ep.scene_id).string()));
+    }
+    core::Pose2 start;
+    start.position_m = ep.start_position;
+    start.yaw_rad = ep.start_yaw_rad;
+    const int goal = *core::labelId(ep.object_category);
+    const core::Observation* obs = &sim.reset(scene, start, goal);
+    agent->reset(goal, eval::episodeSeed(0, ep.episode_id));
+    for (int s = 0; s < o.max_steps; ++s) {
+      auto t0 = Clock::now();
+      const core::Action a = agent->act(*obs);
+      ms["step"].push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      const auto& tr = agent->lastStep();
+      ms["perception"].push_back(tr.perception_ms);
+      ms["mapping"].push_back(tr.mapping_ms);
+      ms["tpm"].push_back(tr.tpm_ms);
+      ms["dar"].push_back(tr.dar_ms);
+      ms["planning"].push_back(tr.planning_ms);
+      ++steps;
+      if (a == core::Action::kStop) break;
+      t0 = Clock::now();
+      obs = &sim.step(a);
+      ms["render"].push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+  }
+  if (!temp.empty()) fs::remove_all(temp);
+  nlohmann::json j;
+  j["episodes"] = n;
+  j["steps"] = steps;
+  j["width"] = 640;
+  j["height"] = 480;
+  j["threads"] = 1;
+  j["step_ms_median"] = core::quantile(ms["step"], 0.5);
+  j["step_ms_p90"] = core::quantile(ms["step"], 0.9);
+  j["render_ms_median"] = core::quantile(ms["render"], 0.5);
+  j["render_ms_p90"] = core::quantile(ms["render"], 0.9);
+  nlohmann::json parts;
+  for (const char* k : {"perception", "mapping", "tpm", "dar", "planning"}) {
+    double sum = 0.0;
+    for (double v : ms[k]) sum += v;
+    parts[k] = {{"median_ms", core::quantile(ms[k], 0.5)},
+                {"p90_ms", core::quantile(ms[k], 0.9)},
+                {"mean_ms", ms[k].empty() ? 0.0 : sum / ms[k].size()}};
+  }
+  j["parts"] = parts;
+  return j;
 }
 
 void addDemoCommand(CLI::App& app, Action& action) {

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/sonar/benches.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/error.hpp"
 
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   sonar::apps::addAgentCommands(app, action);
   sonar::apps::addDemoCommand(app, action);
   sonar::apps::addStepBench(*app.get_subcommand("bench"), action);
+  sonar::apps::addBenchAll(*app.get_subcommand("bench"), action);
   sonar::apps::addPerceptionServer(app, action);
   try {
     app.parse(argc, argv);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <set>
 
+#include "apps/sonar/benches.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
@@ -208,64 +209,71 @@ void addMapCommands(CLI::App& app, Action& action) {
 
 void addMapBench(CLI::App& bench, Action& action) {
   struct Options {
+    MapBenchOptions bench;
     std::string out;
-    int frames = 200, houses = 3;
-    double size_m = 60.0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = bench.add_subcommand(
       "map", "Fusion map update time per 640x480 frame (room tours of houses 1..N), one core");
-  cmd->add_option("--frames", o->frames, "Frames per house (default 200)");
-  cmd->add_option("--houses", o->houses, "Houses, seeds 1..N (default 3)");
-  cmd->add_option("--size-m", o->size_m, "Map side [m] (default 60)");
+  cmd->add_option("--frames", o->bench.frames, "Frames per house (default 200)");
+  cmd->add_option("--houses", o->bench.houses, "Houses, seeds 1..N (default 3)");
+  cmd->add_option("--size-m", o->bench.size_m, "Map side [m] (default 60)");
+  cmd->add_option("--profile", o->bench.profile, "House generator profile: default or mp3d");
   cmd->add_option("--out", o->out, "Also write the JSON here");
   cmd->callback([o, &action] {
     action = [o] {
-      if (o->frames < 1 || o->houses < 1 || !(o->size_m > 1.0)) {
-        throw core::InputError("--frames/--houses/--size-m", "", "expected positive values");
-      }
-      perception::SimulatedDetector detector(perception::detectorPreset("default"));
-      perception::SimulatedVlm vlm(defaultRelatedness());
-      mapping::FusionMapConfig config;
-      config.size_m = o->size_m;
-      std::vector<double> ms;
-      double frontier_cells = 0;
-      for (int h = 1; h <= o->houses; ++h) {
-        const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h), {});
-        const sim::Renderer renderer(scene, {});
-        // Frames of the scripted room tour (open views of every room), repeated to --frames.
-        const auto tour = roomTour(scene);
-        mapping::FusionMapBuilder builder(config);
-        builder.reset(*core::labelId("toilet"));
-        sim::RenderedFrame frame;
-        for (int i = 0; i < o->frames; ++i) {
-          core::Observation obs = observe(renderer, tour.front(), tour[i % tour.size()], i, frame);
-          const auto det = detector.detect(obs, core::allLabelIds());
-          const double s = vlm.score(obs, *core::labelId("toilet")).score;
-          const auto t0 = std::chrono::steady_clock::now();
-          builder.update(obs, det.detections, s);
-          ms.push_back(
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                  .count());
-        }
-        for (const auto& f : builder.frontiers()) frontier_cells += f.cells.size();
-      }
-      auto q = [&](double p) { return core::quantile(ms, p); };
-      nlohmann::json j;
-      j["frames"] = ms.size();
-      j["width"] = 640;
-      j["height"] = 480;
-      j["map_size_m"] = o->size_m;
-      j["map_cells"] = std::pow(std::lround(o->size_m / config.cell_size_m), 2);
-      j["map_update_ms_median"] = q(0.5);
-      j["map_update_ms_p90"] = q(0.9);
-      j["map_update_ms_max"] = q(1.0);
-      j["threads"] = 1;
-      j["final_frontier_cells_mean"] = frontier_cells / o->houses;
-      emitJson(j, o->out);
+      emitJson(mapBench(o->bench), o->out);
       return 0;
     };
   });
+}
+
+nlohmann::json mapBench(const MapBenchOptions& o) {
+  if (o.frames < 1 || o.houses < 1 || !(o.size_m > 1.0)) {
+    throw core::InputError("--frames/--houses/--size-m", "", "expected positive values");
+  }
+  perception::SimulatedDetector detector(perception::detectorPreset("default"));
+  perception::SimulatedVlm vlm(defaultRelatedness());
+  mapping::FusionMapConfig config;
+  config.size_m = o.size_m;
+  const sim::HousePriors& priors = sim::housePriorsForProfile(o.profile);
+  std::vector<double> ms;
+  double frontier_cells = 0;
+  for (int h = 1; h <= o.houses; ++h) {
+    const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h),
+                                                sim::houseConfigForPriors(priors), priors);
+    const sim::Renderer renderer(scene, {});
+    // Frames of the scripted room tour (open views of every room), repeated to --frames.
+    const auto tour = roomTour(scene);
+    mapping::FusionMapBuilder builder(config);
+    builder.reset(*core::labelId("toilet"));
+    sim::RenderedFrame frame;
+    for (int i = 0; i < o.frames; ++i) {
+      core::Observation obs = observe(renderer, tour.front(), tour[i % tour.size()], i, frame);
+      const auto det = detector.detect(obs, core::allLabelIds());
+      const double s = vlm.score(obs, *core::labelId("toilet")).score;
+      const auto t0 = std::chrono::steady_clock::now();
+      builder.update(obs, det.detections, s);
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+              .count());
+    }
+    for (const auto& f : builder.frontiers()) frontier_cells += f.cells.size();
+  }
+  auto q = [&](double p) { return core::quantile(ms, p); };
+  nlohmann::json j;
+  j["frames"] = ms.size();
+  j["width"] = 640;
+  j["height"] = 480;
+  j["profile"] = o.profile;
+  j["map_size_m"] = o.size_m;
+  j["map_cells"] = std::pow(std::lround(o.size_m / config.cell_size_m), 2);
+  j["map_update_ms_median"] = q(0.5);
+  j["map_update_ms_p90"] = q(0.9);
+  j["map_update_ms_max"] = q(1.0);
+  j["threads"] = 1;
+  j["final_frontier_cells_mean"] = frontier_cells / o.houses;
+  return j;
 }
 
 }  // namespace sonar::apps

@@ -5,6 +5,7 @@
 #include <memory>
 #include <thread>
 
+#include "apps/sonar/benches.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/geometry.hpp"
@@ -93,61 +94,72 @@ void addRenderCommands(CLI::App& app, Action& action) {
   CLI::App* bench = app.add_subcommand("bench", "Timings (JSON with medians and p90 in ms)");
   bench->require_subcommand(1);
   struct BenchOptions {
+    RenderBenchOptions bench;
     std::string out;
-    int frames = 200;
-    int houses = 3;
-    std::string profile = "default";
   };
   auto bo = std::make_shared<BenchOptions>();
   CLI::App* brender = bench->add_subcommand(
-      "render", "Frames per second at 640x480 along seeded random walks, 1 and 2 threads");
-  brender->add_option("--frames", bo->frames, "Frames per house (default 200)");
-  brender->add_option("--houses", bo->houses, "Houses, seeds 1..N (default 3)");
-  brender->add_option("--profile", bo->profile, "House generator profile: default or mp3d");
+      "render",
+      "Frames per second at 640x480 along seeded random walks, 1 and 2 threads, and Embree's "
+      "traversal alone of the same rays");
+  brender->add_option("--frames", bo->bench.frames, "Frames per house (default 200)");
+  brender->add_option("--houses", bo->bench.houses, "Houses, seeds 1..N (default 3)");
+  brender->add_option("--profile", bo->bench.profile, "House generator profile: default or mp3d");
   brender->add_option("--out", bo->out, "Also write the JSON here");
   brender->callback([bo, &action] {
     action = [bo] {
-      if (bo->frames < 1 || bo->houses < 1) {
-        throw core::InputError("--frames/--houses", "", "expected positive integers");
-      }
-      const sim::HousePriors& priors = sim::housePriorsForProfile(bo->profile);
-      sim::RendererConfig config;
-      std::vector<double> ms1, ms2;
-      std::size_t triangles = 0;
-      for (int h = 1; h <= bo->houses; ++h) {
-        const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h),
-                                                    sim::houseConfigForPriors(priors), priors);
-        const sim::Renderer renderer(scene, config);
-        triangles += renderer.triangleCount();
-        const auto poses = randomWalk(scene, bo->frames, 1000 + h);
-        sim::RenderedFrame frame;
-        renderer.render(poses.front(), frame, 1);
-        for (int threads : {1, 2}) {
-          for (const auto& pose : poses) {
-            const auto t0 = std::chrono::steady_clock::now();
-            renderer.render(pose, frame, threads);
-            (threads == 1 ? ms1 : ms2).push_back(msSince(t0));
-          }
-        }
-      }
-      nlohmann::json j;
-      j["width"] = config.camera.width_px;
-      j["height"] = config.camera.height_px;
-      j["frames"] = ms1.size();
-      j["houses"] = bo->houses;
-      j["profile"] = bo->profile;
-      j["triangles_mean"] = triangles / bo->houses;
-      j["render_ms_median_1_thread"] = core::quantile(ms1, 0.5);
-      j["render_ms_p90_1_thread"] = core::quantile(ms1, 0.9);
-      j["render_ms_median_2_threads"] = core::quantile(ms2, 0.5);
-      j["render_ms_p90_2_threads"] = core::quantile(ms2, 0.9);
-      j["fps_1_thread"] = 1000.0 / core::quantile(ms1, 0.5);
-      j["fps_2_threads"] = 1000.0 / core::quantile(ms2, 0.5);
-      j["hardware_threads"] = std::thread::hardware_concurrency();
-      emitJson(j, bo->out);
+      emitJson(renderBench(bo->bench), bo->out);
       return 0;
     };
   });
+}
+
+nlohmann::json renderBench(const RenderBenchOptions& o) {
+  if (o.frames < 1 || o.houses < 1) {
+    throw core::InputError("--frames/--houses", "", "expected positive integers");
+  }
+  const sim::HousePriors& priors = sim::housePriorsForProfile(o.profile);
+  sim::RendererConfig config;
+  std::vector<double> ms1, ms2, bare_ms;
+  std::size_t triangles = 0;
+  for (int h = 1; h <= o.houses; ++h) {
+    const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h),
+                                                sim::houseConfigForPriors(priors), priors);
+    const sim::Renderer renderer(scene, config);
+    triangles += renderer.triangleCount();
+    const auto poses = randomWalk(scene, o.frames, 1000 + h);
+    sim::RenderedFrame frame;
+    renderer.render(poses.front(), frame, 1);
+    for (int threads : {1, 2}) {
+      for (const auto& pose : poses) {
+        const auto t0 = std::chrono::steady_clock::now();
+        renderer.render(pose, frame, threads);
+        (threads == 1 ? ms1 : ms2).push_back(msSince(t0));
+      }
+    }
+    for (const auto& pose : poses) bare_ms.push_back(1e3 * renderer.traversalSeconds(pose, 2));
+  }
+  const double rays = static_cast<double>(config.camera.width_px) * config.camera.height_px;
+  nlohmann::json j;
+  j["width"] = config.camera.width_px;
+  j["height"] = config.camera.height_px;
+  j["frames"] = ms1.size();
+  j["houses"] = o.houses;
+  j["profile"] = o.profile;
+  j["triangles_mean"] = triangles / o.houses;
+  j["render_ms_median_1_thread"] = core::quantile(ms1, 0.5);
+  j["render_ms_p90_1_thread"] = core::quantile(ms1, 0.9);
+  j["render_ms_median_2_threads"] = core::quantile(ms2, 0.5);
+  j["render_ms_p90_2_threads"] = core::quantile(ms2, 0.9);
+  j["fps_1_thread"] = 1000.0 / core::quantile(ms1, 0.5);
+  j["fps_2_threads"] = 1000.0 / core::quantile(ms2, 0.5);
+  // The reference: Embree alone on the same rays, packets and 2 threads (Renderer docs).
+  j["bare_embree_ms_median_2_threads"] = core::quantile(bare_ms, 0.5);
+  j["bare_embree_mrays_per_s"] = rays / core::quantile(bare_ms, 0.5) / 1e3;
+  j["render_mrays_per_s_2_threads"] = rays / core::quantile(ms2, 0.5) / 1e3;
+  j["efficiency"] = core::quantile(bare_ms, 0.5) / core::quantile(ms2, 0.5);
+  j["hardware_threads"] = std::thread::hardware_concurrency();
+  return j;
 }
 
 }  // namespace sonar::apps

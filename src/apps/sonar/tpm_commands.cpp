@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "apps/sonar/agent_factory.hpp"
+#include "apps/sonar/benches.hpp"
 #include "apps/sonar/commands.hpp"
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
@@ -403,47 +404,51 @@ void addTpmBench(CLI::App& bench, Action& action) {
   cmd->add_option("--out", *out, "Also write the JSON here");
   cmd->callback([checkpoint, frames, out, &action] {
     action = [checkpoint, frames, out] {
-      const prediction::TargetPredictor predictor(*checkpoint, 1);
-      // Maps from a short walk of house 1, so the crop holds real content.
-      const sim::Scene scene = sim::generateHouse(1, {});
-      const sim::Renderer renderer(scene, {});
-      mapping::FusionMapBuilder builder;
-      builder.reset(0);
-      core::Pose2 pose;
-      pose.position_m = {18.4, 8.0};
-      sim::RenderedFrame f;
-      for (int k = 0; k < 12; ++k) {
-        pose.yaw_rad = k * M_PI / 6;
-        renderer.render(pose, f);
-        core::Observation obs;
-        obs.depth = f.depth;
-        obs.compass_rad = pose.yaw_rad;
-        obs.step = k;
-        builder.update(obs, {}, 0.5);
-      }
-      std::vector<double> encode_ms, total_ms;
-      for (int i = 0; i < *frames; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto input =
-            prediction::encodeMaps(builder.maps(), {0.0, 0.0}, predictor.inputConfig());
-        const auto t1 = std::chrono::steady_clock::now();
-        const auto offsets = predictor.predictOffsets(input);
-        const auto t2 = std::chrono::steady_clock::now();
-        if (!std::isfinite(offsets[0].x())) throw std::runtime_error("non-finite prediction");
-        encode_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
-      }
-      const auto q = [](const std::vector<double>& v, double p) { return core::quantile(v, p); };
-      nlohmann::json j;
-      j["frames"] = *frames;
-      j["threads"] = 1;
-      j["tpm_inference_ms_median"] = q(total_ms, 0.5);
-      j["tpm_inference_ms_p90"] = q(total_ms, 0.9);
-      j["encode_ms_median"] = q(encode_ms, 0.5);
-      emitJson(j, *out);
+      emitJson(tpmBench(*checkpoint, *frames), *out);
       return 0;
     };
   });
+}
+
+nlohmann::json tpmBench(const std::string& checkpoint, int frames) {
+  if (frames < 1) throw core::InputError("--frames", "", "expected a positive integer");
+  const prediction::TargetPredictor predictor(checkpoint, 1);
+  // Maps from a short walk of house 1, so the crop holds real content.
+  const sim::Scene scene = sim::generateHouse(1, {});
+  const sim::Renderer renderer(scene, {});
+  mapping::FusionMapBuilder builder;
+  builder.reset(0);
+  core::Pose2 pose;
+  pose.position_m = {18.4, 8.0};
+  sim::RenderedFrame f;
+  for (int k = 0; k < 12; ++k) {
+    pose.yaw_rad = k * M_PI / 6;
+    renderer.render(pose, f);
+    core::Observation obs;
+    obs.depth = f.depth;
+    obs.compass_rad = pose.yaw_rad;
+    obs.step = k;
+    builder.update(obs, {}, 0.5);
+  }
+  std::vector<double> encode_ms, total_ms;
+  for (int i = 0; i < frames; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto input = prediction::encodeMaps(builder.maps(), {0.0, 0.0}, predictor.inputConfig());
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto offsets = predictor.predictOffsets(input);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (!std::isfinite(offsets[0].x())) throw std::runtime_error("non-finite prediction");
+    encode_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+  }
+  const auto q = [](const std::vector<double>& v, double p) { return core::quantile(v, p); };
+  nlohmann::json j;
+  j["frames"] = frames;
+  j["threads"] = 1;
+  j["tpm_inference_ms_median"] = q(total_ms, 0.5);
+  j["tpm_inference_ms_p90"] = q(total_ms, 0.9);
+  j["encode_ms_median"] = q(encode_ms, 0.5);
+  return j;
 }
 
 }  // namespace sonar::apps

@@ -10,16 +10,6 @@ GridGeometry::GridGeometry(const Eigen::Vector2d& origin_m, double resolution_m,
   assert(resolution_m > 0.0 && rows >= 0 && cols >= 0);
 }
 
-CellIndex GridGeometry::index(const Eigen::Vector2d& p_world) const {
-  return {static_cast<int>(std::floor((p_world.y() - origin_m_.y()) / resolution_m_)),
-          static_cast<int>(std::floor((p_world.x() - origin_m_.x()) / resolution_m_))};
-}
-
-Eigen::Vector2d GridGeometry::position(const CellIndex& cell) const {
-  return {origin_m_.x() + (cell.col + 0.5) * resolution_m_,
-          origin_m_.y() + (cell.row + 0.5) * resolution_m_};
-}
-
 GridGeometry GridGeometry::covering(const Eigen::Vector2d& min_m, const Eigen::Vector2d& max_m,
                                     double resolution_m, double margin_m) {
   const Eigen::Vector2d origin(std::floor((min_m.x() - margin_m) / resolution_m) * resolution_m,

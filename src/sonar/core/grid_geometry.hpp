@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace sonar::core {
@@ -27,9 +29,16 @@ class GridGeometry {
   int cols() const { return cols_; }
 
   /// Cell containing a world x-y position (may lie outside the grid; see contains()).
-  CellIndex index(const Eigen::Vector2d& p_world) const;
+  /// Inline: the mapping loops call it for every projected pixel and ray step.
+  CellIndex index(const Eigen::Vector2d& p_world) const {
+    return {static_cast<int>(std::floor((p_world.y() - origin_m_.y()) / resolution_m_)),
+            static_cast<int>(std::floor((p_world.x() - origin_m_.x()) / resolution_m_))};
+  }
   /// World x-y position of a cell's centre.
-  Eigen::Vector2d position(const CellIndex& cell) const;
+  Eigen::Vector2d position(const CellIndex& cell) const {
+    return {origin_m_.x() + (cell.col + 0.5) * resolution_m_,
+            origin_m_.y() + (cell.row + 0.5) * resolution_m_};
+  }
   bool contains(const CellIndex& cell) const {
     return cell.row >= 0 && cell.row < rows_ && cell.col >= 0 && cell.col < cols_;
   }

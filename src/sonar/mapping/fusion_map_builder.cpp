@@ -68,35 +68,54 @@ void FusionMapBuilder::touchRegion(const core::CellIndex& lo, const core::CellIn
   touch(hi);
 }
 
-bool FusionMapBuilder::projectPixel(const core::Observation& obs, const core::Pose2& pose, int row,
-                                    int col, core::CellIndex& cell, double& height,
-                                    bool accept_near_clip) const {
-  const double d = obs.depth.at(row, col);
-  // Clipped readings carry no exact position: nearer than min or beyond max.
-  if ((!accept_near_clip && d <= config_.camera.min_depth_m + 1e-4) ||
-      d >= config_.camera.max_depth_m - 1e-4)
-    return false;
-  const double xo = (col + 0.5 - k_.cx) / k_.fx, yo = (row + 0.5 - k_.cy) / k_.fy;
-  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
-  // Optical z along the heading, optical x to the right (sin, -cos), optical y down.
-  const Eigen::Vector2d p =
-      pose.position_m + d * Eigen::Vector2d(c, s) + d * xo * Eigen::Vector2d(s, -c);
-  height = config_.camera.height_m - d * yo;
-  cell = maps_.geometry.index(p);
-  return maps_.geometry.contains(cell);
+FrameProjection::FrameProjection(const core::CameraIntrinsics& k,
+                                 const core::CameraConfig& camera,
+                                 const core::GridGeometry& geometry, const core::Pose2& pose,
+                                 int width, int height)
+    : geometry_(geometry),
+      position_m_(pose.position_m),
+      cos_(std::cos(pose.yaw_rad)),
+      sin_(std::sin(pose.yaw_rad)),
+      camera_height_m_(camera.height_m),
+      min_depth_m_(camera.min_depth_m),
+      max_depth_m_(camera.max_depth_m) {
+  xo_.resize(static_cast<std::size_t>(std::max(0, width)));
+  yo_.resize(static_cast<std::size_t>(std::max(0, height)));
+  for (int c = 0; c < width; ++c) xo_[c] = (c + 0.5 - k.cx) / k.fx;
+  for (int r = 0; r < height; ++r) yo_[r] = (r + 0.5 - k.cy) / k.fy;
 }
 
-void FusionMapBuilder::updateObstacles(const core::Observation& obs, const core::Pose2& pose) {
+bool FrameProjection::project(const core::ImageF32& depth, int row, int col,
+                              core::CellIndex& cell, double& height,
+                              bool accept_near_clip) const {
+  const double d = depth.at(row, col);
+  if (!usable(d, accept_near_clip)) return false;
+  height = this->height(d, row);
+  cell = this->cell(d, col);
+  return geometry_.contains(cell);
+}
+
+FrameProjection FusionMapBuilder::projection(const core::Observation& obs,
+                                             const core::Pose2& pose) const {
+  return FrameProjection(k_, config_.camera, maps_.geometry, pose, obs.depth.width,
+                         obs.depth.height);
+}
+
+void FusionMapBuilder::updateObstacles(const core::Observation& obs, const core::Pose2& pose,
+                                       const FrameProjection& projection) {
   const int stride = std::max(1, config_.depth_stride_px);
   for (int r = stride / 2; r < obs.depth.height; r += stride) {
     for (int c = stride / 2; c < obs.depth.width; c += stride) {
-      core::CellIndex cell;
-      double h = 0.0;
       // A reading clipped at the minimum range is something within it (the floor is never that
       // close in view): mark it at the clip range, on the far side of the truth, so that an
       // agent standing at a wall still has the wall in its map.
-      if (!projectPixel(obs, pose, r, c, cell, h, config_.near_clip_is_obstacle)) continue;
+      const double d = obs.depth.at(r, c);
+      if (!projection.usable(d, config_.near_clip_is_obstacle)) continue;
+      // The height first: most pixels see the floor and need no cell.
+      const double h = projection.height(d, r);
       if (h < config_.obstacle_min_height_m || h > config_.obstacle_max_height_m) continue;
+      const core::CellIndex cell = projection.cell(d, c);
+      if (!maps_.geometry.contains(cell)) continue;
       maps_.obstacle(cell.row, cell.col) = 1;
       touch(cell);
     }
@@ -173,7 +192,8 @@ std::pair<float, float> FusionMapBuilder::maskDepthRange(const core::Observation
   return {static_cast<float>(lo + first * bin), static_cast<float>(lo + (last + 1) * bin)};
 }
 
-void FusionMapBuilder::updateSemantics(const core::Observation& obs, const core::Pose2& pose,
+void FusionMapBuilder::updateSemantics(const core::Observation& obs,
+                                       const FrameProjection& projection,
                                        const std::vector<core::Detection>& detections) {
   const int stride = std::max(1, config_.depth_stride_px);
   const int cols = maps_.geometry.cols();
@@ -190,7 +210,7 @@ void FusionMapBuilder::updateSemantics(const core::Observation& obs, const core:
         if (d < near_m || d > far_m) continue;
         core::CellIndex cell;
         double h = 0.0;
-        if (!projectPixel(obs, pose, r, col, cell, h)) continue;
+        if (!projection.project(obs.depth, r, col, cell, h)) continue;
         auto& mark = stamp_[cell.row * cols + cell.col];
         if (mark == stamp_value_) continue;
         mark = stamp_value_;
@@ -251,8 +271,8 @@ int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
   return static_cast<int>(cells.size());
 }
 
-double FusionMapBuilder::computeSci(const core::Observation& obs, const core::Pose2& pose,
-                                    int* valid_pixels) const {
+double FusionMapBuilder::computeSci(const core::Observation& obs,
+                                    const FrameProjection& projection, int* valid_pixels) const {
   // SCI (paper §3.4 item 3): over the pixels of the current view, the share whose map cell has
   // a label with CMap_multi > 0.6.
   const int stride = std::max(1, config_.depth_stride_px);
@@ -261,7 +281,7 @@ double FusionMapBuilder::computeSci(const core::Observation& obs, const core::Po
     for (int c = stride / 2; c < obs.depth.width; c += stride) {
       core::CellIndex cell;
       double h = 0.0;
-      if (!projectPixel(obs, pose, r, c, cell, h)) continue;
+      if (!projection.project(obs.depth, r, c, cell, h)) continue;
       ++valid;
       semantic += maps_.multi_label(cell.row, cell.col) != kNoLabel &&
                   maps_.multi_confidence(cell.row, cell.col) > config_.sci_confidence;
@@ -342,11 +362,12 @@ MapUpdateInfo FusionMapBuilder::update(const core::Observation& obs,
   MapUpdateInfo info;
   info.agent_cell = agent;
   if (!obs.depth.empty()) {
-    updateObstacles(obs, pose);
-    updateSemantics(obs, pose, detections);
+    const FrameProjection frame = projection(obs, pose);
+    updateObstacles(obs, pose, frame);
+    updateSemantics(obs, frame, detections);
     updateExplored(obs, pose);
     info.value_cells = updateValue(pose, std::clamp(vlm_score, 0.0, 1.0));
-    info.sci = computeSci(obs, pose, &info.fov_pixels);
+    info.sci = computeSci(obs, frame, &info.fov_pixels);
   }
   updateFrontiers();
   info.sci_class = info.sci > config_.sci_dense     ? SciClass::kDense

@@ -84,6 +84,43 @@ struct MapUpdateInfo {
   core::CellIndex agent_cell;
 };
 
+/// Back-projection of one frame's depth pixels onto the map: the heading's cosine and sine and
+/// every column's and row's ray offset are computed once per frame, so a pixel costs a few
+/// multiply-adds. The arithmetic is the same for every caller (map updates, SCI, lock cells).
+class FrameProjection {
+ public:
+  FrameProjection(const core::CameraIntrinsics& k, const core::CameraConfig& camera,
+                  const core::GridGeometry& geometry, const core::Pose2& pose, int width,
+                  int height);
+
+  /// False for a reading clipped at the far end, or (unless accepted) at the near end: a
+  /// clipped reading carries no exact position.
+  bool usable(double depth_m, bool accept_near_clip = false) const {
+    return (accept_near_clip || depth_m > min_depth_m_ + 1e-4) && depth_m < max_depth_m_ - 1e-4;
+  }
+  /// Height [m] above the floor of the point seen at `depth_m` in image row `row`.
+  double height(double depth_m, int row) const { return camera_height_m_ - depth_m * yo_[row]; }
+  /// Map cell of the point seen at `depth_m` in image column `col` (may be off the map).
+  core::CellIndex cell(double depth_m, int col) const {
+    const double xo = xo_[col];
+    // Optical z along the heading, optical x to the right (sin, -cos), optical y down.
+    const Eigen::Vector2d p = position_m_ + depth_m * Eigen::Vector2d(cos_, sin_) +
+                              depth_m * xo * Eigen::Vector2d(sin_, -cos_);
+    return geometry_.index(p);
+  }
+  /// Map cell and height of pixel (row, col) of `depth`; false for a clipped reading or a
+  /// point off the map.
+  bool project(const core::ImageF32& depth, int row, int col, core::CellIndex& cell,
+               double& height, bool accept_near_clip = false) const;
+
+ private:
+  const core::GridGeometry& geometry_;
+  Eigen::Vector2d position_m_;
+  double cos_, sin_;
+  double camera_height_m_, min_depth_m_, max_depth_m_;
+  std::vector<double> xo_, yo_;  // optical-frame ray offsets per column, per row
+};
+
 /// The Multi-scale Fusion Map Builder (paper §3.1, Algorithm 1) and the VLM value map
 /// (§3.2, Algorithm 2). Fed once per step with the observation (depth, GPS + compass,
 /// collision), the detections and the VLM score; it never sees simulator ground truth.
@@ -115,21 +152,20 @@ class FusionMapBuilder {
   static core::Pose2 agentPose(const core::Observation& observation);
 
   // The steps of update(), public for tests.
-  void updateObstacles(const core::Observation& observation, const core::Pose2& pose);
+  void updateObstacles(const core::Observation& observation, const core::Pose2& pose,
+                       const FrameProjection& projection);
   void updateExplored(const core::Observation& observation, const core::Pose2& pose);
-  void updateSemantics(const core::Observation& observation, const core::Pose2& pose,
+  void updateSemantics(const core::Observation& observation, const FrameProjection& projection,
                        const std::vector<core::Detection>& detections);
   int updateValue(const core::Pose2& pose, double score);
-  double computeSci(const core::Observation& observation, const core::Pose2& pose,
+  double computeSci(const core::Observation& observation, const FrameProjection& projection,
                     int* valid_pixels = nullptr) const;
   void updateFrontiers();
   /// Declares cells [lo, hi] written from outside (tools, tests editing layers by hand), so the
   /// next frontier update covers them.
   void touchRegion(const core::CellIndex& lo, const core::CellIndex& hi);
-  /// Map cell of a pixel's 3-D point and its height [m]; false for clipped depth or a point off
-  /// the map.
-  bool projectPixel(const core::Observation& observation, const core::Pose2& pose, int row, int col,
-                    core::CellIndex& cell, double& height, bool accept_near_clip = false) const;
+  /// The back-projection of `observation`'s depth pixels from `pose` (see FrameProjection).
+  FrameProjection projection(const core::Observation& observation, const core::Pose2& pose) const;
 
  private:
   void touch(const core::CellIndex& c);

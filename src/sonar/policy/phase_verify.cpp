@@ -76,11 +76,12 @@ std::optional<TargetLock> SonarAgent::firstDetection(const StepContext& ctx) con
   const core::GridGeometry& g = builder_.maps().geometry;
   TargetLock lock;
   lock.confidence = d.confidence;
+  const mapping::FrameProjection frame = builder_.projection(ctx.obs, ctx.pose);
   for (const auto& [d_m, rc] : pixels) {
     if (std::abs(d_m - median) > 0.5f) continue;
     core::CellIndex cell;
     double height = 0.0;
-    if (!builder_.projectPixel(ctx.obs, ctx.pose, rc.first, rc.second, cell, height)) continue;
+    if (!frame.project(depth, rc.first, rc.second, cell, height)) continue;
     lock.cells_m.push_back(g.position(cell));
     lock.centre_m += lock.cells_m.back();
   }

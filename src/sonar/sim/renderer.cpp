@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,8 @@ struct Renderer::Impl {
   Eigen::Vector3f light;
 
   void renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin, int row_step) const;
+  /// Seconds Embree takes to trace rows row_begin, row_begin + row_step, ... (traversalSeconds).
+  double traceRows(const core::Pose2& pose, int row_begin, int row_step) const;
 };
 
 Renderer::Renderer(const Scene& scene, const RendererConfig& config)
@@ -219,6 +222,64 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
       }
     }
   }
+}
+
+double Renderer::Impl::traceRows(const core::Pose2& pose, int row_begin, int row_step) const {
+  // The rays, packets and context of renderRows, set up one row ahead of its clock.
+  const float cy = static_cast<float>(std::cos(pose.yaw_rad)),
+              sy = static_cast<float>(std::sin(pose.yaw_rad));
+  const Eigen::Vector3f forward(cy, sy, 0.0f), right(sy, -cy, 0.0f);
+  const Eigen::Vector3f origin(static_cast<float>(pose.position_m.x()),
+                               static_cast<float>(pose.position_m.y()),
+                               static_cast<float>(config.camera.height_m));
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(32) int valid[kPacket];
+  std::fill(valid, valid + kPacket, -1);
+  const int packets = k.width / kPacket;
+  std::vector<RTCRayHit8> row_packets(static_cast<std::size_t>(packets));
+  double seconds = 0.0;
+  for (int row = row_begin; row < k.height; row += row_step) {
+    const float yd = ray_y[row];
+    for (int p = 0; p < packets; ++p) {
+      RTCRayHit8& rh = row_packets[p];
+      for (int i = 0; i < kPacket; ++i) {
+        const Eigen::Vector3f d =
+            forward + ray_x[p * kPacket + i] * right - yd * Eigen::Vector3f::UnitZ();
+        rh.ray.org_x[i] = origin.x();
+        rh.ray.org_y[i] = origin.y();
+        rh.ray.org_z[i] = origin.z();
+        rh.ray.dir_x[i] = d.x();
+        rh.ray.dir_y[i] = d.y();
+        rh.ray.dir_z[i] = d.z();
+        rh.ray.tnear[i] = 0.0f;
+        rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+        rh.ray.time[i] = 0.0f;
+        rh.ray.mask[i] = 0xFFFFFFFFu;
+        rh.ray.id[i] = 0;
+        rh.ray.flags[i] = 0;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (RTCRayHit8& rh : row_packets) rtcIntersect8(valid, scene, &context, &rh);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return seconds;
+}
+
+double Renderer::traversalSeconds(const core::Pose2& pose, int threads) const {
+  const Impl& m = *impl_;
+  const int n = std::max(1, threads > 0 ? threads : m.config.threads);
+  std::vector<double> seconds(static_cast<std::size_t>(n), 0.0);
+  std::vector<std::thread> workers;
+  for (int t = 1; t < n; ++t)
+    workers.emplace_back([&, t] { seconds[t] = m.traceRows(pose, t, n); });
+  seconds[0] = m.traceRows(pose, 0, n);
+  for (auto& worker : workers) worker.join();
+  return *std::max_element(seconds.begin(), seconds.end());
 }
 
 void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads) const {

@@ -28,7 +28,7 @@ struct RenderedFrame {
 /// for tools that render poses directly rather than through a Simulator.
 core::Observation observationFromFrame(const RenderedFrame& frame, int step);
 
-/// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 8-ray packets).
+/// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 8-ray packets along image rows).
 ///
 /// The camera sits at camera.height_m above the floor at a planar pose and looks along the
 /// pose's heading, level. Depth is Habitat's: distance along the optical axis (not along the
@@ -46,6 +46,11 @@ class Renderer {
   /// Renders into `frame` (reusing its buffers) with `threads` workers (<= 0: config.threads).
   void render(const core::Pose2& pose, RenderedFrame& frame, int threads = 0) const;
   RenderedFrame render(const core::Pose2& pose) const;
+  /// The reference figure of `sonar bench`: seconds Embree alone takes to trace the camera rays
+  /// of `pose` in render()'s packets, bands and threads (<= 0: config.threads). The rays of a
+  /// band are set up before its clock starts; nothing is shaded or written. With several
+  /// threads, the slowest thread's time.
+  double traversalSeconds(const core::Pose2& pose, int threads = 0) const;
 
   const core::CameraIntrinsics& intrinsics() const;
   const RendererConfig& config() const;
