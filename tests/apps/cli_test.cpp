@@ -133,6 +133,44 @@ TEST(Cli, BenchRenderReportsFramesPerSecond) {
   }
   EXPECT_EQ(j["frames"].get<int>(), 5);
   EXPECT_GT(j["fps_2_threads"].get<double>(), 1.0);
+  // The reference: Embree alone is faster than the whole render, which also shades and writes.
+  EXPECT_GT(j["bare_embree_mrays_per_s"].get<double>(),
+            j["render_mrays_per_s_2_threads"].get<double>());
+  EXPECT_GT(j["efficiency"].get<double>(), 0.05);
+  EXPECT_LT(j["efficiency"].get<double>(), 1.0);
+}
+
+TEST(Cli, BenchAllWritesEveryFigureAndComparesWithAnEarlierRun) {
+  const std::string dir = ::testing::TempDir() + "/cli_bench_all";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const CliRun a = run("bench all --quick --out " + dir + "/a.json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto j = nlohmann::json::parse(fileText(dir + "/a.json"));
+  for (const char* key : {"render.fps_2_threads", "render.bare_embree_mrays_per_s",
+                          "render.efficiency", "step.step_ms_median", "map.map_update_ms_median",
+                          "eval.episodes_per_hour", "eval.steps_per_s",
+                          "tpm.tpm_inference_ms_median"}) {
+    const std::string k = key;
+    const std::string section = k.substr(0, k.find('.')), name = k.substr(k.find('.') + 1);
+    ASSERT_TRUE(j.contains(section) && j[section].contains(name)) << key;
+    EXPECT_GT(j[section][name].get<double>(), 0.0) << key;
+  }
+  EXPECT_GE(j["eval"]["episodes"].get<int>(), 1);
+  EXPECT_GE(j["eval"]["steps"].get<int>(), j["eval"]["episodes"].get<int>());
+  const CliRun b =
+      run("bench all --quick --out " + dir + "/b.json --compare " + dir + "/a.json");
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.out.find("compared with " + dir + "/a.json"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("render.fps_2_threads"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("eval.episodes_per_hour"), std::string::npos) << b.out;
+  // A bad earlier run fails before any timing, with one line naming the file; nothing written.
+  std::ofstream(dir + "/bad.json") << "{\"render\": ";
+  const CliRun bad = run("bench all --quick --out " + dir + "/c.json --compare " + dir + "/bad.json");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find(dir + "/bad.json"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/c.json"));
 }
 
 }  // namespace

@@ -27,6 +27,50 @@ TEST(MapRules, TargetConfidenceTakesHigherElseAverages) {
   EXPECT_EQ(s, 1);
 }
 
+TEST(FusionMap, FrameProjectionIsTheBackProjectionFormulaBitForBit) {
+  // The per-frame projection computes the heading's sin/cos and the ray offsets once; every
+  // cell and height must equal the textbook formula evaluated per pixel, to the bit, or the
+  // maps (and episode results) would change.
+  const FusionMapConfig config;
+  const FusionMapBuilder b(config);
+  const auto k = core::CameraIntrinsics::fromConfig(config.camera);
+  const core::GridGeometry& g = b.maps().geometry;
+  core::Rng rng(5);
+  core::Observation obs;
+  obs.depth = core::ImageF32(k.width, k.height, 1, 0.0f);
+  for (auto& d : obs.depth.data) d = static_cast<float>(rng.uniform(0.3, 5.2));
+  int checked = 0, rejected = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    core::Pose2 pose;
+    pose.position_m = {rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0)};
+    pose.yaw_rad = rng.uniform(-M_PI, M_PI);
+    const FrameProjection frame = b.projection(obs, pose);
+    for (int i = 0; i < 500; ++i) {
+      const int row = rng.uniformInt(0, k.height - 1), col = rng.uniformInt(0, k.width - 1);
+      const double d = obs.depth.at(row, col);
+      const double xo = (col + 0.5 - k.cx) / k.fx, yo = (row + 0.5 - k.cy) / k.fy;
+      const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+      const Eigen::Vector2d p =
+          pose.position_m + d * Eigen::Vector2d(c, s) + d * xo * Eigen::Vector2d(s, -c);
+      const core::CellIndex expected = g.index(p);
+      const bool usable = d > config.camera.min_depth_m + 1e-4 &&
+                          d < config.camera.max_depth_m - 1e-4 && g.contains(expected);
+      core::CellIndex cell;
+      double height = 0.0;
+      ASSERT_EQ(frame.project(obs.depth, row, col, cell, height), usable);
+      if (!usable) {
+        ++rejected;
+        continue;
+      }
+      ++checked;
+      EXPECT_EQ(cell, expected);
+      EXPECT_EQ(height, config.camera.height_m - d * yo);
+    }
+  }
+  EXPECT_GT(checked, 5000);
+  EXPECT_GT(rejected, 100);
+}
+
 TEST(MapRules, MultiObjectLabelAndConfidence) {
   std::int16_t l = kNoLabel;
   float c = 0.0f;

@@ -1,6 +1,9 @@
 #include "sonar/planning/grid_planner.hpp"
 
 #include <cmath>
+#include <limits>
+#include <queue>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +76,62 @@ TEST(GridPlanner, AStarCostEqualsDijkstraOnRandomGrids) {
   }
   EXPECT_GT(compared, 200);
   EXPECT_GT(unreachable, 0);  // the random grids do cut some goals off
+}
+
+// A textbook Dijkstra with a binary heap and the same step costs, summed in the same order.
+std::vector<float> referenceField(const CostGrid& g, const core::CellIndex& start) {
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  std::vector<double> exact(g.geometry.size(), std::numeric_limits<double>::infinity());
+  std::vector<float> dist(exact.size(), std::numeric_limits<float>::infinity());
+  exact[g.geometry.linear(start)] = 0.0;
+  open.push({0.0, g.geometry.linear(start)});
+  while (!open.empty()) {
+    const auto [key, cell] = open.top();
+    open.pop();
+    if (key > exact[cell]) continue;
+    dist[cell] = static_cast<float>(key);
+    const core::CellIndex c = g.geometry.fromLinear(cell);
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const core::CellIndex n{c.row + dr, c.col + dc};
+        if ((!dr && !dc) || g.blocked(n)) continue;
+        if (dr && dc && (g.blocked({c.row + dr, c.col}) || g.blocked({c.row, c.col + dc})))
+          continue;
+        const double nd = key + (dr && dc ? std::sqrt(2.0) : 1.0) * g.cost(n.row, n.col);
+        if (nd < exact[g.geometry.linear(n)]) {
+          exact[g.geometry.linear(n)] = nd;
+          open.push({nd, g.geometry.linear(n)});
+        }
+      }
+    }
+  }
+  return dist;
+}
+
+TEST(GridPlanner, CostFieldIsBitForBitATextbookDijkstra) {
+  // costField's radix heap pops equal keys in another order than a binary heap; with positive
+  // step costs the distances may not change by a single bit. Grids with many equal costs (all
+  // 1: many ties) and with random costs.
+  core::Rng rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    CostGrid g = randomGrid(rng, 20 + trial, 45 - trial, 0.25);
+    if (trial % 2 == 0) {
+      for (int r = 0; r < g.geometry.rows(); ++r)
+        for (int c = 0; c < g.geometry.cols(); ++c)
+          if (g.cost(r, c) < CostGrid::kBlocked) g.cost(r, c) = 1.0f;
+    }
+    const core::CellIndex start{g.geometry.rows() / 2, g.geometry.cols() / 2};
+    g.cost(start.row, start.col) = 1.0f;
+    const std::vector<float> field = costField(g, start), expected = referenceField(g, start);
+    ASSERT_EQ(field.size(), expected.size());
+    int reached = 0;
+    for (std::size_t i = 0; i < field.size(); ++i) {
+      ASSERT_EQ(field[i], expected[i]) << "trial " << trial << ", cell " << i;
+      reached += std::isfinite(field[i]);
+    }
+    EXPECT_GT(reached, 10) << "trial " << trial;
+  }
 }
 
 TEST(GridPlanner, StatusCodes) {

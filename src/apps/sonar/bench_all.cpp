@@ -34,7 +34,7 @@ struct AllOptions {
 nlohmann::json evalBench(const AllOptions& o, const fs::path& temp) {
   const std::string split = o.profile == "default" ? "val_mini" : "val_hard_mini";
   eval::SplitSpec spec = eval::splitSpec(split);
-  if (o.quick) spec.house_seeds.resize(1);
+  if (o.quick) spec.house_seeds.resize(2);
   eval::EpisodeDataset ds = eval::makeSplit(spec, (temp / "dataset").string(), {});
   ds.base_dir = (temp / "dataset").string();
   AgentOptions agent;
@@ -46,7 +46,7 @@ nlohmann::json evalBench(const AllOptions& o, const fs::path& temp) {
   config.jobs = o.jobs;
   config.progress = false;
   config.agent_config = setup.run_config;
-  config.shard = eval::parseShard(o.quick ? "1/40" : "1/11");
+  config.shard = eval::parseShard("1/11");
   if (o.quick) config.max_steps = 60;
   const auto t0 = std::chrono::steady_clock::now();
   const eval::RunOutcome outcome = eval::runEvaluation(ds, setup.factory, config);

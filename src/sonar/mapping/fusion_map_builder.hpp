@@ -102,11 +102,12 @@ class FrameProjection {
   double height(double depth_m, int row) const { return camera_height_m_ - depth_m * yo_[row]; }
   /// Map cell of the point seen at `depth_m` in image column `col` (may be off the map).
   core::CellIndex cell(double depth_m, int col) const {
-    const double xo = xo_[col];
-    // Optical z along the heading, optical x to the right (sin, -cos), optical y down.
-    const Eigen::Vector2d p = position_m_ + depth_m * Eigen::Vector2d(cos_, sin_) +
-                              depth_m * xo * Eigen::Vector2d(sin_, -cos_);
-    return geometry_.index(p);
+    // Optical z along the heading, optical x to the right (sin, -cos), optical y down:
+    // p = position + d (cos, sin) + d xo (sin, -cos), evaluated in this order.
+    const double across = depth_m * xo_[col];
+    const double x = (position_m_.x() + depth_m * cos_) + across * sin_;
+    const double y = (position_m_.y() + depth_m * sin_) + across * -cos_;
+    return geometry_.index(Eigen::Vector2d(x, y));
   }
   /// Map cell and height of pixel (row, col) of `depth`; false for a clipped reading or a
   /// point off the map.

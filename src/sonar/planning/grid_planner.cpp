@@ -1,6 +1,8 @@
 #include "sonar/planning/grid_planner.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <cmath>
 #include <queue>
 
@@ -21,6 +23,53 @@ struct QueueItem {
   }
 };
 using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<QueueItem>>;
+
+/// A monotone radix heap (Ahuja, Mehlhorn, Orlin and Tarjan 1990) over non-negative double
+/// keys, compared through their bit patterns (which order non-negative doubles as integers).
+/// Valid when no key pushed is below the last key popped, as in Dijkstra's search. Pops come
+/// in exact key order; among equal keys in any order, which does not change the distances
+/// Dijkstra's search computes with positive step costs.
+class RadixHeap {
+ public:
+  bool empty() const { return size_ == 0; }
+  void push(double key, int cell) {
+    const std::uint64_t k = bits(key);
+    buckets_[bucketOf(k)].push_back({k, cell});
+    ++size_;
+  }
+  /// Removes and returns an item of the smallest key.
+  std::pair<double, int> pop() {
+    if (buckets_[0].empty()) {
+      int b = 1;
+      while (buckets_[b].empty()) ++b;
+      // The new minimum, then every item of its bucket moves to a lower one.
+      std::uint64_t least = buckets_[b].front().first;
+      for (const auto& item : buckets_[b]) least = std::min(least, item.first);
+      last_ = least;
+      for (const auto& item : buckets_[b]) buckets_[bucketOf(item.first)].push_back(item);
+      buckets_[b].clear();
+    }
+    const auto item = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    double key;
+    std::memcpy(&key, &item.first, sizeof key);
+    return {key, item.second};
+  }
+
+ private:
+  static std::uint64_t bits(double key) {
+    std::uint64_t k;
+    std::memcpy(&k, &key, sizeof k);
+    return k;
+  }
+  int bucketOf(std::uint64_t k) const {
+    return k == last_ ? 0 : 64 - __builtin_clzll(k ^ last_);
+  }
+  std::array<std::vector<std::pair<std::uint64_t, int>>, 65> buckets_;
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
+};
 
 double octile(const core::CellIndex& a, const core::CellIndex& b) {
   const int dr = std::abs(a.row - b.row), dc = std::abs(a.col - b.col);
@@ -112,21 +161,20 @@ std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start)
   const auto& g = grid.geometry;
   std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
   std::vector<double> exact(g.size(), std::numeric_limits<double>::infinity());
-  MinQueue open;
+  RadixHeap open;
   const int s = g.linear(start);
   exact[s] = 0.0;
-  open.push({0.0, s});
+  open.push(0.0, s);
   while (!open.empty()) {
-    const QueueItem top = open.top();
-    open.pop();
-    if (top.key > exact[top.cell]) continue;
-    dist[top.cell] = static_cast<float>(top.key);
-    forEachMove(grid, g.fromLinear(top.cell), [&](const core::CellIndex& n, double step) {
+    const auto [key, cell] = open.pop();
+    if (key > exact[cell]) continue;
+    dist[cell] = static_cast<float>(key);
+    forEachMove(grid, g.fromLinear(cell), [&](const core::CellIndex& n, double step) {
       const int ni = g.linear(n);
-      const double nd = top.key + step * grid.cost(n.row, n.col);
+      const double nd = key + step * grid.cost(n.row, n.col);
       if (nd < exact[ni]) {
         exact[ni] = nd;
-        open.push({nd, ni});
+        open.push(nd, ni);
       }
     });
   }

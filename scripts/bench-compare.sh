@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# Speed of this checkout against an earlier commit, measured in one run on one machine
+# (docs/performance.md): builds REV in a folder of its own, runs its benchmarks, then this
+# build's `sonar bench all --compare` against them, and checks that both builds give the same
+# per-episode results on the same episodes.
+#
+#   scripts/bench-compare.sh REV [--profile default|mp3d] [--out DIR]
+#
+# A commit from before `sonar bench all` existed is measured with its own `bench render`,
+# `bench map`, `bench tpm`, `bench step` and a timed `sonar eval` of the same episodes, and its
+# figures are gathered under the keys `bench all` writes.
+set -euo pipefail
+
+usage() { echo "usage: scripts/bench-compare.sh REV [--profile default|mp3d] [--out DIR]" >&2; exit 2; }
+[ $# -ge 1 ] || usage
+rev=$1; shift
+profile=default
+out=bench-compare
+while [ $# -gt 0 ]; do
+  case $1 in
+    --profile) profile=${2:?}; shift 2 ;;
+    --out) out=${2:?}; shift 2 ;;
+    *) usage ;;
+  esac
+done
+case $profile in default) split=val_mini ;; mp3d) split=val_hard_mini ;; *) usage ;; esac
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+new=build/bin/sonar
+[ -x "$new" ] || { echo "bench-compare: build this checkout first (make build)" >&2; exit 2; }
+sha=$(git rev-parse --verify "$rev^{commit}") || { echo "bench-compare: unknown revision $rev" >&2; exit 2; }
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+src=$out/src-${sha:0:10}
+bld=$out/build-${sha:0:10}
+if [ ! -x "$bld/bin/sonar" ]; then
+  rm -rf "$src"
+  git worktree add --detach -f "$src" "$sha" >/dev/null
+  cmake -S "$src" -B "$bld" -DCMAKE_BUILD_TYPE=Release -DSONAR_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$bld" -j2 --target sonar >/dev/null
+  git worktree remove --force "$src"
+fi
+old=$bld/bin/sonar
+
+# The evaluation both builds time: shard 1/11 of the mini validation split (bench all's).
+"$new" dataset make --split "$split" --out "$out/dataset" >/dev/null
+dataset=$out/dataset/$split.json.gz
+
+if "$old" bench all --help >/dev/null 2>&1; then
+  "$old" bench all --profile "$profile" --out "$out/old.json" >/dev/null
+else
+  "$old" bench render --profile "$profile" --out "$out/old-render.json" >/dev/null
+  map_profile=()
+  if "$old" bench map --help | grep -q -- --profile; then map_profile=(--profile "$profile"); fi
+  "$old" bench map "${map_profile[@]}" --out "$out/old-map.json" >/dev/null
+  "$old" bench tpm --out "$out/old-tpm.json" >/dev/null
+  "$old" bench step --profile "$profile" --out "$out/old-step.json" >/dev/null
+  rm -rf "$out/old-eval"
+  t0=$(date +%s.%N)
+  "$old" eval --dataset "$dataset" --agent sonar --jobs 2 --shard 1/11 --no-progress \
+    --out "$out/old-eval" >/dev/null
+  t1=$(date +%s.%N)
+  python3 - "$out" "$t0" "$t1" <<'EOF'
+import json, sys
+out, t0, t1 = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+load = lambda name: json.load(open(f"{out}/old-{name}.json"))
+lines = [json.loads(l) for l in open(f"{out}/old-eval/episodes.jsonl")]
+seconds = t1 - t0
+run = {"render": load("render"), "map": load("map"), "tpm": load("tpm"), "step": load("step"),
+       "eval": {"episodes": len(lines), "steps": sum(l["steps"] for l in lines),
+                "seconds": seconds, "episodes_per_hour": 3600 * len(lines) / seconds,
+                "steps_per_s": sum(l["steps"] for l in lines) / seconds, "jobs": 2}}
+json.dump(run, open(f"{out}/old.json", "w"), indent=2)
+EOF
+fi
+
+"$new" bench all --profile "$profile" --out "$out/new.json" --compare "$out/old.json" \
+  | sed -n '/^compared with/,$p'
+
+# Same results: both builds on the same episodes, compared episode by episode.
+for who in old new; do
+  bin=$old; [ $who = new ] && bin=$new
+  rm -rf "$out/results-$who"
+  "$bin" eval --dataset "$dataset" --agent sonar --jobs 2 --no-progress --out "$out/results-$who" >/dev/null
+done
+if cmp -s <(sort "$out/results-old/episodes.jsonl") <(sort "$out/results-new/episodes.jsonl"); then
+  echo "results: $(wc -l < "$out/results-new/episodes.jsonl") episodes of $split, every line identical"
+else
+  echo "results: per-episode results differ ($out/results-old against $out/results-new)"
+  exit 1
+fi
