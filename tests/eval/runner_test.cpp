@@ -166,6 +166,36 @@ class SpinningAgent : public policy::Agent {
   std::string name() const override { return "spin"; }
 };
 
+/// Spins and records whether each observation carried an RGB image.
+class RgbProbe : public SpinningAgent {
+ public:
+  RgbProbe(bool uses_rgb, std::vector<bool>* seen) : uses_rgb_(uses_rgb), seen_(seen) {}
+  core::Action act(const core::Observation& obs) override {
+    seen_->push_back(!obs.rgb.empty());
+    return SpinningAgent::act(obs);
+  }
+  bool usesRgb() const override { return uses_rgb_; }
+
+ private:
+  bool uses_rgb_;
+  std::vector<bool>* seen_;
+};
+
+TEST(Runner, RgbIsRenderedOnlyForAnAgentOrObserverThatReadsIt) {
+  for (const bool uses : {true, false}) {
+    RunnerConfig c = config(uses ? "rgb_used" : "rgb_unused", 1);
+    c.max_steps = 3;
+    c.max_episodes = 1;
+    c.simulator.render = true;
+    std::vector<bool> seen;
+    runEvaluation(
+        tinyDataset(),
+        [&](const Privileged&) { return std::make_unique<RgbProbe>(uses, &seen); }, c);
+    ASSERT_EQ(seen.size(), 3u);
+    for (const bool had_rgb : seen) EXPECT_EQ(had_rgb, uses);
+  }
+}
+
 TEST(Runner, RecordsWhereTheAgentEndedAndWhetherItSawTheTarget) {
   RunnerConfig c = config("end_pose", 1);
   c.max_steps = 5;

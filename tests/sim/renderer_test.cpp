@@ -110,6 +110,29 @@ TEST(Renderer, ThreadCountDoesNotChangeTheFrame) {
   EXPECT_EQ(one.ground_truth.object_id.data, two.ground_truth.object_id.data);
 }
 
+TEST(Renderer, WithoutRgbEveryOtherImageIsTheSame) {
+  const Scene house = generateHouse(2, {});
+  RendererConfig no_rgb;
+  no_rgb.rgb = false;
+  const Renderer full(house, {}), depth_only(house, no_rgb);
+  core::Rng rng(3);
+  for (int i = 0; i < 8; ++i) {
+    core::Pose2 pose;
+    pose.position_m = {rng.uniform(2.0, 14.0), rng.uniform(2.0, 10.0)};
+    pose.yaw_rad = rng.uniform(-M_PI, M_PI);
+    RenderedFrame a, b;
+    full.render(pose, a, 1);
+    depth_only.render(pose, b, 2);
+    ASSERT_FALSE(a.rgb.empty());
+    EXPECT_TRUE(b.rgb.empty());
+    EXPECT_EQ(a.depth.data, b.depth.data);
+    EXPECT_EQ(a.ground_truth.object_id.data, b.ground_truth.object_id.data);
+    EXPECT_EQ(a.ground_truth.object_label.data, b.ground_truth.object_label.data);
+    EXPECT_EQ(a.ground_truth.room_id.data, b.ground_truth.room_id.data);
+    EXPECT_EQ(a.ground_truth.room_type.data, b.ground_truth.room_type.data);
+  }
+}
+
 TEST(Renderer, RoomTypesLookDifferent) {
   // Two identical rooms, one a bathroom (tiles), one a bedroom (planks): mean floor colours
   // differ clearly, and the tiles show a pattern (grout lines).

@@ -19,6 +19,7 @@ class OracleAgent : public policy::Agent {
   void reset(int goal_category, std::uint64_t seed) override;
   core::Action act(const core::Observation& observation) override;
   std::string name() const override { return "oracle"; }
+  bool usesRgb() const override { return false; }
 
  private:
   const Privileged* privileged_;

@@ -277,6 +277,8 @@ struct Worker {
   }()) {
     privileged.simulator = &sim;
     agent = factory(privileged);
+    // RGB is shaded only for a reader: the agent's perception or an observer (videos).
+    sim.setRgb(static_cast<bool>(config.observer) || agent->usesRgb());
   }
 };
 

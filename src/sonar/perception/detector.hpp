@@ -28,6 +28,9 @@ class Detector {
   virtual DetectionResult detect(const core::Observation& observation,
                                  const std::vector<int>& prompt_labels) = 0;
   virtual std::string name() const = 0;
+  /// Whether detect() reads the frame's RGB image (a simulated backend reads only the ground
+  /// truth, and the simulator may then leave RGB unshaded).
+  virtual bool usesRgb() const { return true; }
 };
 
 /// What a VLM scorer returns for one frame.
@@ -45,6 +48,8 @@ class VlmScorer {
   virtual void reset(std::uint64_t /*seed*/) {}
   virtual VlmResult score(const core::Observation& observation, int target_label) = 0;
   virtual std::string name() const = 0;
+  /// Whether score() reads the frame's RGB image (see Detector::usesRgb).
+  virtual bool usesRgb() const { return true; }
 };
 
 }  // namespace sonar::perception

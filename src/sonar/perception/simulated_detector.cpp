@@ -243,14 +243,23 @@ DetectionResult SimulatedDetector::detect(const core::Observation& obs,
   std::unordered_map<int, std::size_t> index;
   std::vector<Instance> instances;
   for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      const int id = ids.at(r, c);
-      if (id < 0) continue;
-      Instance& in = instances[instanceIndex(index, instances, id, labels.at(r, c))];
-      ++in.pixels;
-      in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, c + 1),
-                std::max(in.box.y1, r + 1)};
-      if (!obs.depth.empty()) in.depths.push_back(obs.depth.at(r, c));
+    // Runs of one id along the row: one look-up per run, not per pixel.
+    const std::int32_t* row = &ids.at(r, 0);
+    for (int c = 0; c < w;) {
+      const int id = row[c];
+      int end = c + 1;
+      while (end < w && row[end] == id) ++end;
+      if (id >= 0) {
+        Instance& in = instances[instanceIndex(index, instances, id, labels.at(r, c))];
+        in.pixels += end - c;
+        in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, end),
+                  std::max(in.box.y1, r + 1)};
+        if (!obs.depth.empty()) {
+          const float* d = &obs.depth.at(r, 0);
+          in.depths.insert(in.depths.end(), d + c, d + end);
+        }
+      }
+      c = end;
     }
   }
   std::sort(instances.begin(), instances.end(),

@@ -142,6 +142,7 @@ class SimulatedDetector : public Detector {
     if (config_.realistic) return "simulated-realistic";
     return config_.exact ? "simulated-clean" : "simulated-default";
   }
+  bool usesRgb() const override { return false; }  // ground-truth ids and depth only
 
  private:
   DetectionResult detectRealistic(const core::Observation& observation,

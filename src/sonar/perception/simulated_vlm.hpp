@@ -41,6 +41,7 @@ class SimulatedVlm : public VlmScorer {
   void reset(std::uint64_t seed) override { seed_ = seed; }
   VlmResult score(const core::Observation& observation, int target_label) override;
   std::string name() const override { return "simulated-smolvlm"; }
+  bool usesRgb() const override { return false; }  // ground-truth labels and room types only
 
   /// The logit before noise, for tests and statistics.
   double evidenceLogit(const core::Observation& observation, int target_label) const;

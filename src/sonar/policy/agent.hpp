@@ -25,6 +25,9 @@ class Agent {
   /// Facts about the finished episode the agent wants recorded (locks, stop reason, ...);
   /// written as `agent_info` in the episode's results line. Empty by default.
   virtual nlohmann::json episodeInfo() const { return nlohmann::json::object(); }
+  /// Whether act() reads Observation::rgb. When neither the agent nor an observer does, the
+  /// evaluation runner tells the simulator not to shade RGB, which changes nothing else.
+  virtual bool usesRgb() const { return true; }
 };
 
 }  // namespace sonar::policy

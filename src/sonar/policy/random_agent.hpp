@@ -17,6 +17,7 @@ class RandomAgent : public Agent {
   void reset(int goal_category, std::uint64_t seed) override;
   core::Action act(const core::Observation& observation) override;
   std::string name() const override { return "random"; }
+  bool usesRgb() const override { return false; }
 
  private:
   RandomAgentConfig config_;

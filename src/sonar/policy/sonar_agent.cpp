@@ -62,6 +62,8 @@ std::string SonarAgent::name() const {
   return firstDetectionTargeting() ? "fbe" : "frontier";
 }
 
+bool SonarAgent::usesRgb() const { return detector_->usesRgb() || vlm_->usesRgb(); }
+
 void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   target_ = goal_category;
   step_ = 0;

@@ -153,6 +153,8 @@ class SonarAgent : public Agent {
   void reset(int goal_category, std::uint64_t seed) override;
   core::Action act(const core::Observation& observation) override;
   std::string name() const override;
+  /// Only its perception reads RGB.
+  bool usesRgb() const override;
   nlohmann::json episodeInfo() const override;
 
   const StepTrace& lastStep() const { return trace_; }

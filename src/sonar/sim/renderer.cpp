@@ -8,6 +8,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -147,6 +149,32 @@ const core::CameraIntrinsics& Renderer::intrinsics() const { return impl_->k; }
 const RendererConfig& Renderer::config() const { return impl_->config; }
 std::size_t Renderer::triangleCount() const { return impl_->mesh.triangles.size(); }
 
+namespace {
+
+/// The bits of a float: two normals are the same only when every bit is.
+std::uint32_t bitsOf(float v) {
+  std::uint32_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+/// Sets the packet's fields that render() never changes between packets. Embree writes only
+/// tfar and the hit, so these stay.
+void setConstantRayFields(RTCRayHit8& rh, const Eigen::Vector3f& origin) {
+  for (int i = 0; i < kPacket; ++i) {
+    rh.ray.org_x[i] = origin.x();
+    rh.ray.org_y[i] = origin.y();
+    rh.ray.org_z[i] = origin.z();
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = 0;
+    rh.ray.flags[i] = 0;
+  }
+}
+
+}  // namespace
+
 void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin,
                                 int row_step) const {
   const float cy = static_cast<float>(std::cos(pose.yaw_rad)),
@@ -165,25 +193,46 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
   alignas(32) int valid[kPacket];
   std::fill(valid, valid + kPacket, -1);
   alignas(32) RTCRayHit8 rh;
+  setConstantRayFields(rh, origin);
   const int width = k.width;
+  // Raw pointers: the RGB image's byte stores may alias anything, so members read through `f`
+  // or `this` would be reloaded after every pixel.
+  float* const depth = f.depth.data.data();
+  std::int32_t* const object_id = f.ground_truth.object_id.data.data();
+  std::int32_t* const object_label = f.ground_truth.object_label.data.data();
+  std::int32_t* const room_id = f.ground_truth.room_id.data.data();
+  std::int32_t* const room_type = f.ground_truth.room_type.data.data();
+  std::uint8_t* const rgb = f.rgb.data.data();
+  const Surface* const surfaces = mesh.surfaces.data();
+  const std::uint32_t* const triangle_surface = mesh.triangle_surface.data();
+  const Eigen::Vector3f* const albedo = linear_albedo.data();
+  const Eigen::Vector3f to_light = light;
+  const bool shade = config.rgb;
+  // Neighbouring pixels mostly see the same triangle, whose geometric normal Embree reports
+  // with the same bits each time: its unit normal and both sides' Lambert terms are kept
+  // from the last such pixel (the same arithmetic, done once).
+  struct {
+    std::uint32_t ng[3] = {0, 0, 0};
+    bool set = false;
+    Eigen::Vector3f n = Eigen::Vector3f::Zero();
+    float lambert_front = 0.0f, lambert_back = 0.0f;
+  } last;
+  // The colour is a function of the surface (its albedo) and the brightness: kept for the last
+  // pair, which neighbouring pixels share unless a pattern's seam or tone changes.
+  struct {
+    std::uint32_t surface = std::numeric_limits<std::uint32_t>::max(), brightness = 0;
+    std::uint8_t rgb[3] = {0, 0, 0};
+  } colour;
   for (int row = row_begin; row < k.height; row += row_step) {
     const float yd = ray_y[row];
     for (int col0 = 0; col0 < width; col0 += kPacket) {
       for (int i = 0; i < kPacket; ++i) {
         // Forward component 1, so the hit distance t is the planar depth.
         const Eigen::Vector3f d = forward + ray_x[col0 + i] * right - yd * Eigen::Vector3f::UnitZ();
-        rh.ray.org_x[i] = origin.x();
-        rh.ray.org_y[i] = origin.y();
-        rh.ray.org_z[i] = origin.z();
         rh.ray.dir_x[i] = d.x();
         rh.ray.dir_y[i] = d.y();
         rh.ray.dir_z[i] = d.z();
-        rh.ray.tnear[i] = 0.0f;
         rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-        rh.ray.time[i] = 0.0f;
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = 0;
-        rh.ray.flags[i] = 0;
         rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
       }
@@ -192,33 +241,49 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
         const int col = col0 + i;
         const std::size_t px = static_cast<std::size_t>(row) * width + col;
         if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-          f.depth.data[px] = max_d;
-          f.ground_truth.object_id.data[px] = -1;
-          f.ground_truth.object_label.data[px] = -1;
-          f.ground_truth.room_id.data[px] = -1;
-          f.ground_truth.room_type.data[px] = -1;
-          for (int c = 0; c < 3; ++c) f.rgb.data[3 * px + c] = 0;
+          depth[px] = max_d;
+          object_id[px] = -1;
+          object_label[px] = -1;
+          room_id[px] = -1;
+          room_type[px] = -1;
+          if (shade) std::memset(rgb + 3 * px, 0, 3);
           continue;
         }
         const float t = rh.ray.tfar[i];
-        f.depth.data[px] = std::clamp(t, min_d, max_d);
-        const Surface& s = mesh.surfaces[mesh.triangle_surface[rh.hit.primID[i]]];
+        depth[px] = std::clamp(t, min_d, max_d);
+        const std::uint32_t surface = triangle_surface[rh.hit.primID[i]];
+        const Surface& s = surfaces[surface];
         const bool is_object = s.kind == SurfaceKind::kObject;
-        f.ground_truth.object_id.data[px] = is_object ? s.object_id : -1;
-        f.ground_truth.object_label.data[px] = is_object ? s.label : -1;
-        f.ground_truth.room_id.data[px] = is_object ? -1 : s.room_id;
-        f.ground_truth.room_type.data[px] = is_object ? -1 : s.room_type;
+        object_id[px] = is_object ? s.object_id : -1;
+        object_label[px] = is_object ? s.label : -1;
+        room_id[px] = is_object ? -1 : s.room_id;
+        room_type[px] = is_object ? -1 : s.room_type;
+        if (!shade) continue;
+        const std::uint32_t ng[3] = {bitsOf(rh.hit.Ng_x[i]), bitsOf(rh.hit.Ng_y[i]),
+                                     bitsOf(rh.hit.Ng_z[i])};
+        if (!last.set || ng[0] != last.ng[0] || ng[1] != last.ng[1] || ng[2] != last.ng[2]) {
+          Eigen::Vector3f n(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
+          n.normalize();
+          const Eigen::Vector3f back = -n;
+          last = {{ng[0], ng[1], ng[2]},
+                  true,
+                  n,
+                  ambient + (1.0f - ambient) * std::max(0.0f, n.dot(to_light)),
+                  ambient + (1.0f - ambient) * std::max(0.0f, back.dot(to_light))};
+        }
         const Eigen::Vector3f dir(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
-        Eigen::Vector3f n(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
-        n.normalize();
-        if (n.dot(dir) > 0.0f) n = -n;  // shade the side facing the camera
-        const float lambert = ambient + (1.0f - ambient) * std::max(0.0f, n.dot(light));
+        // Shade the side facing the camera.
+        const float lambert = last.n.dot(dir) > 0.0f ? last.lambert_back : last.lambert_front;
         const Eigen::Vector3f p = origin + t * dir;
-        const float shade = lambert * patternShade(s.pattern, s.kind, p);
-        const Eigen::Vector3f& a = linear_albedo[mesh.triangle_surface[rh.hit.primID[i]]];
-        f.rgb.data[3 * px + 0] = toByte(a.x() * shade);
-        f.rgb.data[3 * px + 1] = toByte(a.y() * shade);
-        f.rgb.data[3 * px + 2] = toByte(a.z() * shade);
+        const float brightness = lambert * patternShade(s.pattern, s.kind, p);
+        if (surface != colour.surface || bitsOf(brightness) != colour.brightness) {
+          const Eigen::Vector3f& a = albedo[surface];
+          colour = {surface,
+                    bitsOf(brightness),
+                    {toByte(a.x() * brightness), toByte(a.y() * brightness),
+                     toByte(a.z() * brightness)}};
+        }
+        std::memcpy(rgb + 3 * px, colour.rgb, 3);
       }
     }
   }
@@ -285,8 +350,12 @@ double Renderer::traversalSeconds(const core::Pose2& pose, int threads) const {
 void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads) const {
   const Impl& m = *impl_;
   const int w = m.k.width, h = m.k.height;
-  if (frame.rgb.width != w || frame.rgb.height != h) {
+  if (!m.config.rgb) {
+    frame.rgb = {};
+  } else if (frame.rgb.width != w || frame.rgb.height != h) {
     frame.rgb = core::ImageRgb8(w, h, 3);
+  }
+  if (frame.depth.width != w || frame.depth.height != h) {
     frame.depth = core::ImageF32(w, h, 1);
     frame.ground_truth.object_id = core::ImageI32(w, h, 1);
     frame.ground_truth.object_label = core::ImageI32(w, h, 1);

@@ -12,6 +12,8 @@ namespace sonar::sim {
 struct RendererConfig {
   core::CameraConfig camera;
   int threads = 2;        ///< Worker threads per frame (1 or more).
+  /// Off: no RGB image (RenderedFrame::rgb left empty); depth and ground truth are the same.
+  bool rgb = true;
   double ambient = 0.42;  ///< Ambient share of the Lambertian shading, [0, 1].
   /// Direction towards the fixed light (world frame; normalised by the renderer).
   Eigen::Vector3d light_direction = Eigen::Vector3d(0.35, 0.55, 0.76);

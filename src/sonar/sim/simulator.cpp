@@ -32,6 +32,12 @@ const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
   return observation_;
 }
 
+void Simulator::setRgb(bool on) {
+  if (config_.renderer.rgb == on) return;
+  config_.renderer.rgb = on;
+  scene_.reset();  // the next reset builds a renderer with the new setting
+}
+
 const core::Observation& Simulator::step(Action action) {
   if (stopped_) return observation_;
   const Eigen::Vector2d before = body_->pose().position_m;

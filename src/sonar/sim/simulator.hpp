@@ -35,6 +35,9 @@ class Simulator {
                                  int goal_category = -1);
   /// Applies an action. After STOP the episode is over and further steps are ignored.
   const core::Observation& step(Action action);
+  /// Whether observations carry an RGB image (RendererConfig::rgb); takes effect at the next
+  /// reset. Depth, ground truth and everything else stay the same.
+  void setRgb(bool on);
 
   core::Pose2 pose() const { return body_->pose(); }
   bool stopped() const { return stopped_; }
