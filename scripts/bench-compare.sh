@@ -4,22 +4,35 @@
 # build's `sonar bench all --compare` against them, and checks that both builds give the same
 # per-episode results on the same episodes.
 #
-#   scripts/bench-compare.sh REV [--profile default|mp3d] [--out DIR]
+#   scripts/bench-compare.sh REV [--profile default|mp3d] [--results-shard K/N]
+#                                [--agents A,B] [--out DIR]
+#
+# --results-shard: check the results on that shard of the split only (the hard split's 220
+# episodes take long; the default is every episode). --agents: the agents whose results are
+# checked (default sonar).
 #
 # A commit from before `sonar bench all` existed is measured with its own `bench render`,
 # `bench map`, `bench tpm`, `bench step` and a timed `sonar eval` of the same episodes, and its
 # figures are gathered under the keys `bench all` writes.
 set -euo pipefail
 
-usage() { echo "usage: scripts/bench-compare.sh REV [--profile default|mp3d] [--out DIR]" >&2; exit 2; }
+usage() {
+  echo "usage: scripts/bench-compare.sh REV [--profile default|mp3d] [--results-shard K/N]" \
+    "[--agents A,B] [--out DIR]" >&2
+  exit 2
+}
 [ $# -ge 1 ] || usage
 rev=$1; shift
 profile=default
 out=bench-compare
+shard=()
+agents=sonar
 while [ $# -gt 0 ]; do
   case $1 in
     --profile) profile=${2:?}; shift 2 ;;
     --out) out=${2:?}; shift 2 ;;
+    --results-shard) shard=(--shard "${2:?}"); shift 2 ;;
+    --agents) agents=${2:?}; shift 2 ;;
     *) usage ;;
   esac
 done
@@ -79,14 +92,20 @@ fi
   | sed -n '/^compared with/,$p'
 
 # Same results: both builds on the same episodes, compared episode by episode.
-for who in old new; do
-  bin=$old; [ $who = new ] && bin=$new
-  rm -rf "$out/results-$who"
-  "$bin" eval --dataset "$dataset" --agent sonar --jobs 2 --no-progress --out "$out/results-$who" >/dev/null
+status=0
+for agent in ${agents//,/ }; do
+  for who in old new; do
+    bin=$old; [ $who = new ] && bin=$new
+    rm -rf "$out/results-$agent-$who"
+    "$bin" eval --dataset "$dataset" --agent "$agent" --jobs 2 --no-progress "${shard[@]}" \
+      --out "$out/results-$agent-$who" >/dev/null
+  done
+  a=$out/results-$agent-old/episodes.jsonl b=$out/results-$agent-new/episodes.jsonl
+  if cmp -s <(sort "$a") <(sort "$b"); then
+    echo "results ($agent): $(wc -l < "$b") episodes of $split ${shard[*]}, every line identical"
+  else
+    echo "results ($agent): per-episode results differ ($a against $b)"
+    status=1
+  fi
 done
-if cmp -s <(sort "$out/results-old/episodes.jsonl") <(sort "$out/results-new/episodes.jsonl"); then
-  echo "results: $(wc -l < "$out/results-new/episodes.jsonl") episodes of $split, every line identical"
-else
-  echo "results: per-episode results differ ($out/results-old against $out/results-new)"
-  exit 1
-fi
+exit $status

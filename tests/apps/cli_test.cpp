@@ -147,10 +147,10 @@ TEST(Cli, BenchAllWritesEveryFigureAndComparesWithAnEarlierRun) {
   const CliRun a = run("bench all --quick --out " + dir + "/a.json");
   ASSERT_EQ(a.status, 0) << a.err;
   const auto j = nlohmann::json::parse(fileText(dir + "/a.json"));
-  for (const char* key : {"render.fps_2_threads", "render.bare_embree_mrays_per_s",
-                          "render.efficiency", "step.step_ms_median", "map.map_update_ms_median",
-                          "eval.episodes_per_hour", "eval.steps_per_s",
-                          "tpm.tpm_inference_ms_median"}) {
+  for (const char* key :
+       {"render.fps_2_threads", "render.bare_embree_mrays_per_s", "render.efficiency",
+        "step.step_ms_median", "map.map_update_ms_median", "eval.episodes_per_hour",
+        "eval.steps_per_s", "tpm.tpm_inference_ms_median"}) {
     const std::string k = key;
     const std::string section = k.substr(0, k.find('.')), name = k.substr(k.find('.') + 1);
     ASSERT_TRUE(j.contains(section) && j[section].contains(name)) << key;
@@ -158,15 +158,15 @@ TEST(Cli, BenchAllWritesEveryFigureAndComparesWithAnEarlierRun) {
   }
   EXPECT_GE(j["eval"]["episodes"].get<int>(), 1);
   EXPECT_GE(j["eval"]["steps"].get<int>(), j["eval"]["episodes"].get<int>());
-  const CliRun b =
-      run("bench all --quick --out " + dir + "/b.json --compare " + dir + "/a.json");
+  const CliRun b = run("bench all --quick --out " + dir + "/b.json --compare " + dir + "/a.json");
   ASSERT_EQ(b.status, 0) << b.err;
   EXPECT_NE(b.out.find("compared with " + dir + "/a.json"), std::string::npos) << b.out;
   EXPECT_NE(b.out.find("render.fps_2_threads"), std::string::npos) << b.out;
   EXPECT_NE(b.out.find("eval.episodes_per_hour"), std::string::npos) << b.out;
   // A bad earlier run fails before any timing, with one line naming the file; nothing written.
   std::ofstream(dir + "/bad.json") << "{\"render\": ";
-  const CliRun bad = run("bench all --quick --out " + dir + "/c.json --compare " + dir + "/bad.json");
+  const CliRun bad =
+      run("bench all --quick --out " + dir + "/c.json --compare " + dir + "/bad.json");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find(dir + "/bad.json"), std::string::npos) << bad.err;
@@ -382,8 +382,10 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
   // The second dev_hard house (mp3d profile, realistic detector) at 0.6 m per TPM cell.
   const std::string dir = ::testing::TempDir() + "/cli_tpm_hard";
   fs::create_directories(dir);
-  const CliRun data = run("tpm make-data --split dev_hard --skip 1 --houses 1 --steps 40 --every 6 "
-                          "--cell-size 0.6 --out " + dir + "/hard.bin");
+  const CliRun data =
+      run("tpm make-data --split dev_hard --skip 1 --houses 1 --steps 40 --every 6 "
+          "--cell-size 0.6 --out " +
+          dir + "/hard.bin");
   ASSERT_EQ(data.status, 0) << data.err;
   EXPECT_NE(data.out.find("in 1 dev_hard houses"), std::string::npos) << data.out;
   const CliRun train = run("tpm train --data " + dir + "/hard.bin --val " + dir +
@@ -397,10 +399,10 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
       run("tpm evaluate --data " + dir + "/hard.bin --checkpoint " + dir + "/model/tpm.pt");
   EXPECT_EQ(ev.status, 0) << ev.err;
   // Files of two encodings do not mix; nor is a split's whole house list skipped.
-  ASSERT_EQ(run("tpm make-data --split val --houses 1 --steps 20 --every 6 --out " + dir +
-                "/easy.bin")
-                .status,
-            0);
+  ASSERT_EQ(
+      run("tpm make-data --split val --houses 1 --steps 20 --every 6 --out " + dir + "/easy.bin")
+          .status,
+      0);
   const CliRun mixed = run("tpm train --data " + dir + "/hard.bin " + dir + "/easy.bin --val " +
                            dir + "/hard.bin --epochs 1 --out " + dir + "/mixed");
   EXPECT_EQ(mixed.status, 2);
@@ -409,8 +411,9 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
   // The walks of a shard: the two shards of three val houses' walks hold them all between them.
   std::size_t sharded = 0;
   for (const char* k : {"1/2", "2/2"}) {
-    const CliRun part = run(std::string("tpm make-data --split val --houses 3 --steps 20 --every 6 --shard ") + k +
-                            " --out " + dir + "/part.bin");
+    const CliRun part =
+        run(std::string("tpm make-data --split val --houses 3 --steps 20 --every 6 --shard ") + k +
+            " --out " + dir + "/part.bin");
     ASSERT_EQ(part.status, 0) << part.err;
     sharded += std::stoul(part.out.substr(part.out.find("snapshots from ") + 15));
   }
@@ -446,9 +449,9 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(e.status, 2);
   EXPECT_EQ(e.err, "sonar: " + dir + "/bad.yaml: dar.epsilonn: unknown setting\n");
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
-  const CliRun e2 = run("eval --dataset " + ds + " --agent sonar --config " +
-                        std::string(SONAR_SOURCE_DIR) +
-                        "/fuzz/corpus/config/crash-bad-escape.yaml --out " + dir + "/o");
+  const CliRun e2 =
+      run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +
+          "/fuzz/corpus/config/crash-bad-escape.yaml --out " + dir + "/o");
   EXPECT_EQ(e2.status, 2);
   EXPECT_EQ(lines(e2.err), 1) << e2.err;
   EXPECT_NE(e2.err.find("crash-bad-escape.yaml: not valid YAML"), std::string::npos) << e2.err;
@@ -489,8 +492,8 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   const nlohmann::json frontier_config = nlohmann::json::parse(frontier_summary)["agent_config"];
   EXPECT_FALSE(frontier_config.contains("tpm_checkpoint"));
   EXPECT_FALSE(frontier_config.contains("targeting"));  // recorded only for fbe
-  ASSERT_EQ(run("eval --dataset " + ds + " --agent fbe --episodes 1 --max-steps 5 --no-progress --out " +
-                dir + "/fbe")
+  ASSERT_EQ(run("eval --dataset " + ds +
+                " --agent fbe --episodes 1 --max-steps 5 --no-progress --out " + dir + "/fbe")
                 .status,
             0);
   std::ifstream fbe_summary(dir + "/fbe/summary.json");
@@ -498,8 +501,8 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(fbe["agent_config"]["targeting"], "first_detection");
   EXPECT_EQ(fbe["agent_config"]["exploration"], "nearest_frontier");
   EXPECT_FALSE(fbe["agent_config"].contains("tpm_checkpoint"));
-  EXPECT_EQ(run("eval --dataset " + ds + " --agent fbe --disable TPM --out " + dir + "/fbe2").status,
-            2);
+  EXPECT_EQ(
+      run("eval --dataset " + ds + " --agent fbe --disable TPM --out " + dir + "/fbe2").status, 2);
   const CliRun d = run("ablate --dataset " + ds + " --rows full,nonsense --out " + dir + "/t");
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("nonsense"), std::string::npos) << d.err;
@@ -512,7 +515,8 @@ TEST(Cli, ShardsMergeIntoWhatTheSingleRunWrites) {
   fs::remove_all(dir);
   ASSERT_EQ(run("dataset make --split val_mini --out " + dir).status, 0);
   const std::string ds = dir + "/val_mini.json.gz";
-  const std::string common = "eval --dataset " + ds + " --agent frontier --episodes 9 --max-steps 30 --no-progress";
+  const std::string common =
+      "eval --dataset " + ds + " --agent frontier --episodes 9 --max-steps 30 --no-progress";
   ASSERT_EQ(run(common + " --jobs 1 --out " + dir + "/single").status, 0);
   std::size_t total = 0;
   for (int k = 1; k <= 3; ++k) {
@@ -534,11 +538,13 @@ TEST(Cli, ShardsMergeIntoWhatTheSingleRunWrites) {
   EXPECT_NE(missing.err.find("missing shard 2/3"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(dir + "/partial"));
   // A shard of another run (another agent) is refused, and so is a shard given twice.
-  ASSERT_EQ(run("eval --dataset " + ds + " --agent random --episodes 9 --max-steps 30 --no-progress --shard 2/3 --out " +
+  ASSERT_EQ(run("eval --dataset " + ds +
+                " --agent random --episodes 9 --max-steps 30 --no-progress --shard 2/3 --out " +
                 dir + "/other")
                 .status,
             0);
-  const CliRun other = run("merge " + dir + "/s1 " + dir + "/other " + dir + "/s3 --out " + dir + "/x");
+  const CliRun other =
+      run("merge " + dir + "/s1 " + dir + "/other " + dir + "/s3 --out " + dir + "/x");
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("not a shard of the same run"), std::string::npos) << other.err;
   EXPECT_EQ(run("merge " + shards + " " + dir + "/s2 --out " + dir + "/x").status, 2);
@@ -591,9 +597,9 @@ TEST(Cli, MpiRanksGiveWhatOneWorkerGives) {
                            "/val_mini.json.gz --agent frontier --episodes 20 --max-steps 80 "
                            "--no-progress";
   ASSERT_EQ(run(args + " --jobs 1 --out " + dir + "/single").status, 0);
-  const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe -np 2 " +
-                             std::string(SONAR_BINARY) + " " + args + " --mpi --mpi-block 3 --out " +
-                             dir + "/mpi > " + dir + "/mpi.log 2>&1";
+  const std::string mpirun =
+      "mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string(SONAR_BINARY) + " " + args +
+      " --mpi --mpi-block 3 --out " + dir + "/mpi > " + dir + "/mpi.log 2>&1";
   ASSERT_EQ(std::system(mpirun.c_str()), 0) << fileText(dir + "/mpi.log");
   for (const char* f : {"episodes.jsonl", "summary.json", "run.json"})
     EXPECT_EQ(fileText(dir + "/mpi/" + f), fileText(dir + "/single/" + f)) << f;
@@ -617,11 +623,12 @@ TEST(Cli, SlurmArrayScriptRunsItsShardAndSubmitsTheMerge) {
   const std::string script = std::string(SONAR_SOURCE_DIR) + "/scripts/slurm/eval_array.sbatch";
   const std::string ds = dir + "/val_mini.json.gz";
   for (int k = 1; k <= 2; ++k) {
-    const std::string cmd = "PATH=" + dir + "/bin:$PATH SONAR=" + std::string(SONAR_BINARY) +
-                            " SLURM_ARRAY_TASK_ID=" + std::to_string(k) +
-                            " SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_JOB_ID=77 SLURM_CPUS_PER_TASK=1 bash " +
-                            script + " " + ds + " frontier " + dir + "/out --episodes 6 --max-steps 20 > " +
-                            dir + "/task.log 2>&1";
+    const std::string cmd =
+        "PATH=" + dir + "/bin:$PATH SONAR=" + std::string(SONAR_BINARY) +
+        " SLURM_ARRAY_TASK_ID=" + std::to_string(k) +
+        " SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_JOB_ID=77 SLURM_CPUS_PER_TASK=1 bash " + script +
+        " " + ds + " frontier " + dir + "/out --episodes 6 --max-steps 20 > " + dir +
+        "/task.log 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << fileText(dir + "/task.log");
     EXPECT_TRUE(fs::exists(dir + "/out/shard_" + std::to_string(k) + "/episodes.jsonl"));
   }
@@ -630,10 +637,11 @@ TEST(Cli, SlurmArrayScriptRunsItsShardAndSubmitsTheMerge) {
   EXPECT_NE(args.find("--dependency=afterok:77"), std::string::npos) << args;
   const std::string wrap = args.substr(args.find("--wrap=") + 7);
   ASSERT_EQ(std::system(wrap.c_str()), 0) << wrap;
-  ASSERT_EQ(run("eval --dataset " + ds + " --agent frontier --episodes 6 --max-steps 20 --no-progress --out " +
-                dir + "/single")
-                .status,
-            0);
+  ASSERT_EQ(
+      run("eval --dataset " + ds +
+          " --agent frontier --episodes 6 --max-steps 20 --no-progress --out " + dir + "/single")
+          .status,
+      0);
   EXPECT_EQ(fileText(dir + "/out/merged/episodes.jsonl"), fileText(dir + "/single/episodes.jsonl"));
   EXPECT_EQ(fileText(dir + "/out/merged/summary.json"), fileText(dir + "/single/summary.json"));
 }

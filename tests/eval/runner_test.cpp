@@ -189,8 +189,8 @@ TEST(Runner, RgbIsRenderedOnlyForAnAgentOrObserverThatReadsIt) {
     c.simulator.render = true;
     std::vector<bool> seen;
     runEvaluation(
-        tinyDataset(),
-        [&](const Privileged&) { return std::make_unique<RgbProbe>(uses, &seen); }, c);
+        tinyDataset(), [&](const Privileged&) { return std::make_unique<RgbProbe>(uses, &seen); },
+        c);
     ASSERT_EQ(seen.size(), 3u);
     for (const bool had_rgb : seen) EXPECT_EQ(had_rgb, uses);
   }

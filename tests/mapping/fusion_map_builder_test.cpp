@@ -154,7 +154,9 @@ double regionValueLead(bool confidence_weighted, int views) {
   core::Pose2 a_off_axis, b_on_axis;
   a_off_axis.yaw_rad = -30.0 * M_PI / 180.0;
   b_on_axis.yaw_rad = M_PI;
-  auto noisy = [&](double mean) { return std::clamp(mean + 0.15 * rng.normal(0.0, 1.0), 0.0, 1.0); };
+  auto noisy = [&](double mean) {
+    return std::clamp(mean + 0.15 * rng.normal(0.0, 1.0), 0.0, 1.0);
+  };
   for (int i = 0; i < views; ++i) {
     b.updateValue(a_off_axis, noisy(0.6));
     b.updateValue(b_on_axis, noisy(0.4));

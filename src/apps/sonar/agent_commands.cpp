@@ -403,8 +403,7 @@ nlohmann::json stepBench(const StepBenchOptions& o) {
     for (int s = 0; s < o.max_steps; ++s) {
       auto t0 = Clock::now();
       const core::Action a = agent->act(*obs);
-      ms["step"].push_back(
-          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      ms["step"].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       const auto& tr = agent->lastStep();
       ms["perception"].push_back(tr.perception_ms);
       ms["mapping"].push_back(tr.mapping_ms);
@@ -415,8 +414,7 @@ nlohmann::json stepBench(const StepBenchOptions& o) {
       if (a == core::Action::kStop) break;
       t0 = Clock::now();
       obs = &sim.step(a);
-      ms["render"].push_back(
-          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      ms["render"].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
   }
   if (!temp.empty()) fs::remove_all(temp);

@@ -255,8 +255,7 @@ nlohmann::json mapBench(const MapBenchOptions& o) {
       const auto t0 = std::chrono::steady_clock::now();
       builder.update(obs, det.detections, s);
       ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-              .count());
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     for (const auto& f : builder.frontiers()) frontier_cells += f.cells.size();
   }

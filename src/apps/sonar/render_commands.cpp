@@ -120,7 +120,7 @@ nlohmann::json renderBench(const RenderBenchOptions& o) {
   }
   const sim::HousePriors& priors = sim::housePriorsForProfile(o.profile);
   sim::RendererConfig config;
-  std::vector<double> ms1, ms2, bare_ms;
+  std::vector<double> ms1, ms2, bare_ms, bare1_ms;
   std::size_t triangles = 0;
   for (int h = 1; h <= o.houses; ++h) {
     const sim::Scene scene = sim::generateHouse(static_cast<std::uint64_t>(h),
@@ -137,7 +137,10 @@ nlohmann::json renderBench(const RenderBenchOptions& o) {
         (threads == 1 ? ms1 : ms2).push_back(msSince(t0));
       }
     }
-    for (const auto& pose : poses) bare_ms.push_back(1e3 * renderer.traversalSeconds(pose, 2));
+    for (const auto& pose : poses) {
+      bare1_ms.push_back(1e3 * renderer.traversalSeconds(pose, 1));
+      bare_ms.push_back(1e3 * renderer.traversalSeconds(pose, 2));
+    }
   }
   const double rays = static_cast<double>(config.camera.width_px) * config.camera.height_px;
   nlohmann::json j;
@@ -158,6 +161,8 @@ nlohmann::json renderBench(const RenderBenchOptions& o) {
   j["bare_embree_mrays_per_s"] = rays / core::quantile(bare_ms, 0.5) / 1e3;
   j["render_mrays_per_s_2_threads"] = rays / core::quantile(ms2, 0.5) / 1e3;
   j["efficiency"] = core::quantile(bare_ms, 0.5) / core::quantile(ms2, 0.5);
+  j["bare_embree_ms_median_1_thread"] = core::quantile(bare1_ms, 0.5);
+  j["efficiency_1_thread"] = core::quantile(bare1_ms, 0.5) / core::quantile(ms1, 0.5);
   j["hardware_threads"] = std::thread::hardware_concurrency();
   return j;
 }

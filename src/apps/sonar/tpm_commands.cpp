@@ -39,7 +39,6 @@ namespace sonar::apps {
 
 namespace fs = std::filesystem;
 
-
 std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
 
 namespace {
@@ -247,8 +246,8 @@ void addTpmCommands(CLI::App& app, Action& action) {
         throw core::InputError("--cell-size", "", "expected 0.05..2 m");
       const int count = static_cast<int>(split.house_seeds.size());
       if (d->skip >= count)
-        throw core::InputError("--skip", "", "leaves none of the split's " + std::to_string(count) +
-                                                 " houses");
+        throw core::InputError("--skip", "",
+                               "leaves none of the split's " + std::to_string(count) + " houses");
       const int last = d->houses > 0 ? std::min(count, d->skip + d->houses) : count;
       const eval::Shard shard = d->shard.empty() ? eval::Shard{} : eval::parseShard(d->shard);
       std::vector<std::pair<std::size_t, int>> work;

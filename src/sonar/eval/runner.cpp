@@ -172,7 +172,8 @@ void sortCanonically(std::vector<EpisodeResult>& results,
   });
 }
 
-nlohmann::json writeRunSummary(const std::string& out_dir, const std::vector<EpisodeResult>& results,
+nlohmann::json writeRunSummary(const std::string& out_dir,
+                               const std::vector<EpisodeResult>& results,
                                const nlohmann::json& identity, bool complete) {
   nlohmann::json summary = summarize(results, identity.at("agent").get<std::string>(),
                                      identity.at("disabled").get<std::vector<std::string>>());
@@ -270,11 +271,12 @@ struct Worker {
   sim::Simulator sim;
   Privileged privileged;
   std::unique_ptr<policy::Agent> agent;
-  Worker(const RunnerConfig& config, const AgentFactory& factory) : sim([&] {
-    sim::SimulatorConfig c = config.simulator;
-    c.renderer.threads = std::max(1, c.renderer.threads / config.jobs);
-    return c;
-  }()) {
+  Worker(const RunnerConfig& config, const AgentFactory& factory)
+      : sim([&] {
+          sim::SimulatorConfig c = config.simulator;
+          c.renderer.threads = std::max(1, c.renderer.threads / config.jobs);
+          return c;
+        }()) {
     privileged.simulator = &sim;
     agent = factory(privileged);
     // RGB is shaded only for a reader: the agent's perception or an observer (videos).

@@ -68,8 +68,7 @@ void FusionMapBuilder::touchRegion(const core::CellIndex& lo, const core::CellIn
   touch(hi);
 }
 
-FrameProjection::FrameProjection(const core::CameraIntrinsics& k,
-                                 const core::CameraConfig& camera,
+FrameProjection::FrameProjection(const core::CameraIntrinsics& k, const core::CameraConfig& camera,
                                  const core::GridGeometry& geometry, const core::Pose2& pose,
                                  int width, int height)
     : geometry_(geometry),
@@ -85,14 +84,29 @@ FrameProjection::FrameProjection(const core::CameraIntrinsics& k,
   for (int r = 0; r < height; ++r) yo_[r] = (r + 0.5 - k.cy) / k.fy;
 }
 
-bool FrameProjection::project(const core::ImageF32& depth, int row, int col,
-                              core::CellIndex& cell, double& height,
-                              bool accept_near_clip) const {
+bool FrameProjection::project(const core::ImageF32& depth, int row, int col, core::CellIndex& cell,
+                              double& height, bool accept_near_clip) const {
   const double d = depth.at(row, col);
   if (!usable(d, accept_near_clip)) return false;
   height = this->height(d, row);
   cell = this->cell(d, col);
   return geometry_.contains(cell);
+}
+
+const std::vector<int>& FrameProjection::stridedCells(const core::ImageF32& depth,
+                                                      int stride) const {
+  if (strided_depth_ == &depth && strided_stride_ == stride) return strided_cells_;
+  strided_cells_.clear();
+  for (int r = stride / 2; r < depth.height; r += stride) {
+    for (int c = stride / 2; c < depth.width; c += stride) {
+      core::CellIndex cell;
+      double h = 0.0;
+      strided_cells_.push_back(project(depth, r, c, cell, h) ? geometry_.linear(cell) : -1);
+    }
+  }
+  strided_depth_ = &depth;
+  strided_stride_ = stride;
+  return strided_cells_;
 }
 
 FrameProjection FusionMapBuilder::projection(const core::Observation& obs,
@@ -104,18 +118,24 @@ FrameProjection FusionMapBuilder::projection(const core::Observation& obs,
 void FusionMapBuilder::updateObstacles(const core::Observation& obs, const core::Pose2& pose,
                                        const FrameProjection& projection) {
   const int stride = std::max(1, config_.depth_stride_px);
+  const std::vector<int>& cells = projection.stridedCells(obs.depth, stride);
+  std::size_t k = 0;
   for (int r = stride / 2; r < obs.depth.height; r += stride) {
-    for (int c = stride / 2; c < obs.depth.width; c += stride) {
+    for (int c = stride / 2; c < obs.depth.width; c += stride, ++k) {
       // A reading clipped at the minimum range is something within it (the floor is never that
       // close in view): mark it at the clip range, on the far side of the truth, so that an
       // agent standing at a wall still has the wall in its map.
       const double d = obs.depth.at(r, c);
       if (!projection.usable(d, config_.near_clip_is_obstacle)) continue;
-      // The height first: most pixels see the floor and need no cell.
       const double h = projection.height(d, r);
       if (h < config_.obstacle_min_height_m || h > config_.obstacle_max_height_m) continue;
-      const core::CellIndex cell = projection.cell(d, c);
-      if (!maps_.geometry.contains(cell)) continue;
+      // The shared cell, except for a near-clipped reading, which that table leaves out.
+      core::CellIndex cell = maps_.geometry.fromLinear(std::max(0, cells[k]));
+      if (cells[k] < 0) {
+        if (projection.usable(d)) continue;  // a usable reading whose point is off the map
+        cell = projection.cell(d, c);
+        if (!maps_.geometry.contains(cell)) continue;
+      }
       maps_.obstacle(cell.row, cell.col) = 1;
       touch(cell);
     }
@@ -271,21 +291,18 @@ int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
   return static_cast<int>(cells.size());
 }
 
-double FusionMapBuilder::computeSci(const core::Observation& obs,
-                                    const FrameProjection& projection, int* valid_pixels) const {
+double FusionMapBuilder::computeSci(const core::Observation& obs, const FrameProjection& projection,
+                                    int* valid_pixels) const {
   // SCI (paper §3.4 item 3): over the pixels of the current view, the share whose map cell has
   // a label with CMap_multi > 0.6.
   const int stride = std::max(1, config_.depth_stride_px);
   int valid = 0, semantic = 0;
-  for (int r = stride / 2; r < obs.depth.height; r += stride) {
-    for (int c = stride / 2; c < obs.depth.width; c += stride) {
-      core::CellIndex cell;
-      double h = 0.0;
-      if (!projection.project(obs.depth, r, c, cell, h)) continue;
-      ++valid;
-      semantic += maps_.multi_label(cell.row, cell.col) != kNoLabel &&
-                  maps_.multi_confidence(cell.row, cell.col) > config_.sci_confidence;
-    }
+  const std::int16_t* labels = maps_.multi_label.data();
+  const float* confidence = maps_.multi_confidence.data();
+  for (const int i : projection.stridedCells(obs.depth, stride)) {
+    if (i < 0) continue;
+    ++valid;
+    semantic += labels[i] != kNoLabel && confidence[i] > config_.sci_confidence;
   }
   if (valid_pixels) *valid_pixels = valid;
   return valid > 0 ? static_cast<double>(semantic) / valid : 0.0;

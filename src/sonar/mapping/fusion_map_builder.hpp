@@ -39,8 +39,8 @@ struct FusionMapConfig {
   /// confidence-weighted average, V <- (c V + w S) / (c + w) and c <- (c^2 + w^2) / (c + w), so
   /// repeated views average the VLM's noise out and the weight says how much a view counts.
   bool value_confidence_weighted = false;
-  double sci_confidence = 0.6;                    ///< SCI counts CMap_multi > this (paper).
-  double sci_dense = 0.6;  ///< SCI > dense: dense; >= sparse: moderate; else sparse.
+  double sci_confidence = 0.6;  ///< SCI counts CMap_multi > this (paper).
+  double sci_dense = 0.6;       ///< SCI > dense: dense; >= sparse: moderate; else sparse.
   double sci_sparse = 0.3;
 };
 
@@ -111,15 +111,22 @@ class FrameProjection {
   }
   /// Map cell and height of pixel (row, col) of `depth`; false for a clipped reading or a
   /// point off the map.
-  bool project(const core::ImageF32& depth, int row, int col, core::CellIndex& cell,
-               double& height, bool accept_near_clip = false) const;
+  bool project(const core::ImageF32& depth, int row, int col, core::CellIndex& cell, double& height,
+               bool accept_near_clip = false) const;
+  /// For the pixels (stride/2 + i stride, stride/2 + j stride) of `depth`, row by row: the
+  /// linear map cell project() gives, or -1 where it gives false. Computed once per
+  /// projection and depth image, then shared by the passes that visit those pixels.
+  const std::vector<int>& stridedCells(const core::ImageF32& depth, int stride) const;
 
  private:
   const core::GridGeometry& geometry_;
   Eigen::Vector2d position_m_;
   double cos_, sin_;
   double camera_height_m_, min_depth_m_, max_depth_m_;
-  std::vector<double> xo_, yo_;  // optical-frame ray offsets per column, per row
+  std::vector<double> xo_, yo_;             // optical-frame ray offsets per column, per row
+  mutable std::vector<int> strided_cells_;  // stridedCells(), once computed
+  mutable const core::ImageF32* strided_depth_ = nullptr;
+  mutable int strided_stride_ = 0;
 };
 
 /// The Multi-scale Fusion Map Builder (paper §3.1, Algorithm 1) and the VLM value map

@@ -51,6 +51,22 @@ std::size_t instanceIndex(std::unordered_map<int, std::size_t>& index,
   return it->second;
 }
 
+/// Calls f(row, begin, end, id) for each run [begin, end) of one object id (>= 0) along the
+/// rows of `ids`: one call per run, not per pixel.
+template <typename F>
+void forEachIdRun(const core::ImageI32& ids, F&& f) {
+  for (int r = 0; r < ids.height; ++r) {
+    const std::int32_t* row = &ids.at(r, 0);
+    for (int c = 0; c < ids.width;) {
+      const int id = row[c];
+      int end = c + 1;
+      while (end < ids.width && row[end] == id) ++end;
+      if (id >= 0) f(r, c, end, id);
+      c = end;
+    }
+  }
+}
+
 double clampConfidence(double c) { return std::clamp(c, 0.05, 0.99); }
 
 // Median of an instance's depths [m] (reorders them); 5 m, the far clip, when the frame has none.
@@ -242,26 +258,16 @@ DetectionResult SimulatedDetector::detect(const core::Observation& obs,
   // Visible instances, in id order so draws do not depend on hash order.
   std::unordered_map<int, std::size_t> index;
   std::vector<Instance> instances;
-  for (int r = 0; r < h; ++r) {
-    // Runs of one id along the row: one look-up per run, not per pixel.
-    const std::int32_t* row = &ids.at(r, 0);
-    for (int c = 0; c < w;) {
-      const int id = row[c];
-      int end = c + 1;
-      while (end < w && row[end] == id) ++end;
-      if (id >= 0) {
-        Instance& in = instances[instanceIndex(index, instances, id, labels.at(r, c))];
-        in.pixels += end - c;
-        in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, end),
-                  std::max(in.box.y1, r + 1)};
-        if (!obs.depth.empty()) {
-          const float* d = &obs.depth.at(r, 0);
-          in.depths.insert(in.depths.end(), d + c, d + end);
-        }
-      }
-      c = end;
+  forEachIdRun(ids, [&](int r, int c, int end, int id) {
+    Instance& in = instances[instanceIndex(index, instances, id, labels.at(r, c))];
+    in.pixels += end - c;
+    in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, end),
+              std::max(in.box.y1, r + 1)};
+    if (!obs.depth.empty()) {
+      const float* d = &obs.depth.at(r, 0);
+      in.depths.insert(in.depths.end(), d + c, d + end);
     }
-  }
+  });
   std::sort(instances.begin(), instances.end(),
             [](const Instance& a, const Instance& b) { return a.id < b.id; });
 
@@ -368,34 +374,26 @@ std::size_t findRoot(std::vector<std::size_t>& parent, std::size_t i) {
 std::vector<RealisticInstance> realisticInstances(const core::Observation& obs) {
   const auto& ids = obs.ground_truth.object_id;
   const auto& labels = obs.ground_truth.object_label;
-  const int w = ids.width, h = ids.height;
+  const int h = ids.height;
   std::unordered_map<int, std::size_t> index;
   std::vector<RealisticInstance> instances;
   std::vector<Run> runs;
   std::vector<std::size_t> row_start(static_cast<std::size_t>(h) + 1, 0);
-  for (int r = 0; r < h; ++r) {
-    row_start[r] = runs.size();
-    const std::int32_t* row = &ids.at(r, 0);
-    for (int c = 0; c < w;) {
-      const int id = row[c];
-      int end = c + 1;
-      while (end < w && row[end] == id) ++end;
-      if (id >= 0) {
-        const std::size_t k = instanceIndex(index, instances, id, labels.at(r, c));
-        RealisticInstance& in = instances[k];
-        in.pixels += end - c;
-        in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, end),
-                  std::max(in.box.y1, r + 1)};
-        if (!obs.depth.empty()) {
-          const float* d = &obs.depth.at(r, 0);
-          in.depths.insert(in.depths.end(), d + c, d + end);
-        }
-        runs.push_back({r, c, end, k});
-      }
-      c = end;
+  int next_row = 0;  // rows up to here have their first run index in row_start
+  forEachIdRun(ids, [&](int r, int c, int end, int id) {
+    while (next_row <= r) row_start[next_row++] = runs.size();
+    const std::size_t k = instanceIndex(index, instances, id, labels.at(r, c));
+    RealisticInstance& in = instances[k];
+    in.pixels += end - c;
+    in.box = {std::min(in.box.x0, c), std::min(in.box.y0, r), std::max(in.box.x1, end),
+              std::max(in.box.y1, r + 1)};
+    if (!obs.depth.empty()) {
+      const float* d = &obs.depth.at(r, 0);
+      in.depths.insert(in.depths.end(), d + c, d + end);
     }
-  }
-  row_start[h] = runs.size();
+    runs.push_back({r, c, end, k});
+  });
+  while (next_row <= h) row_start[next_row++] = runs.size();
   std::vector<std::size_t> parent(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = i;
   for (int r = 1; r < h; ++r) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <queue>
 
 namespace sonar::planning {
@@ -63,9 +63,7 @@ class RadixHeap {
     std::memcpy(&k, &key, sizeof k);
     return k;
   }
-  int bucketOf(std::uint64_t k) const {
-    return k == last_ ? 0 : 64 - __builtin_clzll(k ^ last_);
-  }
+  int bucketOf(std::uint64_t k) const { return k == last_ ? 0 : 64 - __builtin_clzll(k ^ last_); }
   std::array<std::vector<std::pair<std::uint64_t, int>>, 65> buckets_;
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;

@@ -136,11 +136,11 @@ struct FrontierChoice {
 
 /// The SONAR agent (paper §3.4–3.5); with Exploration::kNearestFrontier the `frontier` baseline
 /// on the same maps, locking and navigation; with that and Targeting::kFirstDetection the `fbe`
-/// baseline (nearest frontier, the first detection is the goal, geometry maps only). Per step: perception, the
-/// fusion maps, target locking; without a lock, DAR chooses a frontier (re-chosen when reached,
-/// stale, unreachable or at an interval); A* on the inflated obstacle map gives a path whose
-/// 1 m waypoint the local planner follows. Sees only the observation's sensor fields; the
-/// ground-truth frame goes to the perception backends, which may be simulated. decide() asks
+/// baseline (nearest frontier, the first detection is the goal, geometry maps only). Per step:
+/// perception, the fusion maps, target locking; without a lock, DAR chooses a frontier (re-chosen
+/// when reached, stale, unreachable or at an interval); A* on the inflated obstacle map gives a
+/// path whose 1 m waypoint the local planner follows. Sees only the observation's sensor fields;
+/// the ground-truth frame goes to the perception backends, which may be simulated. decide() asks
 /// the phases (Phase) in order; each lives in its own file, phase_<name>.cpp, with its state.
 class SonarAgent : public Agent {
  public:

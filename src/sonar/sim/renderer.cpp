@@ -158,6 +158,20 @@ std::uint32_t bitsOf(float v) {
   return b;
 }
 
+/// The camera in the world at a pose: forward along the heading, right, and the optical
+/// centre; it looks level.
+struct CameraAxes {
+  CameraAxes(const core::Pose2& pose, double height_m) {
+    const float cy = static_cast<float>(std::cos(pose.yaw_rad)),
+                sy = static_cast<float>(std::sin(pose.yaw_rad));
+    forward = {cy, sy, 0.0f};
+    right = {sy, -cy, 0.0f};
+    origin = {static_cast<float>(pose.position_m.x()), static_cast<float>(pose.position_m.y()),
+              static_cast<float>(height_m)};
+  }
+  Eigen::Vector3f forward, right, origin;
+};
+
 /// Sets the packet's fields that render() never changes between packets. Embree writes only
 /// tfar and the hit, so these stay.
 void setConstantRayFields(RTCRayHit8& rh, const Eigen::Vector3f& origin) {
@@ -173,17 +187,28 @@ void setConstantRayFields(RTCRayHit8& rh, const Eigen::Vector3f& origin) {
   }
 }
 
+/// Sets what changes between packets: the directions of the 8 rays through pixels
+/// (col0 .. col0 + 7, the row of yd) and the fields Embree writes.
+inline void setPacketRays(RTCRayHit8& rh, const Eigen::Vector3f& forward,
+                          const Eigen::Vector3f& right, float yd, const float* ray_x) {
+  for (int i = 0; i < kPacket; ++i) {
+    // Forward component 1, so the hit distance t is the planar depth.
+    const Eigen::Vector3f d = forward + ray_x[i] * right - yd * Eigen::Vector3f::UnitZ();
+    rh.ray.dir_x[i] = d.x();
+    rh.ray.dir_y[i] = d.y();
+    rh.ray.dir_z[i] = d.z();
+    rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+}
+
 }  // namespace
 
 void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin,
                                 int row_step) const {
-  const float cy = static_cast<float>(std::cos(pose.yaw_rad)),
-              sy = static_cast<float>(std::sin(pose.yaw_rad));
-  // Camera axes in the world: forward along the heading, right, and down.
-  const Eigen::Vector3f forward(cy, sy, 0.0f), right(sy, -cy, 0.0f);
-  const Eigen::Vector3f origin(static_cast<float>(pose.position_m.x()),
-                               static_cast<float>(pose.position_m.y()),
-                               static_cast<float>(config.camera.height_m));
+  const CameraAxes axes(pose, config.camera.height_m);
+  const Eigen::Vector3f &forward = axes.forward, &right = axes.right, &origin = axes.origin;
   const float min_d = static_cast<float>(config.camera.min_depth_m);
   const float max_d = static_cast<float>(config.camera.max_depth_m);
   const float ambient = static_cast<float>(config.ambient);
@@ -191,7 +216,7 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(32) int valid[kPacket];
-  std::fill(valid, valid + kPacket, -1);
+  std::fill(valid, valid + kPacket, -1);  // every packet lies inside the image
   alignas(32) RTCRayHit8 rh;
   setConstantRayFields(rh, origin);
   const int width = k.width;
@@ -226,16 +251,7 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
   for (int row = row_begin; row < k.height; row += row_step) {
     const float yd = ray_y[row];
     for (int col0 = 0; col0 < width; col0 += kPacket) {
-      for (int i = 0; i < kPacket; ++i) {
-        // Forward component 1, so the hit distance t is the planar depth.
-        const Eigen::Vector3f d = forward + ray_x[col0 + i] * right - yd * Eigen::Vector3f::UnitZ();
-        rh.ray.dir_x[i] = d.x();
-        rh.ray.dir_y[i] = d.y();
-        rh.ray.dir_z[i] = d.z();
-        rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-      }
+      setPacketRays(rh, forward, right, yd, ray_x.data() + col0);
       rtcIntersect8(valid, scene, &context, &rh);
       for (int i = 0; i < kPacket; ++i) {
         const int col = col0 + i;
@@ -278,10 +294,10 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
         const float brightness = lambert * patternShade(s.pattern, s.kind, p);
         if (surface != colour.surface || bitsOf(brightness) != colour.brightness) {
           const Eigen::Vector3f& a = albedo[surface];
-          colour = {surface,
-                    bitsOf(brightness),
-                    {toByte(a.x() * brightness), toByte(a.y() * brightness),
-                     toByte(a.z() * brightness)}};
+          colour = {
+              surface,
+              bitsOf(brightness),
+              {toByte(a.x() * brightness), toByte(a.y() * brightness), toByte(a.z() * brightness)}};
         }
         std::memcpy(rgb + 3 * px, colour.rgb, 3);
       }
@@ -291,43 +307,21 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
 
 double Renderer::Impl::traceRows(const core::Pose2& pose, int row_begin, int row_step) const {
   // The rays, packets and context of renderRows, set up one row ahead of its clock.
-  const float cy = static_cast<float>(std::cos(pose.yaw_rad)),
-              sy = static_cast<float>(std::sin(pose.yaw_rad));
-  const Eigen::Vector3f forward(cy, sy, 0.0f), right(sy, -cy, 0.0f);
-  const Eigen::Vector3f origin(static_cast<float>(pose.position_m.x()),
-                               static_cast<float>(pose.position_m.y()),
-                               static_cast<float>(config.camera.height_m));
+  const CameraAxes axes(pose, config.camera.height_m);
+  const Eigen::Vector3f &forward = axes.forward, &right = axes.right, &origin = axes.origin;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(32) int valid[kPacket];
-  std::fill(valid, valid + kPacket, -1);
+  std::fill(valid, valid + kPacket, -1);  // every packet lies inside the image
   const int packets = k.width / kPacket;
   std::vector<RTCRayHit8> row_packets(static_cast<std::size_t>(packets));
+  for (RTCRayHit8& rh : row_packets) setConstantRayFields(rh, origin);
   double seconds = 0.0;
   for (int row = row_begin; row < k.height; row += row_step) {
     const float yd = ray_y[row];
-    for (int p = 0; p < packets; ++p) {
-      RTCRayHit8& rh = row_packets[p];
-      for (int i = 0; i < kPacket; ++i) {
-        const Eigen::Vector3f d =
-            forward + ray_x[p * kPacket + i] * right - yd * Eigen::Vector3f::UnitZ();
-        rh.ray.org_x[i] = origin.x();
-        rh.ray.org_y[i] = origin.y();
-        rh.ray.org_z[i] = origin.z();
-        rh.ray.dir_x[i] = d.x();
-        rh.ray.dir_y[i] = d.y();
-        rh.ray.dir_z[i] = d.z();
-        rh.ray.tnear[i] = 0.0f;
-        rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-        rh.ray.time[i] = 0.0f;
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = 0;
-        rh.ray.flags[i] = 0;
-        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-      }
-    }
+    for (int p = 0; p < packets; ++p)
+      setPacketRays(row_packets[p], forward, right, yd, ray_x.data() + p * kPacket);
     const auto t0 = std::chrono::steady_clock::now();
     for (RTCRayHit8& rh : row_packets) rtcIntersect8(valid, scene, &context, &rh);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

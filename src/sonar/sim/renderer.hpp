@@ -11,7 +11,7 @@ namespace sonar::sim {
 
 struct RendererConfig {
   core::CameraConfig camera;
-  int threads = 2;        ///< Worker threads per frame (1 or more).
+  int threads = 2;  ///< Worker threads per frame (1 or more).
   /// Off: no RGB image (RenderedFrame::rgb left empty); depth and ground truth are the same.
   bool rgb = true;
   double ambient = 0.42;  ///< Ambient share of the Lambertian shading, [0, 1].
@@ -30,7 +30,8 @@ struct RenderedFrame {
 /// for tools that render poses directly rather than through a Simulator.
 core::Observation observationFromFrame(const RenderedFrame& frame, int step);
 
-/// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 8-ray packets along image rows).
+/// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 8-ray packets along image
+/// rows).
 ///
 /// The camera sits at camera.height_m above the floor at a planar pose and looks along the
 /// pose's heading, level. Depth is Habitat's: distance along the optical axis (not along the
