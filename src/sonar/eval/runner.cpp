@@ -208,13 +208,17 @@ std::optional<EpisodeResult> playEpisode(const Episode& ep, SceneCache& cache, s
 
   auto shows_goal = [&](const core::Observation& o) {
     int pixels = 0;
+    // Neighbouring pixels mostly show the same object: one look-up per change of id.
+    std::int32_t last_id = -1;
+    bool last_is_goal = false;
     for (std::int32_t id : o.ground_truth.object_id.data) {
       if (id < 0) continue;
-      const auto it = assets.label_of_object.find(id);
-      if (it != assets.label_of_object.end() && it->second == goal &&
-          ++pixels >= config.target_seen_min_pixels) {
-        return true;
+      if (id != last_id) {
+        const auto it = assets.label_of_object.find(id);
+        last_id = id;
+        last_is_goal = it != assets.label_of_object.end() && it->second == goal;
       }
+      if (last_is_goal && ++pixels >= config.target_seen_min_pixels) return true;
     }
     return false;
   };
