@@ -34,7 +34,7 @@ while [ $# -gt 0 ]; do
     --profile) profile=${2:?}; shift 2 ;;
     --out) out=${2:?}; shift 2 ;;
     --results-shard) shard=(--shard "${2:?}"); shift 2 ;;
-    --agents) agents=${2:?}; shift 2 ;;
+    --agents) agents=${2?}; shift 2 ;;  # may be empty: no results check
     --rounds) rounds=${2:?}; shift 2 ;;
     *) usage ;;
   esac
