@@ -164,7 +164,10 @@ std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start)
   exact[s] = 0.0;
   open.push(0.0, s);
   while (!open.empty()) {
-    const auto [key, cell] = open.pop();
+    // Not a structured binding: Clang 14 cannot capture one in the lambda below.
+    const std::pair<double, int> top = open.pop();
+    const double key = top.first;
+    const int cell = top.second;
     if (key > exact[cell]) continue;
     dist[cell] = static_cast<float>(key);
     forEachMove(grid, g.fromLinear(cell), [&](const core::CellIndex& n, double step) {
