@@ -134,6 +134,27 @@ TEST(GridPlanner, CostFieldIsBitForBitATextbookDijkstra) {
   }
 }
 
+TEST(GridPlanner, CostFieldCacheAnswersARepeatedQuestionAndOnlyThat) {
+  core::Rng rng(5);
+  CostGrid g = randomGrid(rng, 30, 40, 0.2);
+  const core::CellIndex start{15, 20}, other{15, 21};
+  g.cost(start.row, start.col) = g.cost(other.row, other.col) = 1.0f;
+  CostFieldCache cache;
+  EXPECT_EQ(cache.field(g, start), costField(g, start));
+  EXPECT_EQ(cache.field(g, start), costField(g, start));
+  EXPECT_EQ(cache.hits(), 1);
+  // Another start, one changed cost, a shifted origin: each is a new question.
+  EXPECT_EQ(cache.field(g, other), costField(g, other));
+  g.cost(3, 4) = g.cost(3, 4) < CostGrid::kBlocked ? CostGrid::kBlocked : 2.0f;
+  EXPECT_EQ(cache.field(g, other), costField(g, other));
+  g.geometry = core::GridGeometry(Eigen::Vector2d(0.1, 0.0), 0.1, 30, 40);
+  cache.field(g, other);
+  EXPECT_EQ(cache.hits(), 1);
+  EXPECT_EQ(cache.misses(), 4);
+  EXPECT_EQ(cache.field(g, other), costField(g, other));
+  EXPECT_EQ(cache.hits(), 2);
+}
+
 TEST(GridPlanner, StatusCodes) {
   CostGrid g;
   g.geometry = core::GridGeometry(Eigen::Vector2d::Zero(), 0.1, 5, 5);

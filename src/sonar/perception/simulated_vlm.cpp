@@ -50,15 +50,21 @@ const SimulatedVlm::FrameCounts& SimulatedVlm::counts(const core::Observation& o
   counts_.room_pixels.assign(table_.label_given_room.size(), 0);
   counts_.surface_pixels = 0;
   counts_.image_pixels = static_cast<int>(labels.data.size());
-  for (std::size_t i = 0; i < labels.data.size(); ++i) {
-    const int l = labels.data[i];
+  // By runs of pixels with one label and one room type (walls and floors give long ones): the
+  // same counts as pixel by pixel, with one increment per run.
+  const std::size_t n = labels.data.size();
+  for (std::size_t i = 0; i < n;) {
+    const int l = labels.data[i], r = rooms.data[i];
+    std::size_t j = i + 1;
+    while (j < n && labels.data[j] == l && rooms.data[j] == r) ++j;
+    const int run = static_cast<int>(j - i);
     if (l >= 0 && static_cast<std::size_t>(l) < counts_.label_pixels.size())
-      ++counts_.label_pixels[l];
-    const int r = rooms.data[i];
+      counts_.label_pixels[l] += run;
     if (r >= 0 && static_cast<std::size_t>(r) < counts_.room_pixels.size()) {
-      ++counts_.room_pixels[r];
-      ++counts_.surface_pixels;
+      counts_.room_pixels[r] += run;
+      counts_.surface_pixels += run;
     }
+    i = j;
   }
   return counts_;
 }

@@ -157,29 +157,68 @@ PlanResult planAStar(const CostGrid& grid, const core::CellIndex& start,
 std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start) {
   if (grid.blocked(start)) return {};
   const auto& g = grid.geometry;
+  const int rows = g.rows(), cols = g.cols();
+  // The costs with a border of blocked cells, so that a move is one offset and never leaves
+  // the grid; the moves, their order and the arithmetic are forEachMove's.
+  const int width = cols + 2;
+  std::vector<float> cost(static_cast<std::size_t>(rows + 2) * width, CostGrid::kBlocked);
+  for (int r = 0; r < rows; ++r)
+    std::copy_n(grid.cost.data() + static_cast<std::ptrdiff_t>(r) * cols, cols,
+                cost.data() + static_cast<std::ptrdiff_t>(r + 1) * width + 1);
+  int offset[8], straight_a[8], straight_b[8];
+  for (int k = 0; k < 8; ++k) {
+    offset[k] = kDr[k] * width + kDc[k];
+    straight_a[k] = kDr[k] * width;
+    straight_b[k] = kDc[k];
+  }
+  const auto open_cell = [&cost](int p) { return cost[p] < CostGrid::kBlocked; };
   std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
-  std::vector<double> exact(g.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> exact(cost.size(), std::numeric_limits<double>::infinity());
   RadixHeap open;
-  const int s = g.linear(start);
+  const int s = (start.row + 1) * width + start.col + 1;
   exact[s] = 0.0;
   open.push(0.0, s);
   while (!open.empty()) {
-    // Not a structured binding: Clang 14 cannot capture one in the lambda below.
     const std::pair<double, int> top = open.pop();
     const double key = top.first;
-    const int cell = top.second;
-    if (key > exact[cell]) continue;
-    dist[cell] = static_cast<float>(key);
-    forEachMove(grid, g.fromLinear(cell), [&](const core::CellIndex& n, double step) {
-      const int ni = g.linear(n);
-      const double nd = key + step * grid.cost(n.row, n.col);
-      if (nd < exact[ni]) {
-        exact[ni] = nd;
-        open.push(nd, ni);
+    const int p = top.second;
+    if (key > exact[p]) continue;
+    dist[(p / width - 1) * cols + p % width - 1] = static_cast<float>(key);
+    for (int k = 0; k < 8; ++k) {
+      const int n = p + offset[k];
+      if (!open_cell(n)) continue;
+      if (k >= 4 && (!open_cell(p + straight_a[k]) || !open_cell(p + straight_b[k]))) continue;
+      const double nd = key + (k >= 4 ? kSqrt2 : 1.0) * cost[n];
+      if (nd < exact[n]) {
+        exact[n] = nd;
+        open.push(nd, n);
       }
-    });
+    }
   }
   return dist;
+}
+
+bool CostFieldCache::sameQuestion(const CostGrid& grid, const core::CellIndex& start) const {
+  const auto& a = grid.geometry;
+  const auto& b = grid_.geometry;
+  if (!valid_ || start != start_ || a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  if (a.origin() != b.origin() || a.resolution() != b.resolution()) return false;
+  return std::memcmp(grid.cost.data(), grid_.cost.data(),
+                     sizeof(float) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+const std::vector<float>& CostFieldCache::field(const CostGrid& grid,
+                                                const core::CellIndex& start) {
+  if (sameQuestion(grid, start)) {
+    ++hits_;
+    return field_;
+  }
+  ++misses_;
+  field_ = costField(grid, start);
+  grid_ = grid;
+  start_ = start;
+  valid_ = true;
+  return field_;
 }
 
 Mask inflate(const Mask& mask, double radius_cells) {

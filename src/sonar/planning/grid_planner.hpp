@@ -50,6 +50,25 @@ PlanResult planAStar(const CostGrid& grid, const core::CellIndex& start,
 /// row-major. An empty vector when the start is blocked.
 std::vector<float> costField(const CostGrid& grid, const core::CellIndex& start);
 
+/// costField of the last grid and start asked for, kept: the step loop asks again with the same
+/// planning map whenever a frame adds nothing at the planning resolution (a turn in explored
+/// space). The same costs to the bit and the same start give the same field, so a repeated
+/// question is answered from the copy.
+class CostFieldCache {
+ public:
+  const std::vector<float>& field(const CostGrid& grid, const core::CellIndex& start);
+  int hits() const { return hits_; }
+  int misses() const { return misses_; }
+
+ private:
+  bool sameQuestion(const CostGrid& grid, const core::CellIndex& start) const;
+  CostGrid grid_;
+  core::CellIndex start_;
+  std::vector<float> field_;
+  bool valid_ = false;
+  int hits_ = 0, misses_ = 0;
+};
+
 /// A row-major 0/1 cell mask.
 using Mask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 

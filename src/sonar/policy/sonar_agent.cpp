@@ -170,7 +170,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
   const auto t0 = Clock::now();
   StepContext ctx{obs, det, mapping::FusionMapBuilder::agentPose(obs), {}};
   nav_ = buildNavigationMap(builder_, visited_m_, navigationConfig());
-  ctx.reach = planning::costField(nav_.grid, nav_.cell(ctx.pose.position_m));
+  ctx.reach = reach_cache_.field(nav_.grid, nav_.cell(ctx.pose.position_m));
   trace_.planning_ms += msSince(t0);
   // Cannot happen (the agent's own cell is always free); turning is harmless if it does.
   if (ctx.reach.empty()) return in(Phase::kRecover, core::Action::kTurnLeft);

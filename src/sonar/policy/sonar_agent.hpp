@@ -12,6 +12,7 @@
 
 #include "sonar/mapping/fusion_map_builder.hpp"
 #include "sonar/perception/detector.hpp"
+#include "sonar/planning/grid_planner.hpp"
 #include "sonar/planning/local_planner.hpp"
 #include "sonar/policy/agent.hpp"
 #include "sonar/policy/dar_scorer.hpp"
@@ -270,6 +271,9 @@ class SonarAgent : public Agent {
   FrontierChoice last_choice_;
   perception::DetectionResult last_detection_;
   NavigationMap nav_;
+  // The cost field of nav_ from the agent's cell. Pure (the same map and start give the same
+  // field), so it needs no reset between episodes.
+  planning::CostFieldCache reach_cache_;
   std::vector<Eigen::Vector2d> visited_m_;
   LockState lock_;
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
