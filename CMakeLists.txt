@@ -36,6 +36,22 @@ if(SONAR_BUILD_FUZZERS)
                       -fsanitize-coverage-allowlist=${PROJECT_SOURCE_DIR}/fuzz/coverage.allowlist)
 endif()
 
+# The Python package (python/, docs/python.md). Its extension links the project's static
+# libraries, so they are built position-independent; not in the sanitizer and fuzzing folders.
+if(SONAR_SANITIZE OR SONAR_BUILD_FUZZERS)
+  set(SONAR_PYTHON_DEFAULT OFF)
+else()
+  set(SONAR_PYTHON_DEFAULT ON)
+endif()
+option(SONAR_BUILD_PYTHON "Build the sonar Python package into build/python/sonar" ${SONAR_PYTHON_DEFAULT})
+if(SONAR_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # No interposition of our own functions: -fPIC would otherwise keep GCC from inlining them.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -72,4 +88,8 @@ if(SONAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(SONAR_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -10,7 +10,8 @@ DEB_PACKAGES := build-essential cmake pkg-config \
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev \
   libembree-dev zlib1g-dev libtorch-dev libopenblas0-openmp libgtest-dev libgmock-dev \
   libcpp-httplib-dev chromium openmpi-bin libopenmpi-dev \
-  clang-14 libfuzzer-14-dev
+  clang-14 libfuzzer-14-dev \
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-pil
 
 .PHONY: deps build test demo clean format check-sanitize fuzz
 

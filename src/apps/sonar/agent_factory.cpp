@@ -86,6 +86,8 @@ bool applyDatasetDefaults(const nlohmann::json& info, AgentOptions& o) {
   return o.detector != before.detector || o.profile != before.profile;
 }
 
+std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
+
 perception::RelatednessTable relatednessForProfile(const std::string& profile) {
   return perception::RelatednessTable::fromLabelGivenRoom(
       sim::labelGivenRoomType(sim::housePriorsForProfile(profile, "dataset info.profile")));

@@ -39,7 +39,6 @@ namespace sonar::apps {
 
 namespace fs = std::filesystem;
 
-std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
 
 namespace {
 

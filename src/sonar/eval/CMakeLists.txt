@@ -3,6 +3,7 @@ add_library(sonar_eval
   dataset.cpp
   dataset_maker.cpp
   dataset_stats.cpp
+  episode_session.cpp
   metrics.cpp
   oracle_agent.cpp
   report.cpp

@@ -31,56 +31,6 @@ namespace {
 
 std::atomic<bool> g_stop_requested{false};
 
-/// A scene, its navigability grid and the goal distance fields its episodes need, shared by
-/// the workers (fields are built on first use).
-struct SceneAssets {
-  std::shared_ptr<const sim::Scene> scene;
-  std::unique_ptr<sim::NavGrid> grid;
-  std::map<int, int> label_of_object;  // object id -> label id
-  std::mutex mutex;
-  std::map<std::string, std::unique_ptr<sim::GeodesicField>> fields;  // by category
-};
-
-class SceneCache {
- public:
-  SceneCache(const EpisodeDataset& dataset, const sim::NavigabilityConfig& nav)
-      : dataset_(dataset), nav_(nav) {}
-
-  SceneAssets& get(const Episode& episode) {
-    const std::string path = dataset_.scenePath(episode);
-    std::unique_lock<std::mutex> lock(mutex_);
-    auto& slot = assets_[path];
-    if (!slot) {
-      slot = std::make_unique<SceneAssets>();
-      auto scene = std::make_shared<const sim::Scene>(sim::loadScene(path));
-      slot->grid = std::make_unique<sim::NavGrid>(sim::buildNavGrid(*scene, nav_));
-      for (const auto& o : scene->objects)
-        slot->label_of_object[o.id] = core::labelId(o.category).value_or(-1);
-      slot->scene = std::move(scene);
-    }
-    return *slot;
-  }
-
-  const sim::GeodesicField& field(SceneAssets& assets, const Episode& episode) {
-    std::unique_lock<std::mutex> lock(assets.mutex);
-    auto& f = assets.fields[episode.object_category];
-    if (!f) {
-      std::vector<Eigen::Vector2d> sources;
-      for (const auto& goal : dataset_.goals(episode)) {
-        sources.insert(sources.end(), goal.view_points.begin(), goal.view_points.end());
-      }
-      f = std::make_unique<sim::GeodesicField>(*assets.grid, sources);
-    }
-    return *f;
-  }
-
- private:
-  const EpisodeDataset& dataset_;
-  sim::NavigabilityConfig nav_;
-  std::mutex mutex_;
-  std::map<std::string, std::unique_ptr<SceneAssets>> assets_;
-};
-
 // Reads finished episodes; a torn last line (killed mid-write) is cut off the file.
 std::vector<EpisodeResult> readFinished(const std::string& path) {
   std::vector<EpisodeResult> results;
@@ -160,6 +110,16 @@ std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b,
 void requestStop() { g_stop_requested.store(true); }
 void clearStopRequest() { g_stop_requested.store(false); }
 
+EpisodeRules episodeRules(const RunnerConfig& config) {
+  EpisodeRules rules;
+  rules.seed = config.seed;
+  rules.max_steps = config.max_steps;
+  rules.target_seen_min_pixels = config.target_seen_min_pixels;
+  rules.stuck_window_steps = config.stuck_window_steps;
+  rules.stuck_radius_m = config.stuck_radius_m;
+  return rules;
+}
+
 std::uint64_t episodeSeed(std::uint64_t run_seed, const std::string& episode_id) {
   return core::mixSeed(run_seed, hashId(episode_id));
 }
@@ -196,77 +156,20 @@ namespace {
 std::optional<EpisodeResult> playEpisode(const Episode& ep, SceneCache& cache, sim::Simulator& sim,
                                          policy::Agent& agent, Privileged& privileged,
                                          const RunnerConfig& config) {
-  SceneAssets& assets = cache.get(ep);
-  const sim::GeodesicField& field = cache.field(assets, ep);
-  privileged.goal_distance = &field;
-  const int goal = *core::labelId(ep.object_category);
-  core::Pose2 start;
-  start.position_m = ep.start_position;
-  start.yaw_rad = ep.start_yaw_rad;
-  const core::Observation* obs = &sim.reset(assets.scene, start, goal);
-  agent.reset(goal, episodeSeed(config.seed, ep.episode_id));
-
-  auto shows_goal = [&](const core::Observation& o) {
-    int pixels = 0;
-    // Neighbouring pixels mostly show the same object: one look-up per change of id.
-    std::int32_t last_id = -1;
-    bool last_is_goal = false;
-    for (std::int32_t id : o.ground_truth.object_id.data) {
-      if (id < 0) continue;
-      if (id != last_id) {
-        const auto it = assets.label_of_object.find(id);
-        last_id = id;
-        last_is_goal = it != assets.label_of_object.end() && it->second == goal;
-      }
-      if (last_is_goal && ++pixels >= config.target_seen_min_pixels) return true;
-    }
-    return false;
-  };
+  EpisodeSession session(ep, cache, sim, episodeRules(config));
+  privileged.goal_distance = &session.goalDistance();
+  agent.reset(session.goal(), session.agentSeed());
   std::unique_ptr<EpisodeObserver> observer =
-      config.observer ? config.observer(ep, assets.scene, *assets.grid) : nullptr;
-  bool seen = shows_goal(*obs), stopped = false;
-  std::vector<Eigen::Vector2d> trail{start.position_m};
-  for (int step = 0; step < config.max_steps; ++step) {
+      config.observer ? config.observer(ep, session.assets().scene, *session.assets().grid)
+                      : nullptr;
+  while (!session.done()) {
     if (g_stop_requested.load()) return std::nullopt;
-    const core::Action action = agent.act(*obs);
-    if (observer) observer->onStep(*obs, agent, action, sim);
-    obs = &sim.step(action);
-    trail.push_back(sim.pose().position_m);
-    seen = seen || shows_goal(*obs);
-    if (action == core::Action::kStop) {
-      stopped = true;
-      break;
-    }
+    const core::Action action = agent.act(session.observation());
+    if (observer) observer->onStep(session.observation(), agent, action, sim);
+    session.step(action);
   }
-
-  EpisodeResult r;
-  r.episode_id = ep.episode_id;
-  r.scene_id = ep.scene_id;
-  r.object_category = ep.object_category;
-  const auto d_final = field.at(sim.pose().position_m);
-  const auto d_start = field.at(start.position_m);
-  r.geodesic_start_m = d_start.value_or(ep.geodesic_distance_m);
-  r.path_length_m = sim.pathLength();
-  r.scores = scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped);
-  r.steps = sim.steps();
-  r.collisions = sim.collisions();
-  r.stop_called = stopped;
-  r.target_seen = seen;
-  r.end_x_m = sim.pose().position_m.x();
-  r.end_y_m = sim.pose().position_m.y();
-  r.end_yaw_deg = core::radToDeg(sim.pose().yaw_rad);
-  r.target_in_view_at_end = shows_goal(*obs);
-  bool stuck = false;
-  if (!stopped && static_cast<int>(trail.size()) > config.stuck_window_steps) {
-    double spread = 0.0;
-    for (std::size_t i = trail.size() - config.stuck_window_steps; i < trail.size(); ++i) {
-      spread = std::max(spread, (trail[i] - trail.back()).norm());
-    }
-    stuck = spread < config.stuck_radius_m;
-  }
-  r.failure_reason = failureReason(r.scores.success, stopped, stuck, seen);
-  r.agent_info = agent.episodeInfo();
-  if (observer) observer->onEnd(r, trail);
+  EpisodeResult r = session.result(agent.episodeInfo());
+  if (observer) observer->onEnd(r, session.trail());
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sonar/eval/dataset.hpp"
+#include "sonar/eval/episode_session.hpp"
 #include "sonar/eval/metrics.hpp"
 #include "sonar/eval/sharding.hpp"
 #include "sonar/policy/agent.hpp"
@@ -123,6 +124,9 @@ std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b,
 void requestStop();
 /// Clears a previous stop request.
 void clearStopRequest();
+
+/// The per-episode settings of a run (EpisodeSession).
+EpisodeRules episodeRules(const RunnerConfig& config);
 
 /// Seed of an episode's agent: the run seed mixed with a hash of the episode id.
 std::uint64_t episodeSeed(std::uint64_t run_seed, const std::string& episode_id);

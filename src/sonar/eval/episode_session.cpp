@@ -1,0 +1,117 @@
+#include "sonar/eval/episode_session.hpp"
+
+#include <algorithm>
+
+#include "sonar/core/categories.hpp"
+#include "sonar/core/geometry.hpp"
+#include "sonar/eval/runner.hpp"
+#include "sonar/sim/scene_io.hpp"
+
+namespace sonar::eval {
+
+SceneAssets& SceneCache::get(const Episode& episode) {
+  const std::string path = dataset_.scenePath(episode);
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto& slot = assets_[path];
+  if (!slot) {
+    slot = std::make_unique<SceneAssets>();
+    auto scene = std::make_shared<const sim::Scene>(sim::loadScene(path));
+    slot->grid = std::make_unique<sim::NavGrid>(sim::buildNavGrid(*scene, nav_));
+    for (const auto& o : scene->objects)
+      slot->label_of_object[o.id] = core::labelId(o.category).value_or(-1);
+    slot->scene = std::move(scene);
+  }
+  return *slot;
+}
+
+const sim::GeodesicField& SceneCache::field(SceneAssets& assets, const Episode& episode) {
+  std::unique_lock<std::mutex> lock(assets.mutex);
+  auto& f = assets.fields[episode.object_category];
+  if (!f) {
+    std::vector<Eigen::Vector2d> sources;
+    for (const auto& goal : dataset_.goals(episode)) {
+      sources.insert(sources.end(), goal.view_points.begin(), goal.view_points.end());
+    }
+    f = std::make_unique<sim::GeodesicField>(*assets.grid, sources);
+  }
+  return *f;
+}
+
+EpisodeSession::EpisodeSession(const Episode& episode, SceneCache& cache,
+                               sim::Simulator& simulator, const EpisodeRules& rules)
+    : episode_(episode),
+      assets_(cache.get(episode)),
+      field_(cache.field(assets_, episode)),
+      simulator_(simulator),
+      rules_(rules),
+      goal_(*core::labelId(episode.object_category)) {
+  start_.position_m = episode.start_position;
+  start_.yaw_rad = episode.start_yaw_rad;
+  observation_ = &simulator_.reset(assets_.scene, start_, goal_);
+  seen_ = showsGoal(*observation_);
+  trail_.push_back(start_.position_m);
+}
+
+std::uint64_t EpisodeSession::agentSeed() const {
+  return episodeSeed(rules_.seed, episode_.episode_id);
+}
+
+bool EpisodeSession::showsGoal(const core::Observation& o) const {
+  int pixels = 0;
+  // Neighbouring pixels mostly show the same object: one look-up per change of id.
+  std::int32_t last_id = -1;
+  bool last_is_goal = false;
+  for (std::int32_t id : o.ground_truth.object_id.data) {
+    if (id < 0) continue;
+    if (id != last_id) {
+      const auto it = assets_.label_of_object.find(id);
+      last_id = id;
+      last_is_goal = it != assets_.label_of_object.end() && it->second == goal_;
+    }
+    if (last_is_goal && ++pixels >= rules_.target_seen_min_pixels) return true;
+  }
+  return false;
+}
+
+void EpisodeSession::step(core::Action action) {
+  if (done()) return;
+  observation_ = &simulator_.step(action);
+  ++steps_;
+  trail_.push_back(simulator_.pose().position_m);
+  seen_ = seen_ || showsGoal(*observation_);
+  stopped_ = action == core::Action::kStop;
+}
+
+EpisodeResult EpisodeSession::result(const nlohmann::json& agent_info) const {
+  EpisodeResult r;
+  r.episode_id = episode_.episode_id;
+  r.scene_id = episode_.scene_id;
+  r.object_category = episode_.object_category;
+  const core::Pose2 pose = simulator_.pose();
+  const auto d_final = field_.at(pose.position_m);
+  const auto d_start = field_.at(start_.position_m);
+  r.geodesic_start_m = d_start.value_or(episode_.geodesic_distance_m);
+  r.path_length_m = simulator_.pathLength();
+  r.scores = scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped_);
+  r.steps = simulator_.steps();
+  r.collisions = simulator_.collisions();
+  r.stop_called = stopped_;
+  r.target_seen = seen_;
+  r.end_x_m = pose.position_m.x();
+  r.end_y_m = pose.position_m.y();
+  r.end_yaw_deg = core::radToDeg(pose.yaw_rad);
+  r.target_in_view_at_end = showsGoal(*observation_);
+  bool stuck = false;
+  if (!stopped_ && static_cast<int>(trail_.size()) > rules_.stuck_window_steps) {
+    double spread = 0.0;
+    for (std::size_t i = trail_.size() - rules_.stuck_window_steps; i < trail_.size(); ++i) {
+      spread = std::max(spread, (trail_[i] - trail_.back()).norm());
+    }
+    stuck = spread < rules_.stuck_radius_m;
+  }
+  r.failure_reason = failureReason(r.scores.success, stopped_, stuck, seen_);
+  r.agent_info = agent_info;
+  return r;
+}
+
+}  // namespace sonar::eval
