@@ -46,5 +46,6 @@ if(SONAR_BUILD_TESTS)
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(python.pytest PROPERTIES
     TIMEOUT 1200
+    COST 10000  # the longest entry: started first by ctest -j
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SONAR_BINARY=$<TARGET_FILE:sonar>;SONAR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

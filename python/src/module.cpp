@@ -61,9 +61,8 @@ core::Action actionFrom(const py::handle& action) {
   if (py::isinstance<py::str>(action)) {
     const std::string name = action.cast<std::string>();
     if (const auto a = core::actionFromName(name)) return *a;
-    throw core::InputError("action", "",
-                           "expected STOP, MOVE_FORWARD, TURN_LEFT or TURN_RIGHT, got '" + name +
-                               "'");
+    throw core::InputError(
+        "action", "", "expected STOP, MOVE_FORWARD, TURN_LEFT or TURN_RIGHT, got '" + name + "'");
   }
   if (py::isinstance<py::int_>(action) && !py::isinstance<py::bool_>(action)) {
     const long id = action.cast<long>();
@@ -79,8 +78,7 @@ core::Action actionFrom(const py::handle& action) {
 template <typename T>
 py::array_t<T> imageArray(const core::Image<T>& image, bool keep_channel_axis, int channels = 1) {
   std::vector<py::ssize_t> shape{image.height, image.width};
-  if (keep_channel_axis || channels > 1)
-    shape.push_back(image.empty() ? channels : image.channels);
+  if (keep_channel_axis || channels > 1) shape.push_back(image.empty() ? channels : image.channels);
   py::array_t<T> out(shape);
   if (!image.data.empty())
     std::memcpy(out.mutable_data(), image.data.data(), image.data.size() * sizeof(T));
@@ -127,9 +125,7 @@ struct PyObservation {
   }
 };
 
-PyObservation currentObservation(const std::shared_ptr<PySimulator>& s) {
-  return {s, s->serial};
-}
+PyObservation currentObservation(const std::shared_ptr<PySimulator>& s) { return {s, s->serial}; }
 
 Eigen::Vector2d point2(const std::vector<double>& p, const std::string& field) {
   if (p.size() != 2) throw core::InputError(field, "", "expected (x, y) in metres");
@@ -141,7 +137,7 @@ Eigen::Vector2d point2(const std::vector<double>& p, const std::string& field) {
 
 template <typename T>
 py::array_t<T, py::array::c_style | py::array::forcecast> arrayOf(const py::dict& d,
-                                                                   const char* key) {
+                                                                  const char* key) {
   const py::object value = d[key];
   const py::array raw = py::array::ensure(value);
   if (!raw) throw core::InputError(std::string("observation['") + key + "']", "", "not an array");
@@ -149,8 +145,9 @@ py::array_t<T, py::array::c_style | py::array::forcecast> arrayOf(const py::dict
       !(std::is_floating_point<T>::value && raw.dtype().kind() == 'f') &&
       !(std::is_integral<T>::value && (raw.dtype().kind() == 'i' || raw.dtype().kind() == 'u')))
     throw core::InputError(std::string("observation['") + key + "']", "",
-                           std::string("expected dtype ") + py::str(py::dtype::of<T>()).cast<std::string>() +
-                               ", got " + py::str(raw.dtype()).cast<std::string>());
+                           std::string("expected dtype ") +
+                               py::str(py::dtype::of<T>()).cast<std::string>() + ", got " +
+                               py::str(raw.dtype()).cast<std::string>());
   return py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(raw);
 }
 
@@ -163,11 +160,11 @@ core::Image<T> imageFrom(const py::dict& d, const char* key, int channels, int w
   const bool ok = (channels == 1 && (a.ndim() == 2 || (a.ndim() == 3 && a.shape(2) == 1))) ||
                   (channels > 1 && a.ndim() == 3 && a.shape(2) == channels);
   if (!ok)
-    throw core::InputError(field, "",
-                           "expected shape (H, W" + std::string(channels == 1 ? "[, 1]" : ", 3") +
-                               "), got " + py::str(py::cast(std::vector<py::ssize_t>(
-                                               a.shape(), a.shape() + a.ndim())))
-                                               .cast<std::string>());
+    throw core::InputError(
+        field, "",
+        "expected shape (H, W" + std::string(channels == 1 ? "[, 1]" : ", 3") + "), got " +
+            py::str(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim())))
+                .cast<std::string>());
   const int h = static_cast<int>(a.shape(0)), w = static_cast<int>(a.shape(1));
   if ((width > 0 && w != width) || (height > 0 && h != height))
     throw core::InputError(field, "",
@@ -260,8 +257,7 @@ apps::AgentOptions agentOptions(const std::string& name, const std::optional<std
 
 py::dict agentMaps(const PyAgent& a) {
   const auto* s = dynamic_cast<const policy::SonarAgent*>(a.agent.get());
-  if (!s)
-    throw core::InputError("agent", "", "the " + a.agent->name() + " agent keeps no maps");
+  if (!s) throw core::InputError("agent", "", "the " + a.agent->name() + " agent keeps no maps");
   const mapping::FusionMaps& m = s->mapBuilder().maps();
   py::dict out;
   out["origin"] = py::make_tuple(m.geometry.origin().x(), m.geometry.origin().y());
@@ -389,22 +385,20 @@ PYBIND11_MODULE(_core, m) {
       .def("__repr__", [](const PyScene& s) { return "<sonar.Scene " + s.scene->name + ">"; });
 
   py::class_<PyObservation>(m, "Observation")
-      .def_property_readonly("rgb",
-                             [](const PyObservation& o) { return imageArray(o.get().rgb, true, 3); })
+      .def_property_readonly(
+          "rgb", [](const PyObservation& o) { return imageArray(o.get().rgb, true, 3); })
       .def_property_readonly("depth",
                              [](const PyObservation& o) { return imageArray(o.get().depth, true); })
-      .def_property_readonly("semantic",
-                             [](const PyObservation& o) {
-                               return imageArray(o.get().ground_truth.object_id, false);
-                             })
       .def_property_readonly(
-          "gps",
-          [](const PyObservation& o) {
-            py::array_t<double> a(2);
-            a.mutable_at(0) = o.get().gps_m.x();
-            a.mutable_at(1) = o.get().gps_m.y();
-            return a;
-          })
+          "semantic",
+          [](const PyObservation& o) { return imageArray(o.get().ground_truth.object_id, false); })
+      .def_property_readonly("gps",
+                             [](const PyObservation& o) {
+                               py::array_t<double> a(2);
+                               a.mutable_at(0) = o.get().gps_m.x();
+                               a.mutable_at(1) = o.get().gps_m.y();
+                               return a;
+                             })
       .def_property_readonly("compass", [](const PyObservation& o) { return o.get().compass_rad; })
       .def_property_readonly("collided", [](const PyObservation& o) { return o.get().collided; })
       .def_property_readonly("step", [](const PyObservation& o) { return o.get().step; })
@@ -517,7 +511,8 @@ PYBIND11_MODULE(_core, m) {
             ++a.steps;
             return static_cast<int>(action);
           },
-          py::arg("observation"), "The next action id (0 STOP, 1 MOVE_FORWARD, 2 TURN_LEFT, 3 TURN_RIGHT)")
+          py::arg("observation"),
+          "The next action id (0 STOP, 1 MOVE_FORWARD, 2 TURN_LEFT, 3 TURN_RIGHT)")
       .def_property_readonly("name", [](const PyAgent& a) { return a.agent->name(); })
       .def_property_readonly(
           "last_act_ms", [](const PyAgent& a) { return a.last_act_ms; },
@@ -588,7 +583,8 @@ PYBIND11_MODULE(_core, m) {
           "start",
           [](const std::shared_ptr<PyDataset>& d, long i,
              const std::shared_ptr<PySimulator>& simulator, std::uint64_t seed, int max_steps) {
-            if (max_steps < 1) throw core::InputError("max_steps", "", "expected a positive integer");
+            if (max_steps < 1)
+              throw core::InputError("max_steps", "", "expected a positive integer");
             eval::EpisodeRules rules;
             rules.seed = seed;
             rules.max_steps = max_steps;
@@ -613,8 +609,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("observation",
                              [](const PySession& s) { return currentObservation(s.simulator); })
       .def_property_readonly("goal", [](const PySession& s) { return s.session->goal(); })
-      .def_property_readonly("category",
-                             [](const PySession& s) { return s.session->episode().object_category; })
+      .def_property_readonly(
+          "category", [](const PySession& s) { return s.session->episode().object_category; })
       .def_property_readonly("agent_seed",
                              [](const PySession& s) { return s.session->agentSeed(); })
       .def_property_readonly("done", [](const PySession& s) { return s.session->done(); })
@@ -656,12 +652,11 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "_evaluate",
-      [](const std::string& dataset, const std::string& agent, const std::string& out,
-         int episodes, int jobs, const std::optional<std::string>& shard, std::uint64_t seed,
-         int max_steps, const std::vector<std::string>& disable,
-         const std::optional<std::string>& config, const std::optional<std::string>& detector,
-         const std::optional<std::string>& tpm, bool resume,
-         const std::optional<std::string>& perception,
+      [](const std::string& dataset, const std::string& agent, const std::string& out, int episodes,
+         int jobs, const std::optional<std::string>& shard, std::uint64_t seed, int max_steps,
+         const std::vector<std::string>& disable, const std::optional<std::string>& config,
+         const std::optional<std::string>& detector, const std::optional<std::string>& tpm,
+         bool resume, const std::optional<std::string>& perception,
          const std::optional<std::string>& perception_config) {
         apps::RunFlags flags;
         flags.episodes = episodes;

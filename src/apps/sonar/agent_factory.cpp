@@ -158,8 +158,8 @@ AgentSetup makeAgent(const AgentOptions& o) {
     return {[](const eval::Privileged& p) { return std::make_unique<eval::OracleAgent>(p); },
             nullptr};
   if (o.agent != "sonar" && o.agent != "frontier" && o.agent != "fbe") {
-    throw core::InputError("--agent", "",
-                           "expected sonar, frontier, fbe, oracle or random, got '" + o.agent + "'");
+    throw core::InputError(
+        "--agent", "", "expected sonar, frontier, fbe, oracle or random, got '" + o.agent + "'");
   }
   const policy::SonarAgentConfig config = sonarAgentConfig(o);
   const perception::SimulatedDetectorConfig detector =

@@ -37,8 +37,8 @@ const sim::GeodesicField& SceneCache::field(SceneAssets& assets, const Episode& 
   return *f;
 }
 
-EpisodeSession::EpisodeSession(const Episode& episode, SceneCache& cache,
-                               sim::Simulator& simulator, const EpisodeRules& rules)
+EpisodeSession::EpisodeSession(const Episode& episode, SceneCache& cache, sim::Simulator& simulator,
+                               const EpisodeRules& rules)
     : episode_(episode),
       assets_(cache.get(episode)),
       field_(cache.field(assets_, episode)),
