@@ -227,6 +227,19 @@ struct PyAgent {
   double last_act_ms = 0;  // the C++ act() alone, timed inside the binding
 };
 
+/// The maps project pixels through the agent's camera: images of another size would land in
+/// the wrong cells.
+void checkCameraSize(const PyAgent& a, const core::ImageF32& depth) {
+  const auto* s = dynamic_cast<const policy::SonarAgent*>(a.agent.get());
+  if (!s) return;
+  const core::CameraConfig& c = s->mapBuilder().config().camera;
+  if (depth.width != c.width_px || depth.height != c.height_px)
+    throw core::InputError("observation['depth']", "",
+                           "expected the agent camera's " + std::to_string(c.height_px) + " x " +
+                               std::to_string(c.width_px) + " pixels, got " +
+                               std::to_string(depth.height) + " x " + std::to_string(depth.width));
+}
+
 /// Runs the agent's act() without the GIL and times it.
 core::Action timedAct(PyAgent& a, const core::Observation& o) {
   py::gil_scoped_release release;
@@ -331,9 +344,14 @@ struct PySession {
   std::unique_ptr<eval::EpisodeSession> session;
 };
 
+/// The agent_info of a results line: of a sonar.Agent, or of an adapter holding one as `agent`
+/// (sonar.habitat.SonarAgent); none for no agent.
 nlohmann::json agentInfo(const py::object& agent) {
   if (agent.is_none()) return nlohmann::json::object();
-  return agent.cast<PyAgent&>().agent->episodeInfo();
+  if (py::isinstance<PyAgent>(agent)) return agent.cast<PyAgent&>().agent->episodeInfo();
+  if (py::hasattr(agent, "agent") && py::isinstance<PyAgent>(agent.attr("agent")))
+    return agent.attr("agent").cast<PyAgent&>().agent->episodeInfo();
+  throw core::InputError("agent", "", "expected a sonar.Agent (or an adapter of one)");
 }
 
 }  // namespace
@@ -503,6 +521,7 @@ PYBIND11_MODULE(_core, m) {
             } else if (py::isinstance<py::dict>(observation)) {
               core::Observation o = observationFrom(observation.cast<py::dict>(), a.steps);
               o.goal_category = a.goal;
+              checkCameraSize(a, o.depth);
               action = timedAct(a, o);
             } else {
               throw core::InputError("observation", "",

@@ -134,6 +134,8 @@ def test_bad_observations_and_names_raise_clear_errors(val_mini):
         agent.act(dict(good, depth=np.zeros((480, 640), np.uint8)))
     with pytest.raises(sonar.InputError, match=r"rgb.*480 x 640"):
         agent.act(dict(good, rgb=np.zeros((240, 320, 3), np.uint8)))
+    with pytest.raises(sonar.InputError, match=r"camera's 480 x 640 pixels, got 240 x 320"):
+        agent.act(dict(good, depth=np.full((240, 320), 2.0, np.float32)))
     with pytest.raises(sonar.InputError, match="gps"):
         agent.act(dict(good, gps=np.zeros(3)))
     with pytest.raises(sonar.InputError, match="compass"):

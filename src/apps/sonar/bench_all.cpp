@@ -35,8 +35,11 @@ nlohmann::json evalBench(const AllOptions& o, const fs::path& temp) {
   const std::string split = o.profile == "default" ? "val_mini" : "val_hard_mini";
   eval::SplitSpec spec = eval::splitSpec(split);
   if (o.quick) spec.house_seeds.resize(2);
-  eval::EpisodeDataset ds = eval::makeSplit(spec, (temp / "dataset").string(), {});
-  ds.base_dir = (temp / "dataset").string();
+  // Written and read back as `sonar eval` reads it: the file's rounding of the start poses
+  // decides the episodes, so the same split gives the same steps as `sonar eval --shard 1/11`.
+  const std::string file = (temp / "dataset" / (split + ".json.gz")).string();
+  eval::saveDataset(eval::makeSplit(spec, (temp / "dataset").string(), {}), file);
+  const eval::EpisodeDataset ds = eval::loadDataset(file);
   AgentOptions agent;
   applyDatasetDefaults(ds.info, agent);
   const AgentSetup setup = makeAgent(agent);
