@@ -35,9 +35,10 @@ list(APPEND outputs ${SONAR_PYTHON_DIR}/models/tpm.pt)
 add_custom_target(sonar_python_files ALL DEPENDS ${outputs})
 add_dependencies(sonar_python sonar_python_files)
 
-# `cmake --install build --component python --prefix DIR` (docs/python.md): the package into
-# DIR/lib/python3/dist-packages/sonar.
-install(DIRECTORY ${SONAR_PYTHON_DIR} DESTINATION lib/python3/dist-packages COMPONENT python
+# `cmake --install build --component python --prefix /usr/local` (docs/python.md): the package
+# into /usr/local/lib/python3.X/dist-packages/sonar, which Debian's python3 searches.
+set(SONAR_PYTHON_SITE lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+install(DIRECTORY ${SONAR_PYTHON_DIR} DESTINATION ${SONAR_PYTHON_SITE} COMPONENT python
         PATTERN "__pycache__" EXCLUDE)
 
 if(SONAR_BUILD_TESTS)

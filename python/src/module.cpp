@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -126,6 +127,31 @@ struct PyObservation {
 };
 
 PyObservation currentObservation(const std::shared_ptr<PySimulator>& s) { return {s, s->serial}; }
+
+/// The keys of an observation as a mapping (docs/python.md).
+const std::vector<std::string>& observationKeys() {
+  static const std::vector<std::string> keys = {"rgb",     "depth",    "semantic", "gps",
+                                                "compass", "collided", "step"};
+  return keys;
+}
+
+/// observation[key]: images as numpy copies (rgb H x W x 3 uint8, depth H x W x 1 float32 [m],
+/// semantic H x W int32 instance ids), gps as a (2,) array (forward, left) [m], compass [rad].
+py::object observationItem(const core::Observation& x, const std::string& key) {
+  if (key == "rgb") return imageArray(x.rgb, true, 3);
+  if (key == "depth") return imageArray(x.depth, true);
+  if (key == "semantic") return imageArray(x.ground_truth.object_id, false);
+  if (key == "gps") {
+    py::array_t<double> a(2);
+    a.mutable_at(0) = x.gps_m.x();
+    a.mutable_at(1) = x.gps_m.y();
+    return std::move(a);
+  }
+  if (key == "compass") return py::float_(x.compass_rad);
+  if (key == "collided") return py::bool_(x.collided);
+  if (key == "step") return py::int_(x.step);
+  throw py::key_error(key);
+}
 
 Eigen::Vector2d point2(const std::vector<double>& p, const std::string& field) {
   if (p.size() != 2) throw core::InputError(field, "", "expected (x, y) in metres");
@@ -402,35 +428,34 @@ PYBIND11_MODULE(_core, m) {
                              })
       .def("__repr__", [](const PyScene& s) { return "<sonar.Scene " + s.scene->name + ">"; });
 
-  py::class_<PyObservation>(m, "Observation")
-      .def_property_readonly(
-          "rgb", [](const PyObservation& o) { return imageArray(o.get().rgb, true, 3); })
-      .def_property_readonly("depth",
-                             [](const PyObservation& o) { return imageArray(o.get().depth, true); })
-      .def_property_readonly(
-          "semantic",
-          [](const PyObservation& o) { return imageArray(o.get().ground_truth.object_id, false); })
-      .def_property_readonly("gps",
-                             [](const PyObservation& o) {
-                               py::array_t<double> a(2);
-                               a.mutable_at(0) = o.get().gps_m.x();
-                               a.mutable_at(1) = o.get().gps_m.y();
-                               return a;
-                             })
-      .def_property_readonly("compass", [](const PyObservation& o) { return o.get().compass_rad; })
-      .def_property_readonly("collided", [](const PyObservation& o) { return o.get().collided; })
-      .def_property_readonly("step", [](const PyObservation& o) { return o.get().step; })
+  py::class_<PyObservation> observation(
+      m, "Observation",
+      "One frame: a read-only mapping (and attributes) rgb, depth, semantic, gps, compass, "
+      "collided, step, each a numpy copy or a number");
+  for (const std::string& key : observationKeys()) {
+    observation.def_property_readonly(
+        key.c_str(), [key](const PyObservation& o) { return observationItem(o.get(), key); });
+  }
+  observation
+      .def("__getitem__", [](const PyObservation& o,
+                             const std::string& key) { return observationItem(o.get(), key); })
+      .def("__contains__",
+           [](const PyObservation&, const std::string& key) {
+             const auto& keys = observationKeys();
+             return std::find(keys.begin(), keys.end(), key) != keys.end();
+           })
+      .def("__iter__", [](const PyObservation&) { return py::iter(py::cast(observationKeys())); })
+      .def("__len__", [](const PyObservation&) { return observationKeys().size(); })
+      .def("keys", [](const PyObservation&) { return observationKeys(); })
       .def(
           "to_dict",
           [](const PyObservation& o) {
             const core::Observation& x = o.get();
             py::dict d;
-            if (!x.rgb.empty()) d["rgb"] = imageArray(x.rgb, true, 3);
-            d["depth"] = imageArray(x.depth, true);
-            d["gps"] = py::make_tuple(x.gps_m.x(), x.gps_m.y());
-            d["compass"] = x.compass_rad;
-            d["collided"] = x.collided;
-            d["step"] = x.step;
+            for (const std::string& key : observationKeys()) {
+              if (key == "rgb" && x.rgb.empty()) continue;
+              d[key.c_str()] = observationItem(x, key);
+            }
             d["object_id"] = imageArray(x.ground_truth.object_id, false);
             d["object_label"] = imageArray(x.ground_truth.object_label, false);
             d["room_id"] = imageArray(x.ground_truth.room_id, false);

@@ -76,6 +76,20 @@ def test_gps_and_compass_are_in_the_episode_start_frame(val_mini):
     assert checked >= 5
 
 
+def test_an_observation_is_a_mapping_of_numpy_arrays(val_mini):
+    ds = sonar.load_dataset(str(val_mini))
+    sim = sonar.Simulator(ds.scene(3))
+    obs = sim.reset(ds[3]["start_position"], 0.5)
+    d = dict(obs)
+    assert set(d) == {"rgb", "depth", "semantic", "gps", "compass", "collided", "step"}
+    assert len(obs) == 7 and "depth" in obs and "pose" not in obs
+    np.testing.assert_array_equal(d["depth"], obs.depth)
+    np.testing.assert_array_equal(obs["semantic"], obs.to_dict()["object_id"])
+    assert d["rgb"].shape == (480, 640, 3) and d["gps"].shape == (2,)
+    with pytest.raises(KeyError):
+        obs["pose"]
+
+
 def test_a_stale_observation_refuses_to_be_read(val_mini):
     ds = sonar.load_dataset(str(val_mini))
     sim = sonar.Simulator(ds.scene(0), rgb=False)
