@@ -717,17 +717,13 @@ PYBIND11_MODULE(_core, m) {
         apps::applyRunFlags(flags, rc);
         apps::AgentOptions o = agentOptions(agent, config, disable, detector, "default", tpm,
                                             perception, perception_config);
-        // As `sonar eval`: bad agent options fail before the dataset is read, which may then
-        // fill in the detector preset and the house profile.
-        apps::AgentSetup setup = apps::makeAgent(o);
-        const eval::EpisodeDataset ds = eval::loadDataset(dataset);
-        if (apps::applyDatasetDefaults(ds.info, o)) setup = apps::makeAgent(o);
-        rc.agent_config = setup.run_config;
+        const apps::EvalSetup run = apps::setUpEval(o, dataset);
+        rc.agent_config = run.agent.run_config;
         eval::RunOutcome outcome;
         {
           py::gil_scoped_release release;
           eval::clearStopRequest();
-          outcome = eval::runEvaluation(ds, setup.factory, rc);
+          outcome = eval::runEvaluation(run.dataset, run.agent.factory, rc);
         }
         return toPython(outcome.summary);
       },

@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -11,18 +12,16 @@ import sonar
 import sonar.habitat
 
 
-def play(ds, index, agent, simulator, observe=None):
+def play(ds, index, agent, simulator):
     """Plays episode `index` as `sonar eval` does, the actions chosen in Python; returns the
     results line and the (Python, C++) act times [ms]."""
-    import time
-
     session = ds.start(index, simulator)
     agent.reset(session.goal, session.agent_seed)
     py_ms, cpp_ms = [], []
     while not session.done:
         obs = session.observation
         t0 = time.perf_counter()
-        action = agent.act(obs if observe is None else observe(obs))
+        action = agent.act(obs)
         py_ms.append(1000.0 * (time.perf_counter() - t0))
         cpp_ms.append(agent.last_act_ms)
         session.step(action)

@@ -86,6 +86,14 @@ bool applyDatasetDefaults(const nlohmann::json& info, AgentOptions& o) {
   return o.detector != before.detector || o.profile != before.profile;
 }
 
+EvalSetup setUpEval(AgentOptions& options, const std::string& dataset_path) {
+  EvalSetup s;
+  s.agent = makeAgent(options);
+  s.dataset = eval::loadDataset(dataset_path);
+  if (applyDatasetDefaults(s.dataset.info, options)) s.agent = makeAgent(options);
+  return s;
+}
+
 std::string defaultTpmCheckpoint() { return std::string(SONAR_SOURCE_DIR) + "/models/tpm/tpm.pt"; }
 
 perception::RelatednessTable relatednessForProfile(const std::string& profile) {

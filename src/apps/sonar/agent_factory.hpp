@@ -69,6 +69,16 @@ bool applyDatasetDefaults(const nlohmann::json& dataset_info, AgentOptions& opti
 /// the flag or file) and sets the agent up, reading each settings file once.
 AgentSetup makeAgent(const AgentOptions& options);
 
+/// A dataset and the agent for a run of it, set up as `sonar eval` does: bad agent options fail
+/// before the dataset is read; the dataset's `info` may then fill in the detector preset and
+/// house profile (applyDatasetDefaults), and the agent is made again with them. `options` ends
+/// with what the run used.
+struct EvalSetup {
+  eval::EpisodeDataset dataset;
+  AgentSetup agent;
+};
+EvalSetup setUpEval(AgentOptions& options, const std::string& dataset_path);
+
 /// The simulated VLM's relatedness table for houses of a generator profile: P(label | room
 /// type) from that profile's priors (default: the same table as defaultRelatedness()).
 perception::RelatednessTable relatednessForProfile(const std::string& profile);

@@ -150,11 +150,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
       AgentOptions agent = eo->agent_flags;
       agent.agent = eo->agent;
       agent.disabled = config.disabled;
-      // Bad agent flags fail before the dataset is read; the dataset may then fill in the
-      // detector preset and house profile (hard splits), which needs the agent made again.
-      AgentSetup setup = makeAgent(agent);
-      const eval::EpisodeDataset ds = eval::loadDataset(eo->dataset);
-      if (applyDatasetDefaults(ds.info, agent)) setup = makeAgent(agent);
+      const EvalSetup prepared = setUpEval(agent, eo->dataset);
+      const eval::EpisodeDataset& ds = prepared.dataset;
+      const AgentSetup& setup = prepared.agent;
       config.agent_config = setup.run_config;
       RecorderOptions recorder;
       recorder.mode = videoModeFromName(eo->video, "--video");
@@ -189,7 +187,9 @@ void addEvalCommands(CLI::App& app, Action& action) {
   auto merge_options = std::make_shared<eval::MergeOptions>();
   CLI::App* merge = app.add_subcommand(
       "merge", "Join the shard folders of one run (eval --shard K/N) into the single run's output");
-  merge->add_option("runs", merge_options->run_dirs, "Shard folders (each with run.json, episodes.jsonl)")
+  merge
+      ->add_option("runs", merge_options->run_dirs,
+                   "Shard folders (each with run.json, episodes.jsonl)")
       ->required();
   merge->add_option("--out", merge_options->out_dir, "Output folder")->required();
   merge->add_flag("--allow-partial", merge_options->allow_partial,
@@ -206,7 +206,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
                 << " episodes into " << merge_options->out_dir << "\n";
       for (const auto& s : r.missing_shards) std::cout << "missing shard " << s << "\n";
       if (!r.missing_episodes.empty())
-        std::cout << r.missing_episodes.size() << " episodes unfinished (summary: complete false)\n";
+        std::cout << r.missing_episodes.size()
+                  << " episodes unfinished (summary: complete false)\n";
       return 0;
     };
   });
