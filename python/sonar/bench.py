@@ -3,10 +3,12 @@
     python3 -m sonar.bench --sonar build/bin/sonar --dataset F [--episodes 6] [--max-steps 200]
 
 Runs the loop of ``sonar bench step`` (one render thread; each episode's agent seeded as
-``sonar eval`` seeds it) twice in this process: once through ``sonar bench step --dataset F``
-(the C++ timing), once from Python, where each ``agent.act(observation)`` is timed with
-``time.perf_counter()`` and, inside the binding, without the Python call (``last_act_ms``).
-Prints one JSON object with the medians and the overhead ratios.
+``sonar eval`` seeds it) both ways, in turns, ``--rounds`` times: through ``sonar bench step
+--dataset F`` (the C++ timing), and from Python, where each ``agent.act(observation)`` is timed
+with ``time.perf_counter()`` and, inside the binding, without the Python call
+(``last_act_ms``). Prints one JSON object with each way's best median and the ratios; the last
+ratio, Python's time over the binding's inner time on the same steps, does not depend on how
+fast the machine is at the moment.
 """
 
 import argparse
@@ -48,22 +50,32 @@ def main(argv=None):
     p.add_argument("--dataset", required=True, help="Episodes (.json.gz)")
     p.add_argument("--episodes", type=int, default=6)
     p.add_argument("--max-steps", type=int, default=200)
+    p.add_argument("--rounds", type=int, default=2)
     a = p.parse_args(argv)
-    r = subprocess.run([a.sonar, "bench", "step", "--dataset", a.dataset, "--episodes",
-                        str(a.episodes), "--max-steps", str(a.max_steps)],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        print(r.stderr.strip(), file=sys.stderr)
-        return r.returncode
-    cli = json.loads(r.stdout)
-    py_ms, cpp_ms = python_steps(a.dataset, a.episodes, a.max_steps)
+    cli_medians, py_medians, inner_medians, py_total, inner_total = [], [], [], 0.0, 0.0
+    for _ in range(max(1, a.rounds)):
+        r = subprocess.run([a.sonar, "bench", "step", "--dataset", a.dataset, "--episodes",
+                            str(a.episodes), "--max-steps", str(a.max_steps)],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            print(r.stderr.strip(), file=sys.stderr)
+            return r.returncode
+        cli_medians.append(json.loads(r.stdout)["step_ms_median"])
+        py_ms, cpp_ms = python_steps(a.dataset, a.episodes, a.max_steps)
+        py_medians.append(statistics.median(py_ms))
+        inner_medians.append(statistics.median(cpp_ms))
+        py_total += sum(py_ms)
+        inner_total += sum(cpp_ms)
     out = {
-        "steps": len(py_ms),
-        "sonar_bench_step_ms_median": cli["step_ms_median"],
-        "python_step_ms_median": statistics.median(py_ms),
-        "binding_inner_ms_median": statistics.median(cpp_ms),
-        "python_over_bench_step": statistics.median(py_ms) / cli["step_ms_median"],
-        "python_over_inner_total": sum(py_ms) / sum(cpp_ms),
+        "steps_per_round": len(py_ms),
+        "rounds": max(1, a.rounds),
+        "sonar_bench_step_ms_median": min(cli_medians),
+        "python_step_ms_median": min(py_medians),
+        "binding_inner_ms_median": min(inner_medians),
+        "python_over_bench_step": min(py_medians) / min(cli_medians),
+        "python_over_inner_total": py_total / inner_total,
+        "per_round": {"sonar_bench_step": cli_medians, "python": py_medians,
+                      "inner": inner_medians},
     }
     print(json.dumps(out, indent=2))
     return 0
