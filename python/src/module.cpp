@@ -428,15 +428,15 @@ PYBIND11_MODULE(_core, m) {
                              })
       .def("__repr__", [](const PyScene& s) { return "<sonar.Scene " + s.scene->name + ">"; });
 
-  py::class_<PyObservation> observation(
+  py::class_<PyObservation> observation_class(
       m, "Observation",
       "One frame: a read-only mapping (and attributes) rgb, depth, semantic, gps, compass, "
       "collided, step, each a numpy copy or a number");
   for (const std::string& key : observationKeys()) {
-    observation.def_property_readonly(
+    observation_class.def_property_readonly(
         key.c_str(), [key](const PyObservation& o) { return observationItem(o.get(), key); });
   }
-  observation
+  observation_class
       .def("__getitem__", [](const PyObservation& o,
                              const std::string& key) { return observationItem(o.get(), key); })
       .def("__contains__",
