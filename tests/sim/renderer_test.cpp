@@ -44,10 +44,11 @@ TEST(Renderer, IntrinsicsFollowFromHfov) {
   EXPECT_NEAR(k.vfovRad() * 180 / M_PI, 63.453, 0.001);  // 2 atan(tan(39.5°) · 3/4)
 }
 
-TEST(Renderer, BoxRoomDepthIsExactToAMillimetre) {
+// Every pixel's depth in the box room against the analytic one, at four poses.
+void expectBoxRoomDepthExact(const RendererConfig& config) {
   const double w = 6.0, h = 4.5, t = 0.1;
   const Scene room = test::boxRoom(w, h, t);
-  const Renderer renderer(room, {});
+  const Renderer renderer(room, config);
   const auto& k = renderer.intrinsics();
   for (const auto& [x, y, yaw] : std::vector<std::tuple<double, double, double>>{
            {3.0, 2.2, 0.3}, {1.0, 1.0, 2.5}, {5.2, 3.9, -2.0}, {0.6, 3.0, -0.7}}) {
@@ -67,6 +68,20 @@ TEST(Renderer, BoxRoomDepthIsExactToAMillimetre) {
       }
     }
     EXPECT_LT(worst, 1e-3) << "pose " << x << " " << y << " " << yaw;
+  }
+}
+
+TEST(Renderer, BoxRoomDepthIsExactToAMillimetre) { expectBoxRoomDepthExact({}); }
+
+// Rows are traced in packets of 16 pixels: at widths that are not a multiple of 16 the last
+// packet is part outside the image, and its pixels inside must still be traced and written.
+TEST(Renderer, ImageWidthsOffThePacketWidthAreTracedToTheLastColumn) {
+  for (const int width : {100, 24, 9}) {
+    RendererConfig config;
+    config.camera.width_px = width;
+    config.camera.height_px = 3 * width / 4;
+    SCOPED_TRACE(width);
+    expectBoxRoomDepthExact(config);
   }
 }
 

@@ -21,7 +21,28 @@ namespace sonar::sim {
 
 namespace {
 
-constexpr int kPacket = 8;  // rays per packet: 8 consecutive pixels of a row
+// Rays per packet: 16 consecutive pixels of a row (rtcIntersect16). AVX-512 traces 16 rays at
+// once; Embree also takes 16-ray packets where that is missing, at the speed of two 8-ray ones.
+// docs/performance.md has the measurements behind the width and the shape.
+constexpr int kPacket = 16;
+using RayHitPacket = RTCRayHit16;
+
+/// Embree's lane masks for a row: every lane of a full packet, and the lanes of the last
+/// packet that lie inside the image when the width is not a multiple of the packet.
+struct PacketMasks {
+  explicit PacketMasks(int width) : tail_lanes(width % kPacket == 0 ? kPacket : width % kPacket) {
+    for (int i = 0; i < kPacket; ++i) {
+      full[i] = -1;
+      tail[i] = i < tail_lanes ? -1 : 0;
+    }
+  }
+  /// The mask and the lanes inside the image of the packet starting at column col0.
+  const int* mask(int col0, int width) const { return col0 + kPacket <= width ? full : tail; }
+  int lanes(int col0, int width) const { return col0 + kPacket <= width ? kPacket : tail_lanes; }
+  alignas(64) int full[kPacket];
+  alignas(64) int tail[kPacket];
+  int tail_lanes;
+};
 
 // Procedural pattern brightness at a world point: tiles with grout, planks with seams and
 // alternating tone, a dark skirting band at the foot of walls.
@@ -98,10 +119,8 @@ Renderer::Renderer(const Scene& scene, const RendererConfig& config)
   Impl& m = *impl_;
   m.config = config;
   m.k = core::CameraIntrinsics::fromConfig(config.camera);
-  if (m.k.width % kPacket != 0) {
-    throw std::invalid_argument("renderer: image width must be a multiple of " +
-                                std::to_string(kPacket));
-  }
+  if (m.k.width < 1 || m.k.height < 1)
+    throw std::invalid_argument("renderer: the image needs at least one pixel");
   m.mesh = buildSceneMesh(scene);
   for (const auto& s : m.mesh.surfaces) {
     m.linear_albedo.emplace_back(toLinear(s.albedo.x()), toLinear(s.albedo.y()),
@@ -132,7 +151,9 @@ Renderer::Renderer(const Scene& scene, const RendererConfig& config)
   rtcReleaseGeometry(geom);
   rtcCommitScene(m.scene);
 
-  for (int c = 0; c < m.k.width; ++c)
+  // Up to the last packet's end: lanes past the image trace nothing but are given a ray.
+  const int padded = (m.k.width + kPacket - 1) / kPacket * kPacket;
+  for (int c = 0; c < padded; ++c)
     m.ray_x.push_back(static_cast<float>((c + 0.5 - m.k.cx) / m.k.fx));
   for (int r = 0; r < m.k.height; ++r)
     m.ray_y.push_back(static_cast<float>((r + 0.5 - m.k.cy) / m.k.fy));
@@ -174,7 +195,7 @@ struct CameraAxes {
 
 /// Sets the packet's fields that render() never changes between packets. Embree writes only
 /// tfar and the hit, so these stay.
-void setConstantRayFields(RTCRayHit8& rh, const Eigen::Vector3f& origin) {
+void setConstantRayFields(RayHitPacket& rh, const Eigen::Vector3f& origin) {
   for (int i = 0; i < kPacket; ++i) {
     rh.ray.org_x[i] = origin.x();
     rh.ray.org_y[i] = origin.y();
@@ -187,9 +208,9 @@ void setConstantRayFields(RTCRayHit8& rh, const Eigen::Vector3f& origin) {
   }
 }
 
-/// Sets what changes between packets: the directions of the 8 rays through pixels
-/// (col0 .. col0 + 7, the row of yd) and the fields Embree writes.
-inline void setPacketRays(RTCRayHit8& rh, const Eigen::Vector3f& forward,
+/// Sets what changes between packets: the directions of the rays through pixels
+/// col0 .. col0 + kPacket - 1 of the row of yd, and the fields Embree writes.
+inline void setPacketRays(RayHitPacket& rh, const Eigen::Vector3f& forward,
                           const Eigen::Vector3f& right, float yd, const float* ray_x) {
   for (int i = 0; i < kPacket; ++i) {
     // Forward component 1, so the hit distance t is the planar depth.
@@ -215,9 +236,8 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(32) int valid[kPacket];
-  std::fill(valid, valid + kPacket, -1);  // every packet lies inside the image
-  alignas(32) RTCRayHit8 rh;
+  const PacketMasks masks(k.width);
+  alignas(64) RayHitPacket rh;
   setConstantRayFields(rh, origin);
   const int width = k.width;
   // Raw pointers: the RGB image's byte stores may alias anything, so members read through `f`
@@ -252,8 +272,9 @@ void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int r
     const float yd = ray_y[row];
     for (int col0 = 0; col0 < width; col0 += kPacket) {
       setPacketRays(rh, forward, right, yd, ray_x.data() + col0);
-      rtcIntersect8(valid, scene, &context, &rh);
-      for (int i = 0; i < kPacket; ++i) {
+      rtcIntersect16(masks.mask(col0, width), scene, &context, &rh);
+      const int lanes = masks.lanes(col0, width);
+      for (int i = 0; i < lanes; ++i) {
         const int col = col0 + i;
         const std::size_t px = static_cast<std::size_t>(row) * width + col;
         if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
@@ -312,18 +333,18 @@ double Renderer::Impl::traceRows(const core::Pose2& pose, int row_begin, int row
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(32) int valid[kPacket];
-  std::fill(valid, valid + kPacket, -1);  // every packet lies inside the image
-  const int packets = k.width / kPacket;
-  std::vector<RTCRayHit8> row_packets(static_cast<std::size_t>(packets));
-  for (RTCRayHit8& rh : row_packets) setConstantRayFields(rh, origin);
+  const PacketMasks masks(k.width);
+  const int packets = (k.width + kPacket - 1) / kPacket;
+  std::vector<RayHitPacket> row_packets(static_cast<std::size_t>(packets));
+  for (RayHitPacket& rh : row_packets) setConstantRayFields(rh, origin);
   double seconds = 0.0;
   for (int row = row_begin; row < k.height; row += row_step) {
     const float yd = ray_y[row];
     for (int p = 0; p < packets; ++p)
       setPacketRays(row_packets[p], forward, right, yd, ray_x.data() + p * kPacket);
     const auto t0 = std::chrono::steady_clock::now();
-    for (RTCRayHit8& rh : row_packets) rtcIntersect8(valid, scene, &context, &rh);
+    for (int p = 0; p < packets; ++p)
+      rtcIntersect16(masks.mask(p * kPacket, k.width), scene, &context, &row_packets[p]);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return seconds;

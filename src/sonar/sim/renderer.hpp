@@ -30,7 +30,7 @@ struct RenderedFrame {
 /// for tools that render poses directly rather than through a Simulator.
 core::Observation observationFromFrame(const RenderedFrame& frame, int step);
 
-/// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 8-ray packets along image
+/// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 16-ray packets along image
 /// rows).
 ///
 /// The camera sits at camera.height_m above the floor at a planar pose and looks along the
