@@ -1,5 +1,6 @@
 #include "sonar/eval/comparison.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -103,6 +104,27 @@ TEST(Comparison, IdenticalRunsDifferByNothing) {
   EXPECT_DOUBLE_EQ(c["delta_spl"]["ci"][1].get<double>(), 0.0);
   EXPECT_EQ(c["only_a_succeeds"]["episodes"], 0);
   EXPECT_DOUBLE_EQ(c["max_success_lead_with_shared_failures"].get<double>(), 0.0);
+  EXPECT_EQ(c["changed_episodes"]["episodes"], 0);
+  EXPECT_NE(comparisonMarkdown(c).find("Changed episodes (any field of the result differs): 0."),
+            std::string::npos);
+}
+
+// An episode whose outcome is the same but one of its numbers is not (an agent statistic in
+// the last bit, another path length) counts as changed; SR and SPL do not see it.
+TEST(Comparison, CountsEpisodesThatChangedInAnyField) {
+  const TwoRuns runs;
+  std::vector<EpisodeResult> changed = runs.b;
+  changed[1].agent_info["sci_mean"] = std::nextafter(0.25, 1.0);  // e4
+  changed[3].path_length_m += 1e-12;                               // e2
+  const auto c = compareRuns(runs.b, changed, "B", "B2");
+  EXPECT_DOUBLE_EQ(c["delta_success"]["mean"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(c["delta_spl"]["mean"].get<double>(), 0.0);
+  EXPECT_EQ(c["changed_episodes"]["episodes"], 2);
+  EXPECT_EQ(c["changed_episodes"]["ids"], nlohmann::json({"e2", "e4"}));  // in id order
+  const std::string md = comparisonMarkdown(c);
+  EXPECT_NE(md.find("Changed episodes (any field of the result differs): 2: e2 e4."),
+            std::string::npos)
+      << md;
 }
 
 TEST(Comparison, RunsWithNoEpisodeInCommonAreAnError) {

@@ -133,10 +133,12 @@ nlohmann::json compareRuns(const std::vector<EpisodeResult>& a, const std::vecto
   std::vector<const EpisodeResult*> runs_a, runs_b;
   std::map<std::string, int> a_only_b_reasons, b_only_a_reasons, both_fail;
   std::vector<std::string> a_only_ids, b_only_ids;
+  std::vector<std::string> changed_ids;  // any field of the result differs, to the bit
   int both_fail_count = 0, b_failures = 0;
   for (const Pair& p : pairs) {
     runs_a.push_back(p.a);
     runs_b.push_back(p.b);
+    if (resultToJson(*p.a) != resultToJson(*p.b)) changed_ids.push_back(p.a->episode_id);
     const bool sa = p.a->scores.success, sb = p.b->scores.success;
     b_failures += sb ? 0 : 1;
     if (sa && !sb) {
@@ -166,6 +168,7 @@ nlohmann::json compareRuns(const std::vector<EpisodeResult>& a, const std::vecto
                             {"a_failure_reasons", b_only_a_reasons},
                             {"ids", b_only_ids}};
   out["both_fail"] = {{"episodes", both_fail_count}, {"reasons_a_b", both_fail}};
+  out["changed_episodes"] = {{"episodes", changed_ids.size()}, {"ids", changed_ids}};
   // If a solved every episode except those both fail now, it would lead b by this much in SR.
   out["max_success_lead_with_shared_failures"] = (b_failures - both_fail_count) / n;
 
@@ -204,6 +207,20 @@ nlohmann::json compareRuns(const std::vector<EpisodeResult>& a, const std::vecto
   return out;
 }
 
+namespace {
+
+/// Up to ten episode ids after a colon, and how many more.
+std::string changedList(const nlohmann::json& ids) {
+  if (ids.empty()) return "";
+  std::string text = ":";
+  const std::size_t shown = std::min<std::size_t>(ids.size(), 10);
+  for (std::size_t i = 0; i < shown; ++i) text += " " + ids[i].get<std::string>();
+  if (ids.size() > shown) text += " and " + std::to_string(ids.size() - shown) + " more";
+  return text;
+}
+
+}  // namespace
+
 std::string comparisonMarkdown(const nlohmann::json& c) {
   std::ostringstream md;
   const auto& sa = c["a_summary"];
@@ -214,6 +231,9 @@ std::string comparisonMarkdown(const nlohmann::json& c) {
      << " only in a, " << c["only_in_b"].get<int>()
      << " only in b, left out). Rates in %; 95 % intervals: Wilson for SR, normal for SPL and "
         "for the paired differences a − b.\n\n"
+     << "Changed episodes (any field of the result differs): "
+     << c["changed_episodes"]["episodes"].get<int>() << changedList(c["changed_episodes"]["ids"])
+     << ".\n\n"
      << "| run | SR | SR 95 % | SPL | SPL 95 % | failure reasons |\n|---|---|---|---|---|---|\n";
   for (const auto& [name, s] : {std::pair{"a", &sa}, std::pair{"b", &sb}}) {
     md << "| " << name << " | " << percentText((*s)["success"].get<double>()) << " | "
