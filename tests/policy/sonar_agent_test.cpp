@@ -119,7 +119,7 @@ TEST(SonarAgent, ApproachesALockOnTheNarrowPassageMapWhenTheUsualOneCannotGetNea
   EXPECT_GE(r.without_info["lock_rejections"].value("no reachable point near the lock", 0), 1);
   EXPECT_GT(r.without.view_point_distance_m, 0.1);
   EXPECT_EQ(r.with_info["narrow_lock_approaches"].get<int>(), 1);
-  EXPECT_LT(r.with_info["narrow_passage_step"].get<int>(), 0);  // not for the episode
+  EXPECT_LT(r.with_info["narrow_passage_step"].get<int>(), 0);     // not for the episode
   EXPECT_EQ(r.with_info["phase_steps"]["recover"].get<int>(), 1);  // the lock's switch
   EXPECT_TRUE(r.with.stopped);
   EXPECT_LE(r.with.view_point_distance_m, 0.1);
@@ -170,6 +170,49 @@ TEST(SonarAgent, AnIntervalReChoiceCanKeepTheWeightsItsGoalWasChosenWith) {
     if (c.used == c.previous && c.used != c.frame) ++inherited;
   }
   EXPECT_GE(inherited, 1);
+}
+
+/// Frontier choices made at the re-choice interval that kept the previous goal (the chosen
+/// cell within blacklist_radius_m of the previous choice's), and all choices at the interval.
+std::pair<int, int> intervalChoicesKept(const SonarAgentConfig& config, int steps) {
+  // A 30 m x 12 m living room with no bed: the agent explores the whole run, and frontiers at
+  // both ends compete.
+  sim::Scene room = sim::test::boxRoom(30.0, 12.0);
+  room.rooms[0].type = sim::RoomType::kLivingRoom;
+  room.objects.push_back(sim::test::boxObject(1, "sofa", {2.0, 1.0, 0.4}, {1.8, 0.8, 0.8}));
+  room.objects.push_back(sim::test::boxObject(4, "cabinet", {7.0, 5.0, 1.0}, {2.0, 0.5, 2.0}));
+  room.objects.push_back(sim::test::boxObject(5, "cabinet", {15.0, 8.0, 1.0}, {0.5, 4.0, 2.0}));
+  room.objects.push_back(sim::test::boxObject(6, "table", {22.0, 4.0, 0.35}, {1.0, 0.6, 0.7}));
+  auto agent = makeAgent(config);
+  core::Pose2 start;
+  start.position_m = {3.5, 2.0};
+  int kept = 0, at_interval = 0, previous_step = -1;
+  Eigen::Vector2d previous_goal = Eigen::Vector2d::Zero();
+  run(*agent, room, start, "bed", steps, 3, [&](int step) {
+    const FrontierChoice& c = agent->lastChoice();
+    if (c.step != step) return;
+    const Eigen::Vector2d goal = *agent->lastStep().goal_m;
+    if (previous_step >= 0 && step - previous_step == config.rechoose_interval_steps) {
+      ++at_interval;
+      kept += (goal - previous_goal).norm() <= config.blacklist_radius_m ? 1 : 0;
+    }
+    previous_step = step;
+    previous_goal = goal;
+  });
+  return {kept, at_interval};
+}
+
+TEST(SonarAgent, TheReChoiceMarginKeepsTheCurrentGoalAtTheInterval) {
+  const auto [kept_plain, plain] = intervalChoicesKept({}, 200);
+  SonarAgentConfig sticky;
+  sticky.rechoose_margin = 1e6;  // nothing outscores the current goal's cells by this
+  const auto [kept_sticky, sticky_choices] = intervalChoicesKept(sticky, 200);
+  ASSERT_GE(plain, 2);
+  ASSERT_GE(sticky_choices, 2);
+  EXPECT_LT(kept_plain, plain);  // the plain arg max moves the goal at some interval
+  // With the margin the goal moves at an interval only where it is done at the same step
+  // (reached or stale) or its cells are no longer candidates; it is kept more often.
+  EXPECT_GT(kept_sticky, kept_plain);
 }
 
 TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {

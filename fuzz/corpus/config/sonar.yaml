@@ -55,6 +55,7 @@ no_frontier_patience_steps: 12
 no_progress_steps: 30
 rechoose_interval_steps: 20
 rechoose_keeps_weights: false
+rechoose_margin: 0.0
 reject_radius_m: 0.75
 still_frontier_m: 0.3
 stop_distance_m: 0.8

@@ -19,6 +19,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"initial_spin_turns", &c.initial_spin_turns},
       {"rechoose_interval_steps", &c.rechoose_interval_steps},
       {"rechoose_keeps_weights", &c.rechoose_keeps_weights},
+      {"rechoose_margin", &c.rechoose_margin},
       {"goal_reached_m", &c.goal_reached_m},
       {"still_frontier_m", &c.still_frontier_m},
       {"waypoint_distance_m", &c.waypoint_distance_m},
@@ -81,6 +82,8 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   nlohmann::json out = settingsJson(params(copy));
   out["components_disabled"] = policy::disabledNames(config.components);
   out["exploration"] = config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
+  // Recorded only off the default, so runs from before it existed resume unchanged.
+  if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
   // Recorded only off the default, so runs from before the fbe baseline resume unchanged.
   if (config.targeting == policy::Targeting::kFirstDetection) {
     out["targeting"] = "first_detection";

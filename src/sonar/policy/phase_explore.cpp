@@ -29,7 +29,7 @@ bool SonarAgent::goalIsStale() const {
 }
 
 bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
-                                const DarWeights& weights) {
+                                const DarWeights& weights, const Eigen::Vector2d* incumbent) {
   const auto& maps = builder_.maps();
   const core::GridGeometry& g = maps.geometry;
   std::vector<core::CellIndex> candidates;
@@ -70,9 +70,15 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
     last_choice_.weights = weights;
     last_choice_.sci = trace_.map.sci;
     last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights, cost);
-    // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path.
+    // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path. The
+    // current goal's cells carry the re-choice margin.
+    const auto score = [&](int i) {
+      const bool held = incumbent != nullptr && (g.position(candidates[i]) - *incumbent).norm() <=
+                                                    config_.blacklist_radius_m;
+      return last_choice_.scores[i].dar + (held ? config_.rechoose_margin : 0.0);
+    };
     for (int i = 1; i < static_cast<int>(candidates.size()); ++i) {
-      const double a = last_choice_.scores[i].dar, b = last_choice_.scores[best].dar;
+      const double a = score(i), b = score(best);
       if (a > b + 1e-9 || (std::abs(a - b) <= 1e-9 && cost[i] < cost[best])) best = i;
     }
     last_choice_.predicted_m = std::move(predicted);
@@ -104,6 +110,7 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
   auto t0 = Clock::now();
   bool rechoose = !goal.has_value();
   DarWeights weights = trace_.weights;
+  std::optional<Eigen::Vector2d> incumbent;  // the goal an interval re-choice may keep
   if (goal) {
     const core::CellIndex gc = nav_.cell(goal->position_m);
     const float d = nav_.grid.geometry.contains(gc) ? ctx.reach[nav_.grid.geometry.linear(gc)]
@@ -122,12 +129,15 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
                       goalIsStale();
     rechoose = done || step_ - goal->chosen_step >= config_.rechoose_interval_steps;
     if (!done && config_.rechoose_keeps_weights) weights = goal->weights;
+    if (rechoose && !done && config_.rechoose_margin != 0.0) incumbent = goal->position_m;
   }
   trace_.planning_ms += msSince(t0);
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (rechoose && !chooseFrontier(pose, ctx.reach, weights)) break;
+    if (rechoose && !chooseFrontier(pose, ctx.reach, weights, incumbent ? &*incumbent : nullptr))
+      break;
     rechoose = true;
     weights = trace_.weights;  // a goal that cannot be planned to is replaced from this frame
+    incumbent.reset();
     trace_.goal_m = goal->position_m;
     bool failed = false;
     t0 = Clock::now();

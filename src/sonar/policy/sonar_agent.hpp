@@ -69,6 +69,11 @@ struct SonarAgentConfig {
   /// SCI of that frame), so that it follows the maps and the prediction, not the SCI of
   /// whatever the agent faces at the moment; false: this frame's SCI, like every other choice.
   bool rechoose_keeps_weights = false;
+  /// At an interval re-choice the current goal's frontier cells (those within
+  /// blacklist_radius_m of it) have this added to their DAR score, so another frontier replaces
+  /// it only when it scores more than this much higher: against a "shuttle" between two
+  /// frontiers whose scores take turns. 0: the plain arg max. Not in the paper.
+  double rechoose_margin = 0.0;
   double goal_reached_m = 0.5;          ///< An exploration goal this close is reached.
   double still_frontier_m = 0.3;        ///< A goal with no frontier cell this close is stale.
   double waypoint_distance_m = 1.0;     ///< Paper §3.5: the local target 1 m along the path.
@@ -232,8 +237,9 @@ class SonarAgent : public Agent {
   // Exploration (phase_explore.cpp).
   /// The action toward a frontier goal, or nullopt when no frontier can be reached.
   std::optional<core::Action> explore(const StepContext& ctx);
+  /// `incumbent`: the current goal at an interval re-choice (rechoose_margin), else null.
   bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
-                      const DarWeights& weights);
+                      const DarWeights& weights, const Eigen::Vector2d* incumbent = nullptr);
   bool goalIsStale() const;
 
   // Recovery on the narrow-passage map (phase_recover.cpp).
