@@ -831,6 +831,17 @@ TEST(Cli, ProcthorImportRejectsMalformedHousesWithOneLine) {
   EXPECT_NE(r3.err.find("warning: " + dir + "/unknown.json: objects[1].assetId"), std::string::npos)
       << r3.err;
   EXPECT_TRUE(fs::exists(out));
+  // A coordinate far off (found by the procthor fuzzer: 3.4e24 m made the navigation grid's
+  // cell count overflow an int) is refused by name.
+  auto far = good;
+  far["rooms"][0]["floorPolygon"][1]["z"] = 3.4e24;
+  fs::remove(out);
+  const CliRun r4 = run("scene import-procthor " + write("far.json", far) + " --out " + out);
+  EXPECT_EQ(r4.status, 2);
+  EXPECT_EQ(r4.err, "sonar: " + dir +
+                        "/far.json: rooms[0].floorPolygon[1].z: expected a coordinate within 200 m "
+                        "of the origin\n");
+  EXPECT_FALSE(fs::exists(out));
 
   // A split file (gzipped JSON lines): --index picks a house, --all imports the good ones.
   const std::string split = dir + "/train.jsonl.gz";

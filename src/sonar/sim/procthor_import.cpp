@@ -92,13 +92,29 @@ RoomType roomType(const JsonReader& r) {
   return it->second;
 }
 
+/// A house fits in this many metres of the origin on every axis (ProcTHOR houses span tens of
+/// metres). Farther coordinates are refused: the grids laid over the house would not fit in
+/// memory, nor their cell counts in an int.
+constexpr double kMaxCoordinateM = 200.0;
+
+/// One coordinate of a point, in [-kMaxCoordinateM, kMaxCoordinateM].
+double coordinate(const JsonReader& r) {
+  const double v = r.number();
+  if (std::abs(v) > kMaxCoordinateM)
+    r.fail("expected a coordinate within " + std::to_string(static_cast<int>(kMaxCoordinateM)) +
+           " m of the origin");
+  return v;
+}
+
 /// ProcTHOR point {x, y, z} (y up).
 Eigen::Vector3d point3(const JsonReader& r) {
-  return {r.field("x").number(), r.field("y").number(), r.field("z").number()};
+  return {coordinate(r.field("x")), coordinate(r.field("y")), coordinate(r.field("z"))};
 }
 
 /// Floor position of a ProcTHOR point: (x, z), with our y = ProcTHOR z.
-Vec2 floorPoint(const JsonReader& r) { return {r.field("x").number(), r.field("z").number()}; }
+Vec2 floorPoint(const JsonReader& r) {
+  return {coordinate(r.field("x")), coordinate(r.field("z"))};
+}
 
 /// Positions are kept to 0.1 mm, which keeps scene files short and shared edges exact.
 double tidy(double v) { return std::round(v * 1e4) * 1e-4; }
