@@ -34,6 +34,8 @@ void walk(const YAML::Node& node, const std::string& prefix, const std::string& 
           const std::vector<Setting>& settings) {
   if (!node.IsMap()) throw core::InputError(file, prefix, "expected a map of settings");
   for (const auto& kv : node) {
+    // A key that is a map or a list (fuzzer: config) names no setting.
+    if (!kv.first.IsScalar()) throw core::InputError(file, prefix, "expected a setting name");
     const std::string key =
         prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
     const auto it = std::find_if(settings.begin(), settings.end(),
