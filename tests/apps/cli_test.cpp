@@ -75,7 +75,7 @@ TEST(Cli, MalformedSceneIsRejectedNamingFileAndField) {
     const CliRun r = run(std::string(cmd) + bad +
                          (std::string(cmd) == "scene topdown " ? " --out " + dir + "/t.png" : ""));
     EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_EQ(r.err, "sonar: " + bad + ": objects[3].size: expected 3 positive numbers\n") << cmd;
+    EXPECT_EQ(r.err, "sonar: " + bad + ": objects[3].size: expected 3 positive numbers of at most 400 m\n") << cmd;
   }
   EXPECT_FALSE(fs::exists(dir + "/t.png"));  // nothing half-written
 }

@@ -13,8 +13,8 @@ using sonar::test::errorOf;
 TEST(JsonReader, ErrorsNameFileAndField) {
   const auto j = nlohmann::json::parse(R"({"objects": [{}, {}, {}, {"size": [1, -2, 3]}]})");
   const JsonReader r(j, "house.json");
-  EXPECT_EQ(errorOf([&] { r.field("objects").at(3).field("size").positiveVec3(); }),
-            "house.json: objects[3].size: expected 3 positive numbers");
+  EXPECT_EQ(errorOf([&] { r.field("objects").at(3).field("size").lengths3(); }),
+            "house.json: objects[3].size: expected 3 positive numbers of at most 400 m");
   EXPECT_EQ(errorOf([&] { r.field("rooms"); }), "house.json: rooms: missing field");
   EXPECT_EQ(errorOf([&] { r.field("objects").at(0).field("id"); }),
             "house.json: objects[0].id: missing field");
@@ -26,8 +26,29 @@ TEST(JsonReader, TypeChecks) {
   const JsonReader r(j, "f.json");
   EXPECT_EQ(errorOf([&] { r.field("a").number(); }), "f.json: a: expected a number");
   EXPECT_EQ(errorOf([&] { r.field("b").integer(); }), "f.json: b: expected an integer");
-  EXPECT_EQ(errorOf([&] { r.field("c").vec3(); }), "f.json: c: expected 3 numbers");
+  EXPECT_EQ(errorOf([&] { r.field("c").point3(); }),
+            "f.json: c: expected 3 numbers within 200 m of the origin");
   EXPECT_DOUBLE_EQ(r.field("b").positiveNumber(), 1.5);
+}
+
+// Found by the procthor fuzzer: a room vertex at 3.4e24 m overflowed the navigation grid's int
+// cell count. Points and sizes of a house are bounded where they are read.
+TEST(JsonReader, PointsAndLengthsAreBounded) {
+  const auto j = nlohmann::json::parse(
+      R"({"near": [-200, 199.5, 0], "far": [0, 3.4e24], "z": 200.5, "big": [1, 401, 1],
+          "wide": 400, "flat": [1, 0, 1]})");
+  const JsonReader r(j, "f.json");
+  EXPECT_EQ(r.field("near").point3(), Eigen::Vector3d(-200, 199.5, 0));
+  EXPECT_EQ(errorOf([&] { r.field("far").point2(); }),
+            "f.json: far: expected 2 numbers within 200 m of the origin");
+  EXPECT_EQ(errorOf([&] { r.field("z").coordinate(); }),
+            "f.json: z: expected a coordinate within 200 m of the origin");
+  EXPECT_EQ(errorOf([&] { r.field("big").lengths3(); }),
+            "f.json: big: expected 3 positive numbers of at most 400 m");
+  EXPECT_EQ(errorOf([&] { r.field("flat").lengths3(); }),
+            "f.json: flat: expected 3 positive numbers of at most 400 m");
+  EXPECT_EQ(r.field("wide").length(), 400.0);
+  EXPECT_EQ(errorOf([&] { r.field("near").length(); }), "f.json: near: expected a positive number");
 }
 
 TEST(JsonReader, ReadFileReportsSyntaxErrors) {

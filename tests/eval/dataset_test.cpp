@@ -119,7 +119,7 @@ TEST_F(SmallSplit, TruncatedOrMalformedFilesAreRejected) {
   const std::string bad = *dir_ + "/bad.json.gz";
   std::ofstream(bad, std::ios::binary) << core::gzipCompress(j.dump());
   EXPECT_EQ(test::errorOf([&] { loadDataset(bad); }),
-            bad + ": episodes[4].start_position: expected 3 numbers");
+            bad + ": episodes[4].start_position: expected 3 numbers within 200 m of the origin");
   j = nlohmann::json::parse(core::gzipDecompress(bytes, "x"));
   j["episodes"][0]["object_category"] = "unicorn";
   std::ofstream(bad, std::ios::binary) << core::gzipCompress(j.dump());

@@ -40,11 +40,11 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
   EXPECT_EQ(with([](auto& c) {
               c["objects"][3]["size"] = {0.5, -1.0, 0.3};
             }),
-            "house.json: objects[3].size: expected 3 positive numbers");
+            "house.json: objects[3].size: expected 3 positive numbers of at most 400 m");
   EXPECT_EQ(with([](auto& c) {
               c["objects"][3]["size"] = {0.5, 1.0};
             }),
-            "house.json: objects[3].size: expected 3 positive numbers");
+            "house.json: objects[3].size: expected 3 positive numbers of at most 400 m");
   EXPECT_EQ(with([](auto& c) { c["rooms"][0]["type"] = "ballroom"; }),
             "house.json: rooms[0].type: unknown room type 'ballroom'");
   EXPECT_EQ(with([](auto& c) { c["objects"][1].erase("category"); }),
@@ -53,6 +53,16 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
             "house.json: objects[2].category: unknown category 'unicorn'");
   EXPECT_EQ(with([](auto& c) { c["walls"][0]["thickness"] = 0; }),
             "house.json: walls[0].thickness: expected a positive number");
+  // Far points would overflow the navigation grid's cell count (the procthor fuzzer's finding,
+  // here in our own format).
+  EXPECT_EQ(with([](auto& c) { c["rooms"][0]["polygon"][1] = {1e25, 0.0}; }),
+            "house.json: rooms[0].polygon[1]: expected 2 numbers within 200 m of the origin");
+  EXPECT_EQ(with([](auto& c) { c["walls"][0]["end"] = {0.0, -250.0}; }),
+            "house.json: walls[0].end: expected 2 numbers within 200 m of the origin");
+  EXPECT_EQ(with([](auto& c) { c["walls"][0]["height"] = 1e30; }),
+            "house.json: walls[0].height: expected a length of at most 400 m");
+  EXPECT_EQ(with([](auto& c) { c["objects"][2]["position"][2] = -3e8; }),
+            "house.json: objects[2].position: expected 3 numbers within 200 m of the origin");
   EXPECT_EQ(with([](auto& c) { c["format_version"] = 7; }),
             "house.json: format_version: unsupported version (this build reads 1)");
   EXPECT_EQ(with([](auto& c) { c["colour"] = 1; }), "house.json: colour: unknown field");

@@ -81,29 +81,55 @@ std::string JsonReader::string() const {
 }
 
 namespace {
-bool isFiniteNumberArray(const nlohmann::json& v, std::size_t n, bool positive) {
+constexpr double kMaxLengthM = 2.0 * kMaxCoordinateM;
+
+/// An array of n finite numbers in [lo, hi] (lo excluded when lo_open).
+bool isNumberArrayIn(const nlohmann::json& v, std::size_t n, double lo, double hi, bool lo_open) {
   if (!v.is_array() || v.size() != n) return false;
   for (const auto& e : v) {
     if (!e.is_number()) return false;
     const double x = e.get<double>();
-    if (!std::isfinite(x) || (positive && !(x > 0.0))) return false;
+    if (!std::isfinite(x) || x < lo || x > hi || (lo_open && x == lo)) return false;
   }
   return true;
 }
+
+std::string metres(double v) { return std::to_string(static_cast<int>(v)) + " m"; }
 }  // namespace
 
 Eigen::Vector2d JsonReader::vec2() const {
-  if (!isFiniteNumberArray(*value_, 2, false)) fail("expected 2 numbers");
+  if (!isNumberArrayIn(*value_, 2, -HUGE_VAL, HUGE_VAL, false)) fail("expected 2 numbers");
   return {(*value_)[0].get<double>(), (*value_)[1].get<double>()};
 }
 
-Eigen::Vector3d JsonReader::vec3() const {
-  if (!isFiniteNumberArray(*value_, 3, false)) fail("expected 3 numbers");
+double JsonReader::coordinate() const {
+  const double v = number();
+  if (std::abs(v) > kMaxCoordinateM)
+    fail("expected a coordinate within " + metres(kMaxCoordinateM) + " of the origin");
+  return v;
+}
+
+Eigen::Vector2d JsonReader::point2() const {
+  if (!isNumberArrayIn(*value_, 2, -kMaxCoordinateM, kMaxCoordinateM, false))
+    fail("expected 2 numbers within " + metres(kMaxCoordinateM) + " of the origin");
+  return {(*value_)[0].get<double>(), (*value_)[1].get<double>()};
+}
+
+Eigen::Vector3d JsonReader::point3() const {
+  if (!isNumberArrayIn(*value_, 3, -kMaxCoordinateM, kMaxCoordinateM, false))
+    fail("expected 3 numbers within " + metres(kMaxCoordinateM) + " of the origin");
   return {(*value_)[0].get<double>(), (*value_)[1].get<double>(), (*value_)[2].get<double>()};
 }
 
-Eigen::Vector3d JsonReader::positiveVec3() const {
-  if (!isFiniteNumberArray(*value_, 3, true)) fail("expected 3 positive numbers");
+double JsonReader::length() const {
+  const double v = positiveNumber();
+  if (v > kMaxLengthM) fail("expected a length of at most " + metres(kMaxLengthM));
+  return v;
+}
+
+Eigen::Vector3d JsonReader::lengths3() const {
+  if (!isNumberArrayIn(*value_, 3, 0.0, kMaxLengthM, true))
+    fail("expected 3 positive numbers of at most " + metres(kMaxLengthM));
   return {(*value_)[0].get<double>(), (*value_)[1].get<double>(), (*value_)[2].get<double>()};
 }
 

@@ -9,6 +9,11 @@
 
 namespace sonar::core {
 
+/// Points read from files lie within this many metres of the origin on every axis, and lengths
+/// are at most twice that. Houses span tens of metres (MP3D's and ProcTHOR's too); the bound keeps
+/// the grids laid over a house in memory and their cell indices in an int.
+inline constexpr double kMaxCoordinateM = 200.0;
+
 /// Read-only view of one JSON value that knows where it sits ("objects[3].size") and
 /// in which file, so every validation failure throws an InputError naming both:
 /// "house.json: objects[3].size: expected 3 positive numbers".
@@ -31,8 +36,14 @@ class JsonReader {
   int integer() const;
   std::string string() const;
   Eigen::Vector2d vec2() const;
-  Eigen::Vector3d vec3() const;
-  Eigen::Vector3d positiveVec3() const;
+  /// One coordinate of a point of the world: a number within kMaxCoordinateM of 0.
+  double coordinate() const;
+  /// A point of the world: 2 or 3 numbers, each within kMaxCoordinateM of 0.
+  Eigen::Vector2d point2() const;
+  Eigen::Vector3d point3() const;
+  /// A size: a positive number, or 3, each at most 2 kMaxCoordinateM.
+  double length() const;
+  Eigen::Vector3d lengths3() const;
 
   /// Rejects keys of an object that are not in `allowed`.
   void rejectUnknownKeys(std::initializer_list<const char*> allowed) const;

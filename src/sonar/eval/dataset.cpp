@@ -106,11 +106,11 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
           !core::isGoalCategory(*core::labelId(goal.object_category))) {
         g.field("object_category").fail("not a goal category");
       }
-      goal.position = fromHabitatPosition(g.field("position").vec3());
+      goal.position = fromHabitatPosition(g.field("position").point3());
       const auto vps = g.field("view_points");
       for (std::size_t k = 0, m = vps.arraySize(1); k < m; ++k) {
         const Eigen::Vector3d p =
-            fromHabitatPosition(vps.at(k).field("agent_state").field("position").vec3());
+            fromHabitatPosition(vps.at(k).field("agent_state").field("position").point3());
         goal.view_points.emplace_back(p.x(), p.y());
       }
       objects.push_back(std::move(goal));
@@ -129,7 +129,7 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
     const auto label = core::labelId(ep.object_category);
     if (!label || !core::isGoalCategory(*label))
       e.field("object_category").fail("not a goal category");
-    const Eigen::Vector3d start = fromHabitatPosition(e.field("start_position").vec3());
+    const Eigen::Vector3d start = fromHabitatPosition(e.field("start_position").point3());
     ep.start_position = {start.x(), start.y()};
     const auto rot = e.field("start_rotation");
     if (rot.arraySize() != 4) rot.fail("expected 4 numbers (x, y, z, w)");

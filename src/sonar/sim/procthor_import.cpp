@@ -92,28 +92,14 @@ RoomType roomType(const JsonReader& r) {
   return it->second;
 }
 
-/// A house fits in this many metres of the origin on every axis (ProcTHOR houses span tens of
-/// metres). Farther coordinates are refused: the grids laid over the house would not fit in
-/// memory, nor their cell counts in an int.
-constexpr double kMaxCoordinateM = 200.0;
-
-/// One coordinate of a point, in [-kMaxCoordinateM, kMaxCoordinateM].
-double coordinate(const JsonReader& r) {
-  const double v = r.number();
-  if (std::abs(v) > kMaxCoordinateM)
-    r.fail("expected a coordinate within " + std::to_string(static_cast<int>(kMaxCoordinateM)) +
-           " m of the origin");
-  return v;
-}
-
 /// ProcTHOR point {x, y, z} (y up).
 Eigen::Vector3d point3(const JsonReader& r) {
-  return {coordinate(r.field("x")), coordinate(r.field("y")), coordinate(r.field("z"))};
+  return {r.field("x").coordinate(), r.field("y").coordinate(), r.field("z").coordinate()};
 }
 
 /// Floor position of a ProcTHOR point: (x, z), with our y = ProcTHOR z.
 Vec2 floorPoint(const JsonReader& r) {
-  return {coordinate(r.field("x")), coordinate(r.field("z"))};
+  return {r.field("x").coordinate(), r.field("z").coordinate()};
 }
 
 /// Positions are kept to 0.1 mm, which keeps scene files short and shared edges exact.

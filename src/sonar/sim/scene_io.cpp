@@ -33,7 +33,7 @@ Room readRoom(const JsonReader& r) {
   room.type = *type;
   const auto poly = r.field("polygon");
   const std::size_t n = poly.arraySize(3);
-  for (std::size_t i = 0; i < n; ++i) room.polygon.push_back(poly.at(i).vec2());
+  for (std::size_t i = 0; i < n; ++i) room.polygon.push_back(poly.at(i).point2());
   const double area = core::polygonArea(room.polygon);
   if (!(area > 1e-4)) poly.fail("expected a counter-clockwise polygon with positive area");
   return room;
@@ -43,11 +43,11 @@ Wall readWall(const JsonReader& r, const std::set<int>& room_ids) {
   r.rejectUnknownKeys({"id", "start", "end", "thickness", "height", "rooms", "openings"});
   Wall wall;
   wall.id = r.field("id").integer();
-  wall.start = r.field("start").vec2();
-  wall.end = r.field("end").vec2();
+  wall.start = r.field("start").point2();
+  wall.end = r.field("end").point2();
   if (!((wall.end - wall.start).norm() > 1e-6)) r.field("end").fail("expected end != start");
-  wall.thickness = r.field("thickness").positiveNumber();
-  wall.height = r.field("height").positiveNumber();
+  wall.thickness = r.field("thickness").length();
+  wall.height = r.field("height").length();
   const auto rooms = r.field("rooms");
   if (rooms.arraySize() != 2) rooms.fail("expected 2 room ids (-1 for outside)");
   for (std::size_t k = 0; k < 2; ++k) {
@@ -99,17 +99,17 @@ SceneObject readObject(const JsonReader& r, const std::set<int>& room_ids) {
   const auto room = r.field("room_id");
   object.room_id = room.integer();
   if (room_ids.count(object.room_id) == 0) room.fail("unknown room id");
-  object.position = r.field("position").vec3();
+  object.position = r.field("position").point3();
   object.yaw_rad = r.field("yaw_rad").number();
-  object.size = r.field("size").positiveVec3();
+  object.size = r.field("size").lengths3();
   const auto parts = r.field("parts");
   const std::size_t n = parts.arraySize(1);
   for (std::size_t i = 0; i < n; ++i) {
     const auto p = parts.at(i);
     p.rejectUnknownKeys({"center", "size"});
     ObjectPart part;
-    part.center = p.field("center").vec3();
-    part.size = p.field("size").positiveVec3();
+    part.center = p.field("center").point3();
+    part.size = p.field("size").lengths3();
     // Parts must lie inside the envelope (1 mm tolerance for rounding).
     const Eigen::Vector3d lo = part.center - 0.5 * part.size;
     const Eigen::Vector3d hi = part.center + 0.5 * part.size;
