@@ -21,7 +21,7 @@ sonar_test(sim_test
   SOURCES sim/scene_io_test.cpp sim/geodesic_test.cpp sim/navigability_test.cpp
           sim/house_generator_test.cpp sim/view_points_test.cpp sim/house_priors_test.cpp
           sim/renderer_test.cpp sim/agent_body_test.cpp sim/simulator_test.cpp
-          sim/procthor_import_test.cpp
+          sim/procthor_import_test.cpp sim/floors_test.cpp
   LIBS sonar::sim)
 
 sonar_test(cli_test

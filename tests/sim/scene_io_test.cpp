@@ -64,7 +64,7 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
   EXPECT_EQ(with([](auto& c) { c["objects"][2]["position"][2] = -3e8; }),
             "house.json: objects[2].position: expected 3 numbers within 200 m of the origin");
   EXPECT_EQ(with([](auto& c) { c["format_version"] = 7; }),
-            "house.json: format_version: unsupported version (this build reads 1)");
+            "house.json: format_version: unsupported version (this build reads 1 and 2)");
   EXPECT_EQ(with([](auto& c) { c["colour"] = 1; }), "house.json: colour: unknown field");
   EXPECT_EQ(with([](auto& c) { c["objects"][0]["room_id"] = 999; }),
             "house.json: objects[0].room_id: unknown room id");

@@ -61,6 +61,44 @@ inline Scene lRoom(double thickness = 0.1) {
   return s;
 }
 
+/// Two storeys 3 m apart, each one room [0, 8] x [0, 4] with walls 2.7 m high, joined by a
+/// straight flight 1.2 m wide along y = 1 from (2, 1) up to (6, 1): 16 steps of 0.1875 m over a
+/// 4 m run. A wardrobe 2 m long, 1 m deep and 2 m high stands on the upper floor at (4, 3).
+inline Scene twoFloorHouse() {
+  Scene s = emptyScene("two_floors");
+  s.floors = {{0.0}, {3.0}};
+  const std::vector<Eigen::Vector2d> outline = {{0, 0}, {8, 0}, {8, 4}, {0, 4}};
+  for (int f = 0; f < 2; ++f) {
+    Room room;
+    room.id = f;
+    room.type = f == 0 ? RoomType::kLivingRoom : RoomType::kBedroom;
+    room.polygon = outline;
+    room.floor = f;
+    s.rooms.push_back(room);
+    for (Wall w : wallsAround(outline, f, 0.1, 4 * f)) {
+      w.height = 2.7;
+      s.walls.push_back(w);
+    }
+  }
+  Stair stair;
+  stair.id = 0;
+  stair.floor = 0;
+  stair.bottom = {2.0, 1.0};
+  stair.top = {6.0, 1.0};
+  stair.width_m = 1.2;
+  stair.steps = 16;
+  s.stairs.push_back(stair);
+  SceneObject wardrobe;
+  wardrobe.id = 1;
+  wardrobe.category = "wardrobe";
+  wardrobe.room_id = 1;
+  wardrobe.position = {4.0, 3.0, 4.0};
+  wardrobe.size = {2.0, 1.0, 2.0};
+  wardrobe.parts = {{Eigen::Vector3d::Zero(), wardrobe.size}};
+  s.objects.push_back(wardrobe);
+  return s;
+}
+
 /// A box-shaped object standing on the floor.
 inline SceneObject boxObject(int id, const std::string& category, const Eigen::Vector3d& center,
                              const Eigen::Vector3d& size, double yaw = 0.0, int room = 0) {

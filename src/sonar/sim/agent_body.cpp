@@ -14,8 +14,10 @@ AgentBody::AgentBody(const CollisionWorld& world, const AgentConfig& config)
   }
 }
 
-bool AgentBody::reset(const core::Pose2& start) {
-  if (!world_->bodyFits(start.position_m)) return false;
+bool AgentBody::reset(const core::Pose2& start, double height_m) {
+  const int layer = world_->layerAt(start.position_m, height_m);
+  if (layer < 0) return false;
+  layer_ = layer;
   start_ = start;
   start_.yaw_rad = core::wrapAngle(start.yaw_rad);
   position_ = start.position_m;
@@ -52,9 +54,10 @@ bool AgentBody::apply(Action action) {
           position_ + config_.forward_step_m * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
       // The end pose decides (Habitat without sliding); the midpoint is checked too so a
       // step can never hop over a thin obstacle.
-      const Eigen::Vector2d mid = 0.5 * (position_ + end);
-      if (!world_->bodyFits(end) || !world_->bodyFits(mid)) return true;
+      const int layer = world_->stepLayer(layer_, position_, end);
+      if (layer < 0) return true;
       position_ = end;
+      layer_ = layer;
       return false;
     }
   }

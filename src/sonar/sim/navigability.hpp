@@ -18,31 +18,71 @@ struct NavigabilityConfig {
   double floor_clearance_m = 0.02;  ///< Solids entirely below this height (rugs) do not block [m].
 };
 
-/// Continuous collision queries for the agent's body: the body fits at a position when its
-/// centre is on a room's floor and its disc keeps at least the radius from every solid whose
-/// height range meets the body's. Thread-safe for concurrent const queries.
+/// Length of floor at each end of a flight that also belongs to the flight's layer [m]: the
+/// body changes between a floor and a flight where both hold it at the same height.
+inline constexpr double kStairLandingM = 0.6;
+
+/// Continuous collision queries for the agent's body on the house's walking layers: layer
+/// f < floorCount() is floor f, layer floorCount() + k is flight scene.stairs[k]. The body fits
+/// at a position of a layer when its centre is on that layer's surface (a room of the floor
+/// outside its stairwells; the flight's width, with kStairLandingM of floor at either end) and
+/// its disc keeps at least the radius from every solid whose height range meets the body's above
+/// that surface (a flight's own steps are its surface, not obstacles). Thread-safe for
+/// concurrent const queries.
 class CollisionWorld {
  public:
   CollisionWorld(const Scene& scene, const NavigabilityConfig& config);
 
-  /// True when the body can stand with its axis at p (world x-y).
-  bool bodyFits(const Eigen::Vector2d& p_world) const;
-  /// Distance from p to the nearest blocking footprint, capped at `cap_m`.
-  double clearance(const Eigen::Vector2d& p_world, double cap_m) const;
-  /// Id of the room whose floor polygon contains p, or -1.
-  int roomAt(const Eigen::Vector2d& p_world) const;
-  /// Footprints that block the body (walls and object parts in its height band).
-  const std::vector<core::OrientedBox>& blockers() const { return blockers_; }
+  /// True when the body can stand with its axis at p (world x-y) on a layer.
+  bool bodyFits(const Eigen::Vector2d& p_world, int layer = 0) const;
+  /// Distance from p to the nearest footprint blocking the body on a layer, capped at `cap_m`.
+  double clearance(const Eigen::Vector2d& p_world, double cap_m, int layer = 0) const;
+  /// True when p is on the layer's walking surface (whether or not the body fits there).
+  bool onSurface(const Eigen::Vector2d& p_world, int layer) const;
+  /// Height of the layer's walking surface at p [m].
+  double surfaceHeight(const Eigen::Vector2d& p_world, int layer) const;
+  int layerCount() const { return static_cast<int>(layers_.size()); }
+  int floorCount() const { return floor_count_; }
+  /// The floor a layer belongs to (a flight: its lower floor).
+  int layerFloor(int layer) const;
+  /// Layers a body on `layer` can step onto: the flights of a floor, the floors of a flight.
+  const std::vector<int>& neighbourLayers(int layer) const { return layers_[layer].neighbours; }
+  /// Footprints that may block the body on a layer (walls, object parts and stair boxes in its
+  /// height band; on a flight, in the band over any of its heights).
+  const std::vector<core::OrientedBox>& blockers(int layer = 0) const {
+    return layers_[layer].blockers;
+  }
   const NavigabilityConfig& config() const { return config_; }
 
+  /// The layer a body standing at p with its feet at `height_m` is on: a layer whose surface
+  /// holds p within 0.25 m of that height and where the body fits (floors first); -1 if none.
+  int layerAt(const Eigen::Vector2d& p_world, double height_m) const;
+  /// The layer a body on `layer` ends on after a straight step from `from` to `to`, or -1 when
+  /// it does not fit: it stays on its layer when it fits at the step's midpoint and end there,
+  /// else it changes to a neighbouring layer whose surface holds it at `from` at the same
+  /// height (a flight's landing) and where it fits at the midpoint and end.
+  int stepLayer(int layer, const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+
  private:
-  std::vector<int> bucketsNear(const Eigen::Vector2d& p, double radius) const;
+  struct Layer {
+    int floor = 0;
+    int stair = -1;  ///< Index into stairs_, -1 for a floor.
+    double elevation_m = 0.0;
+    std::vector<Room> rooms;                          ///< A floor's rooms.
+    std::vector<std::vector<Eigen::Vector2d>> holes;  ///< A floor's stairwells.
+    std::vector<core::OrientedBox> blockers;
+    core::GridGeometry buckets;
+    std::vector<std::vector<int>> bucket_members;
+    std::vector<int> neighbours;
+  };
+  std::vector<int> bucketsNear(const Layer& layer, const Eigen::Vector2d& p, double radius) const;
+  bool onFloor(const Layer& floor, const Eigen::Vector2d& p) const;
 
   NavigabilityConfig config_;
-  std::vector<Room> rooms_;
-  std::vector<core::OrientedBox> blockers_;
-  core::GridGeometry buckets_;
-  std::vector<std::vector<int>> bucket_members_;
+  int floor_count_ = 1;
+  std::vector<Stair> stairs_;
+  std::vector<double> elevations_;
+  std::vector<Layer> layers_;
 };
 
 /// Cells where the body fits, the room of each cell, and connected components.
@@ -73,7 +113,10 @@ struct NavGrid {
 /// Cells of the grid's main component, row-major order.
 std::vector<core::CellIndex> mainComponentCells(const NavGrid& grid);
 
-/// Rasterises navigability at cell centres; exact for the body model (disc vs. footprints).
-NavGrid buildNavGrid(const Scene& scene, const NavigabilityConfig& config);
+/// Rasterises navigability of one walking layer (CollisionWorld's numbering; 0 is the ground
+/// floor) at cell centres over the scene's bounds; exact for the body model (disc vs.
+/// footprints). Every layer of a scene gets the same grid geometry.
+NavGrid buildNavGrid(const Scene& scene, const NavigabilityConfig& config, int layer = 0);
+NavGrid buildNavGrid(const Scene& scene, const CollisionWorld& world, int layer = 0);
 
 }  // namespace sonar::sim

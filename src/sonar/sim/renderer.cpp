@@ -109,7 +109,8 @@ struct Renderer::Impl {
   std::vector<float> ray_x, ray_y;  // optical-frame ray offsets per column / row
   Eigen::Vector3f light;
 
-  void renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin, int row_step) const;
+  void renderRows(const core::Pose2& pose, double camera_z_m, RenderedFrame& f, int row_begin,
+                  int row_step) const;
   /// Seconds Embree takes to trace rows row_begin, row_begin + row_step, ... (traversalSeconds).
   double traceRows(const core::Pose2& pose, int row_begin, int row_step) const;
 };
@@ -226,9 +227,9 @@ inline void setPacketRays(RayHitPacket& rh, const Eigen::Vector3f& forward,
 
 }  // namespace
 
-void Renderer::Impl::renderRows(const core::Pose2& pose, RenderedFrame& f, int row_begin,
-                                int row_step) const {
-  const CameraAxes axes(pose, config.camera.height_m);
+void Renderer::Impl::renderRows(const core::Pose2& pose, double camera_z_m, RenderedFrame& f,
+                                int row_begin, int row_step) const {
+  const CameraAxes axes(pose, camera_z_m);
   const Eigen::Vector3f &forward = axes.forward, &right = axes.right, &origin = axes.origin;
   const float min_d = static_cast<float>(config.camera.min_depth_m);
   const float max_d = static_cast<float>(config.camera.max_depth_m);
@@ -362,7 +363,8 @@ double Renderer::traversalSeconds(const core::Pose2& pose, int threads) const {
   return *std::max_element(seconds.begin(), seconds.end());
 }
 
-void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads) const {
+void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads,
+                      double floor_z_m) const {
   const Impl& m = *impl_;
   const int w = m.k.width, h = m.k.height;
   if (!m.config.rgb) {
@@ -378,14 +380,15 @@ void Renderer::render(const core::Pose2& pose, RenderedFrame& frame, int threads
     frame.ground_truth.room_type = core::ImageI32(w, h, 1);
   }
   const int n = std::max(1, threads > 0 ? threads : m.config.threads);
+  const double z = floor_z_m + m.config.camera.height_m;
   if (n == 1) {
-    m.renderRows(pose, frame, 0, 1);
+    m.renderRows(pose, z, frame, 0, 1);
     return;
   }
   // Interleaved rows balance the load (floors are cheaper than cluttered rows).
   std::vector<std::thread> workers;
-  for (int t = 1; t < n; ++t) workers.emplace_back([&, t] { m.renderRows(pose, frame, t, n); });
-  m.renderRows(pose, frame, 0, n);
+  for (int t = 1; t < n; ++t) workers.emplace_back([&, t] { m.renderRows(pose, z, frame, t, n); });
+  m.renderRows(pose, z, frame, 0, n);
   for (auto& worker : workers) worker.join();
 }
 

@@ -33,7 +33,8 @@ core::Observation observationFromFrame(const RenderedFrame& frame, int step);
 /// Ray-cast RGB-D + semantic camera over a scene (Embree 3, coherent 16-ray packets along image
 /// rows).
 ///
-/// The camera sits at camera.height_m above the floor at a planar pose and looks along the
+/// The camera sits at camera.height_m above the floor under it (at height floor_z_m: a
+/// multi-floor house's storey, or a flight's ramp) at a planar pose and looks along the
 /// pose's heading, level. Depth is Habitat's: distance along the optical axis (not along the
 /// ray), clipped to [min_depth_m, max_depth_m] = [0.5, 5.0] m; a ray that hits nothing reads
 /// max_depth_m. RGB is Lambertian shading of per-surface albedo (room-type floor and wall
@@ -46,8 +47,10 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Renders into `frame` (reusing its buffers) with `threads` workers (<= 0: config.threads).
-  void render(const core::Pose2& pose, RenderedFrame& frame, int threads = 0) const;
+  /// Renders into `frame` (reusing its buffers) with `threads` workers (<= 0: config.threads),
+  /// the camera's floor at height floor_z_m.
+  void render(const core::Pose2& pose, RenderedFrame& frame, int threads = 0,
+              double floor_z_m = 0.0) const;
   RenderedFrame render(const core::Pose2& pose) const;
   /// The reference figure of `sonar bench`: seconds Embree alone takes to trace the camera rays
   /// of `pose` in render()'s packets, bands and threads (<= 0: config.threads). The rays of a

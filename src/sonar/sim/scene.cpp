@@ -118,6 +118,15 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> Scene::bounds() const {
   return {lo, hi};
 }
 
+int Scene::roomFloor(int room_id) const {
+  const Room* room = findRoom(room_id);
+  return room ? room->floor : 0;
+}
+
+int Scene::wallFloor(const Wall& wall) const {
+  return roomFloor(wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1]);
+}
+
 double Scene::floorArea() const {
   double area = 0.0;
   for (const auto& room : rooms) area += std::abs(core::polygonArea(room.polygon));
@@ -161,7 +170,8 @@ std::vector<std::vector<core::OrientedBox>> sceneWallPieces(const Scene& scene) 
     const Eigen::Vector2d dir = (w.end - w.start).normalized();
     for (const auto& other : scene.walls) {
       if (other.id == w.id) continue;
-      const bool touches = (other.start - point).norm() < 1e-6 || (other.end - point).norm() < 1e-6;
+      if (scene.wallFloor(other) != scene.wallFloor(w)) continue;
+    const bool touches = (other.start - point).norm() < 1e-6 || (other.end - point).norm() < 1e-6;
       const Eigen::Vector2d odir = (other.end - other.start).normalized();
       if (touches && std::abs(dir.x() * odir.y() - dir.y() * odir.x()) < 1e-9) return true;
     }
@@ -173,6 +183,9 @@ std::vector<std::vector<core::OrientedBox>> sceneWallPieces(const Scene& scene) 
     const double corner = std::max(0.0, 0.5 * wall.thickness - 0.001);
     out.push_back(wallPieces(wall, continued(wall, wall.start) ? 0.0 : corner,
                              continued(wall, wall.end) ? 0.0 : corner));
+    // A wall stands on its floor.
+    const double base = scene.elevation(scene.wallFloor(wall));
+    for (auto& box : out.back()) box.center.z() += base;
   }
   return out;
 }
@@ -188,7 +201,59 @@ std::vector<Solid> sceneSolids(const Scene& scene) {
       solids.push_back({object.partBox(part), SolidKind::kObject, object.id});
     }
   }
+  for (const auto& stair : scene.stairs) {
+    const auto boxes = stairSolids(scene, stair);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const bool step = static_cast<int>(k) < stair.steps;
+      solids.push_back({boxes[k], step ? SolidKind::kStep : SolidKind::kStair, stair.id});
+    }
+  }
   return solids;
+}
+
+Eigen::Vector2d stairCoordinates(const Stair& stair, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d u = (stair.top - stair.bottom) / stair.run();
+  const Eigen::Vector2d d = p - stair.bottom;
+  return {d.dot(u), u.x() * d.y() - u.y() * d.x()};
+}
+
+double stairHeightAt(const Stair& stair, double lo, double hi, const Eigen::Vector2d& p) {
+  const double s = std::clamp(stairCoordinates(stair, p).x() / stair.run(), 0.0, 1.0);
+  return lo + (hi - lo) * s;
+}
+
+std::vector<Eigen::Vector2d> stairFootprint(const Stair& stair) {
+  const Eigen::Vector2d u = (stair.top - stair.bottom) / stair.run();
+  const Eigen::Vector2d left(-u.y(), u.x());
+  const Eigen::Vector2d half = 0.5 * stair.width_m * left;
+  return {stair.bottom - half, stair.top - half, stair.top + half, stair.bottom + half};
+}
+
+std::vector<core::OrientedBox> stairSolids(const Scene& scene, const Stair& stair) {
+  const double lo = scene.elevation(stair.floor), hi = scene.elevation(stair.floor + 1);
+  const double run = stair.run();
+  const Eigen::Vector2d u = (stair.top - stair.bottom) / run;
+  const Eigen::Vector2d left(-u.y(), u.x());
+  const double yaw = std::atan2(u.y(), u.x());
+  // A box in flight coordinates: [s0, s1] along, [l0, l1] across, [z0, z1] up.
+  auto box = [&](double s0, double s1, double l0, double l1, double z0, double z1) {
+    core::OrientedBox b;
+    const Eigen::Vector2d c = stair.bottom + 0.5 * (s0 + s1) * u + 0.5 * (l0 + l1) * left;
+    b.center = {c.x(), c.y(), 0.5 * (z0 + z1)};
+    b.half_size = {0.5 * (s1 - s0), 0.5 * (l1 - l0), 0.5 * (z1 - z0)};
+    b.yaw_rad = yaw;
+    return b;
+  };
+  const double half = 0.5 * stair.width_m, inner = half - kStairSideWallM;
+  const double tread = run / stair.steps, riser = (hi - lo) / stair.steps;
+  std::vector<core::OrientedBox> out;
+  for (int i = 0; i < stair.steps; ++i)
+    out.push_back(box(i * tread, (i + 1) * tread, -inner, inner, lo, lo + (i + 1) * riser));
+  const double rail_top = hi + kStairRailingM;
+  out.push_back(box(0.0, run, -half, -inner, lo, rail_top));
+  out.push_back(box(0.0, run, inner, half, lo, rail_top));
+  out.push_back(box(0.0, kStairSideWallM, -inner, inner, hi - 0.1, rail_top));
+  return out;
 }
 
 }  // namespace sonar::sim

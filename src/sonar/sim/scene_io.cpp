@@ -22,8 +22,12 @@ std::string_view openingTypeName(OpeningType type) {
   return type == OpeningType::kDoor ? "door" : "window";
 }
 
-Room readRoom(const JsonReader& r) {
-  r.rejectUnknownKeys({"id", "type", "polygon"});
+Room readRoom(const JsonReader& r, int floors) {
+  if (floors > 1) {
+    r.rejectUnknownKeys({"id", "type", "polygon", "floor"});
+  } else {
+    r.rejectUnknownKeys({"id", "type", "polygon"});
+  }
   Room room;
   room.id = r.field("id").integer();
   if (room.id < 0) r.field("id").fail("expected a non-negative integer");
@@ -36,7 +40,58 @@ Room readRoom(const JsonReader& r) {
   for (std::size_t i = 0; i < n; ++i) room.polygon.push_back(poly.at(i).point2());
   const double area = core::polygonArea(room.polygon);
   if (!(area > 1e-4)) poly.fail("expected a counter-clockwise polygon with positive area");
+  if (floors > 1) {
+    const auto floor = r.field("floor");
+    room.floor = floor.integer();
+    if (room.floor < 0 || room.floor >= floors)
+      floor.fail("expected a floor index in [0, " + std::to_string(floors - 1) + "]");
+  }
   return room;
+}
+
+/// Storeys are at least this far apart (a flight's rail hangs 0.1 m below the upper floor,
+/// above a body on the lowest step) and at most this far [m].
+constexpr double kMinStoreyM = 2.0, kMaxStoreyM = 6.0;
+
+std::vector<Floor> readFloors(const JsonReader& r) {
+  std::vector<Floor> floors;
+  for (std::size_t i = 0, n = r.arraySize(2); i < n; ++i) {
+    const auto f = r.at(i);
+    f.rejectUnknownKeys({"elevation_m"});
+    const auto e = f.field("elevation_m");
+    Floor floor{e.coordinate()};
+    if (i == 0 && floor.elevation_m != 0.0) e.fail("expected 0 (the ground floor)");
+    if (i > 0) {
+      const double storey = floor.elevation_m - floors.back().elevation_m;
+      if (!(storey >= kMinStoreyM && storey <= kMaxStoreyM))
+        e.fail("expected 2 to 6 m above the floor below");
+    }
+    floors.push_back(floor);
+  }
+  return floors;
+}
+
+Stair readStair(const JsonReader& r, const std::vector<Floor>& floors) {
+  r.rejectUnknownKeys({"id", "floor", "bottom", "top", "width_m", "steps"});
+  Stair stair;
+  stair.id = r.field("id").integer();
+  const auto floor = r.field("floor");
+  stair.floor = floor.integer();
+  if (stair.floor < 0 || stair.floor + 1 >= static_cast<int>(floors.size()))
+    floor.fail("expected the index of a floor with one above it");
+  stair.bottom = r.field("bottom").point2();
+  stair.top = r.field("top").point2();
+  if (!(stair.run() >= 0.5)) r.field("top").fail("expected a flight at least 0.5 m long");
+  const auto width = r.field("width_m");
+  stair.width_m = width.length();
+  if (stair.width_m < 0.6 || stair.width_m > 4.0) width.fail("expected 0.6 to 4 m");
+  const auto steps = r.field("steps");
+  stair.steps = steps.integer();
+  const double rise = floors[stair.floor + 1].elevation_m - floors[stair.floor].elevation_m;
+  const int fewest = static_cast<int>(std::ceil(rise / kMaxStepRiseM - 1e-9));
+  if (stair.steps < fewest || stair.steps > 100)
+    steps.fail("expected " + std::to_string(fewest) + " to 100 steps (risers of at most 0.2 m)");
+  return stair;
 }
 
 Wall readWall(const JsonReader& r, const std::set<int>& room_ids) {
@@ -136,13 +191,21 @@ SceneObject readObject(const JsonReader& r, const std::set<int>& room_ids) {
 
 Scene sceneFromJson(const json& j, const std::string& source) {
   const JsonReader r(j, source);
-  r.rejectUnknownKeys({"format_version", "name", "generator", "rooms", "walls", "objects"});
   const auto version = r.field("format_version");
-  if (version.integer() != Scene::kFormatVersion) {
-    version.fail("unsupported version (this build reads " + std::to_string(Scene::kFormatVersion) +
-                 ")");
+  const int v = version.integer();
+  if (v != 1 && v != Scene::kFormatVersion) {
+    version.fail("unsupported version (this build reads 1 and " +
+                 std::to_string(Scene::kFormatVersion) + ")");
+  }
+  if (v == 1) {
+    r.rejectUnknownKeys({"format_version", "name", "generator", "rooms", "walls", "objects"});
+  } else {
+    r.rejectUnknownKeys(
+        {"format_version", "name", "generator", "rooms", "walls", "objects", "floors", "stairs"});
   }
   Scene scene;
+  if (v == Scene::kFormatVersion) scene.floors = readFloors(r.field("floors"));
+  const int floor_count = scene.floorCount();
   scene.name = r.field("name").string();
   const auto gen = r.field("generator");
   gen.rejectUnknownKeys({"name", "seed", "min_rooms", "max_rooms"});
@@ -156,7 +219,7 @@ Scene sceneFromJson(const json& j, const std::string& source) {
   const auto rooms = r.field("rooms");
   std::set<int> room_ids;
   for (std::size_t i = 0, n = rooms.arraySize(1); i < n; ++i) {
-    Room room = readRoom(rooms.at(i));
+    Room room = readRoom(rooms.at(i), floor_count);
     if (!room_ids.insert(room.id).second) rooms.at(i).field("id").fail("duplicate room id");
     scene.rooms.push_back(std::move(room));
   }
@@ -165,6 +228,9 @@ Scene sceneFromJson(const json& j, const std::string& source) {
   for (std::size_t i = 0, n = walls.arraySize(); i < n; ++i) {
     Wall wall = readWall(walls.at(i), room_ids);
     if (!wall_ids.insert(wall.id).second) walls.at(i).field("id").fail("duplicate wall id");
+    if (wall.rooms[0] >= 0 && wall.rooms[1] >= 0 &&
+        scene.roomFloor(wall.rooms[0]) != scene.roomFloor(wall.rooms[1]))
+      walls.at(i).field("rooms").fail("expected two rooms of one floor");
     scene.walls.push_back(std::move(wall));
   }
   const auto objects = r.field("objects");
@@ -180,12 +246,22 @@ Scene sceneFromJson(const json& j, const std::string& source) {
       objects.at(i).field("support_id").fail("expected -1 or the id of another object");
     }
   }
+  if (v == Scene::kFormatVersion) {
+    const auto stairs = r.field("stairs");
+    std::set<int> stair_ids;
+    for (std::size_t i = 0, n = stairs.arraySize(); i < n; ++i) {
+      Stair stair = readStair(stairs.at(i), scene.floors);
+      if (!stair_ids.insert(stair.id).second) stairs.at(i).field("id").fail("duplicate stair id");
+      scene.stairs.push_back(stair);
+    }
+  }
   return scene;
 }
 
 json sceneToJson(const Scene& scene) {
   json j;
-  j["format_version"] = Scene::kFormatVersion;
+  const bool floors = !scene.floors.empty();
+  j["format_version"] = floors ? Scene::kFormatVersion : 1;
   j["name"] = scene.name;
   j["generator"] = {{"name", scene.generator.name},
                     {"seed", scene.generator.seed},
@@ -196,8 +272,24 @@ json sceneToJson(const Scene& scene) {
     json polygon = json::array();
     for (const auto& p : room.polygon) polygon.push_back(vec(p));
     rooms.push_back({{"id", room.id}, {"type", roomTypeName(room.type)}, {"polygon", polygon}});
+    if (floors) rooms.back()["floor"] = room.floor;
   }
   j["rooms"] = rooms;
+  if (floors) {
+    json list = json::array();
+    for (const auto& f : scene.floors) list.push_back({{"elevation_m", f.elevation_m}});
+    j["floors"] = list;
+    json stairs = json::array();
+    for (const auto& s : scene.stairs) {
+      stairs.push_back({{"id", s.id},
+                        {"floor", s.floor},
+                        {"bottom", vec(s.bottom)},
+                        {"top", vec(s.top)},
+                        {"width_m", s.width_m},
+                        {"steps", s.steps}});
+    }
+    j["stairs"] = stairs;
+  }
   json walls = json::array();
   for (const auto& wall : scene.walls) {
     json openings = json::array();

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sonar/core/categories.hpp"
+#include "sonar/core/geometry.hpp"
 
 namespace sonar::sim {
 
@@ -64,6 +65,54 @@ class MeshBuilder {
  private:
   SceneMesh& mesh_;
 };
+
+using Polygon2 = std::vector<Eigen::Vector2d>;
+
+/// The part of a convex polygon on one side of the line a→b (left: cross > 0), by
+/// Sutherland–Hodgman.
+Polygon2 clipToSide(const Polygon2& poly, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                    bool left) {
+  auto side = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d d = b - a, q = p - a;
+    const double cross = d.x() * q.y() - d.y() * q.x();
+    return left ? cross : -cross;
+  };
+  Polygon2 out;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& p = poly[i];
+    const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
+    const double sp = side(p), sq = side(q);
+    if (sp >= 0.0) out.push_back(p);
+    if ((sp > 0.0 && sq < 0.0) || (sp < 0.0 && sq > 0.0)) out.push_back(p + (sp / (sp - sq)) * (q - p));
+  }
+  return out;
+}
+
+/// A convex polygon less a convex counter-clockwise hole, as convex pieces.
+std::vector<Polygon2> subtractConvex(Polygon2 poly, const Polygon2& hole) {
+  std::vector<Polygon2> pieces;
+  for (std::size_t i = 0; i < hole.size() && poly.size() >= 3; ++i) {
+    const Eigen::Vector2d& a = hole[i];
+    const Eigen::Vector2d& b = hole[(i + 1) % hole.size()];
+    Polygon2 outside = clipToSide(poly, a, b, false);
+    if (outside.size() >= 3 && core::polygonArea(outside) > 1e-9) pieces.push_back(std::move(outside));
+    poly = clipToSide(poly, a, b, true);
+  }
+  return pieces;  // what is left of `poly` lies inside the hole
+}
+
+/// Pieces of a triangle outside every hole; the triangle itself when no hole meets it.
+std::vector<Polygon2> outsideHoles(const Polygon2& triangle, const std::vector<Polygon2>& holes) {
+  std::vector<Polygon2> pieces = {triangle};
+  for (const auto& hole : holes) {
+    std::vector<Polygon2> next;
+    for (auto& piece : pieces) {
+      for (auto& c : subtractConvex(std::move(piece), hole)) next.push_back(std::move(c));
+    }
+    pieces = std::move(next);
+  }
+  return pieces;
+}
 
 }  // namespace
 
@@ -246,9 +295,20 @@ Surface wallSurface(RoomType type, int room_id) {
 SceneMesh buildSceneMesh(const Scene& scene) {
   SceneMesh mesh;
   MeshBuilder builder(mesh);
-  double ceiling = 0.0;
-  for (const auto& wall : scene.walls) ceiling = std::max(ceiling, wall.height);
-  if (ceiling <= 0.0) ceiling = 2.7;
+  // Each floor's ceiling is as high as its highest wall.
+  std::vector<double> ceiling(scene.floorCount(), 0.0);
+  for (const auto& wall : scene.walls) {
+    double& c = ceiling[scene.wallFloor(wall)];
+    c = std::max(c, wall.height);
+  }
+  for (double& c : ceiling) c = c > 0.0 ? c : 2.7;
+  // Stairwells: a flight's footprint is cut from the upper floor and the lower one's ceiling.
+  std::vector<std::vector<Polygon2>> floor_holes(scene.floorCount()),
+      ceiling_holes(scene.floorCount());
+  for (const auto& stair : scene.stairs) {
+    floor_holes[stair.floor + 1].push_back(stairFootprint(stair));
+    ceiling_holes[stair.floor].push_back(stairFootprint(stair));
+  }
   for (const auto& room : scene.rooms) {
     const auto floor = builder.addSurface(floorSurface(room.type, room.id));
     Surface ceil;
@@ -257,12 +317,19 @@ SceneMesh buildSceneMesh(const Scene& scene) {
     ceil.room_type = static_cast<int>(room.type);
     ceil.albedo = rgb(245, 245, 242);
     const auto ceiling_surface = builder.addSurface(ceil);
+    const double z0 = scene.elevation(room.floor), z1 = z0 + ceiling[room.floor];
+    auto lift = [](const Eigen::Vector2d& p, double z) { return Eigen::Vector3d(p.x(), p.y(), z); };
     for (const auto& t : triangulatePolygon(room.polygon)) {
-      auto at = [&](int i, double z) {
-        return Eigen::Vector3d(room.polygon[i].x(), room.polygon[i].y(), z);
-      };
-      builder.addTriangle(at(t[0], 0.0), at(t[1], 0.0), at(t[2], 0.0), floor);
-      builder.addTriangle(at(t[0], ceiling), at(t[2], ceiling), at(t[1], ceiling), ceiling_surface);
+      const Polygon2 triangle = {room.polygon[t[0]], room.polygon[t[1]], room.polygon[t[2]]};
+      for (const auto& piece : outsideHoles(triangle, floor_holes[room.floor])) {
+        for (std::size_t k = 1; k + 1 < piece.size(); ++k)
+          builder.addTriangle(lift(piece[0], z0), lift(piece[k], z0), lift(piece[k + 1], z0), floor);
+      }
+      for (const auto& piece : outsideHoles(triangle, ceiling_holes[room.floor])) {
+        for (std::size_t k = 1; k + 1 < piece.size(); ++k)
+          builder.addTriangle(lift(piece[0], z1), lift(piece[k + 1], z1), lift(piece[k], z1),
+                              ceiling_surface);
+      }
     }
   }
   auto room_type = [&](int id) {
@@ -282,6 +349,22 @@ SceneMesh buildSceneMesh(const Scene& scene) {
     for (const auto& piece : all_pieces[w]) {
       builder.addBox(piece,
                      [&](int face) { return face == 2 ? right_s : (face == 3 ? left_s : left_s); });
+    }
+  }
+  // A flight: treads and risers are floor of the lower floor's room at its foot, the side walls
+  // and the rail that room's wall.
+  for (const auto& stair : scene.stairs) {
+    int room_id = -1;
+    for (const auto& room : scene.rooms) {
+      if (room.floor == stair.floor && core::pointInPolygon(room.polygon, stair.bottom))
+        room_id = room.id;
+    }
+    const auto tread = builder.addSurface(floorSurface(room_type(room_id), room_id));
+    const auto side = builder.addSurface(wallSurface(room_type(room_id), room_id));
+    const auto boxes = stairSolids(scene, stair);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const bool step = static_cast<int>(k) < stair.steps;
+      builder.addBox(boxes[k], [&](int) { return step ? tread : side; });
     }
   }
   for (const auto& object : scene.objects) {

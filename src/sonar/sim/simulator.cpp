@@ -10,14 +10,15 @@ namespace sonar::sim {
 Simulator::Simulator(const SimulatorConfig& config) : config_(config) {}
 
 const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
-                                          const core::Pose2& start, int goal_category) {
+                                          const core::Pose2& start, int goal_category,
+                                          double start_height_m) {
   if (scene != scene_) {
     scene_ = std::move(scene);
     world_ = std::make_unique<CollisionWorld>(*scene_, config_.body);
     renderer_ = config_.render ? std::make_unique<Renderer>(*scene_, config_.renderer) : nullptr;
     body_ = std::make_unique<AgentBody>(*world_, config_.agent);
   }
-  if (!body_->reset(start)) {
+  if (!body_->reset(start, start_height_m)) {
     throw core::InputError(scene_->name, "start",
                            "the agent's body does not fit at (" +
                                std::to_string(start.position_m.x()) + ", " +
@@ -41,8 +42,10 @@ void Simulator::setRgb(bool on) {
 const core::Observation& Simulator::step(Action action) {
   if (stopped_) return observation_;
   const Eigen::Vector2d before = body_->pose().position_m;
+  const double before_z = body_->height();
   const bool collided = body_->apply(action);
-  path_length_m_ += (body_->pose().position_m - before).norm();
+  const Eigen::Vector2d d = body_->pose().position_m - before;
+  path_length_m_ += Eigen::Vector3d(d.x(), d.y(), body_->height() - before_z).norm();
   collisions_ += collided ? 1 : 0;
   stopped_ = action == Action::kStop;
   const int step = observation_.step + 1;
@@ -63,7 +66,7 @@ void Simulator::observe() {
   observation_.goal_category = goal_category_;
   if (renderer_) {
     // Render into the spare buffers, then swap them in: no per-step allocation or copy.
-    renderer_->render(pose, frame_);
+    renderer_->render(pose, frame_, 0, body_->height());
     std::swap(observation_.rgb, frame_.rgb);
     std::swap(observation_.depth, frame_.depth);
     std::swap(observation_.ground_truth, frame_.ground_truth);

@@ -28,11 +28,11 @@ class Simulator {
  public:
   explicit Simulator(const SimulatorConfig& config);
 
-  /// Starts an episode in `scene` at `start` (world frame). Reuses the renderer when the
-  /// scene is the one of the previous episode. Throws core::InputError when the body does
-  /// not fit at the start.
+  /// Starts an episode in `scene` at `start` (world frame), the feet at `start_height_m` (the
+  /// start's floor in a multi-floor house). Reuses the renderer when the scene is the one of
+  /// the previous episode. Throws core::InputError when the body does not fit at the start.
   const core::Observation& reset(std::shared_ptr<const Scene> scene, const core::Pose2& start,
-                                 int goal_category = -1);
+                                 int goal_category = -1, double start_height_m = 0.0);
   /// Applies an action. After STOP the episode is over and further steps are ignored.
   const core::Observation& step(Action action);
   /// Whether observations carry an RGB image (RendererConfig::rgb); takes effect at the next
@@ -40,9 +40,12 @@ class Simulator {
   void setRgb(bool on);
 
   core::Pose2 pose() const { return body_->pose(); }
+  /// Height of the agent's feet [m] and its walking layer (evaluation only, like pose()).
+  double height() const { return body_->height(); }
+  int layer() const { return body_->layer(); }
   bool stopped() const { return stopped_; }
   int steps() const { return observation_.step; }
-  /// Sum of step displacements so far [m].
+  /// Sum of step displacements so far (3-D: a flight's climb counts) [m].
   double pathLength() const { return path_length_m_; }
   int collisions() const { return collisions_; }
   const Scene& scene() const { return *scene_; }

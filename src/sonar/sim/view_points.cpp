@@ -69,7 +69,7 @@ bool VisibilityOracle::visible(const Eigen::Vector3d& eye, const Eigen::Vector3d
 
 std::vector<Eigen::Vector2d> objectViewPoints(const SceneObject& object, const NavGrid& grid,
                                               const VisibilityOracle& oracle,
-                                              const ViewPointConfig& config) {
+                                              const ViewPointConfig& config, double floor_z_m) {
   const core::OrientedBox envelope = object.envelope();
   const double half_vfov =
       std::atan(std::tan(0.5 * config.hfov_deg * M_PI / 180.0) / config.aspect);
@@ -98,7 +98,7 @@ std::vector<Eigen::Vector2d> objectViewPoints(const SceneObject& object, const N
       }
       const Eigen::Vector2d p = g.position(cell);
       if (envelope.footprintDistance(p) > config.max_distance_m) continue;
-      const Eigen::Vector3d eye(p.x(), p.y(), config.camera_height_m);
+      const Eigen::Vector3d eye(p.x(), p.y(), floor_z_m + config.camera_height_m);
       for (const auto& [target, part] : targets) {
         const double horizontal = (target.head<2>() - p).norm();
         const double elevation = std::atan2(target.z() - eye.z(), horizontal);
@@ -120,6 +120,20 @@ std::vector<std::vector<Eigen::Vector2d>> computeViewPoints(const Scene& scene, 
   out.reserve(scene.objects.size());
   for (const auto& object : scene.objects) {
     out.push_back(objectViewPoints(object, grid, oracle, config));
+  }
+  return out;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> computeViewPoints(
+    const Scene& scene, const std::vector<const NavGrid*>& floor_grids,
+    const ViewPointConfig& config) {
+  const VisibilityOracle oracle(scene);
+  std::vector<std::vector<Eigen::Vector2d>> out;
+  out.reserve(scene.objects.size());
+  for (const auto& object : scene.objects) {
+    const int floor = scene.roomFloor(object.room_id);
+    out.push_back(
+        objectViewPoints(object, *floor_grids.at(floor), oracle, config, scene.elevation(floor)));
   }
   return out;
 }

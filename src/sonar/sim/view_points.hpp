@@ -39,10 +39,16 @@ class VisibilityOracle {
 /// View points of every object of the scene, in scene.objects order, world x-y [m].
 std::vector<std::vector<Eigen::Vector2d>> computeViewPoints(const Scene& scene, const NavGrid& grid,
                                                             const ViewPointConfig& config);
+/// The same in a multi-floor house: an object's view points are on its floor (its layer of
+/// `floor_grids`, the eye at camera height above that floor).
+std::vector<std::vector<Eigen::Vector2d>> computeViewPoints(
+    const Scene& scene, const std::vector<const NavGrid*>& floor_grids,
+    const ViewPointConfig& config);
 
-/// View points of one object.
+/// View points of one object, on `grid` whose floor is at height floor_z_m.
 std::vector<Eigen::Vector2d> objectViewPoints(const SceneObject& object, const NavGrid& grid,
                                               const VisibilityOracle& oracle,
-                                              const ViewPointConfig& config);
+                                              const ViewPointConfig& config,
+                                              double floor_z_m = 0.0);
 
 }  // namespace sonar::sim
