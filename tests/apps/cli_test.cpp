@@ -36,6 +36,31 @@ TEST(Cli, UnknownFlagExitsTwoWithOneLine) {
   EXPECT_NE(r.err.find("--colour"), std::string::npos) << r.err;
 }
 
+TEST(Cli, GenerateAndCheckAMultiFloorHouse) {
+  const std::string dir = ::testing::TempDir() + "/cli_floors";
+  fs::create_directories(dir);
+  const std::string scene = dir + "/floors.json";
+  const CliRun gen = run("scene generate --seed 4 --floors 2 --out " + scene);
+  ASSERT_EQ(gen.status, 0) << gen.err;
+  EXPECT_NE(gen.err.find("2 floors"), std::string::npos) << gen.err;
+  const CliRun info = run("scene info " + scene);
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["floors"], 2);
+  const CliRun check = run("scene check " + scene);
+  EXPECT_EQ(check.status, 0) << check.out;
+  EXPECT_EQ(run("render --scene " + scene + " --x 1 --y 1 --yaw 0 --floor 1 --out " + dir + "/r")
+                .status,
+            0);
+  const CliRun bad_floor =
+      run("render --scene " + scene + " --x 1 --y 1 --yaw 0 --floor 2 --out " + dir + "/r");
+  EXPECT_EQ(bad_floor.status, 2);
+  EXPECT_EQ(bad_floor.err, "sonar: --floor: expected a floor of the scene, 0 to 1\n");
+  const CliRun bad = run("scene generate --seed 4 --floors 4 --out " + dir + "/no.json");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "sonar: --floors: expected 1, 2 or 3\n");
+  EXPECT_FALSE(fs::exists(dir + "/no.json"));
+}
+
 TEST(Cli, GenerateInfoCheckTopdown) {
   const std::string dir = ::testing::TempDir() + "/cli_house";
   fs::create_directories(dir);

@@ -49,6 +49,44 @@ TEST(HouseGenerator, HousesPassTheCheckAndRespectTheProgramme) {
   }
 }
 
+TEST(HouseGenerator, MultiFloorHousesJoinTheirFloorsByStairs) {
+  EXPECT_EQ(sceneToText(generateMultiFloorHouse(3, 1, {})), sceneToText(generateHouse(3, {})));
+  for (std::uint64_t seed : {2u, 3u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Scene house = generateMultiFloorHouse(seed, 2 + static_cast<int>(seed % 2), {});
+    EXPECT_EQ(sceneToText(house),
+              sceneToText(generateMultiFloorHouse(seed, 2 + static_cast<int>(seed % 2), {})));
+    ASSERT_EQ(house.floorCount(), 2 + static_cast<int>(seed % 2));
+    ASSERT_EQ(static_cast<int>(house.stairs.size()), house.floorCount() - 1);
+    const auto check = checkScene(house);
+    EXPECT_TRUE(check.valid) << (check.problems.empty() ? "" : check.problems.front());
+    const auto [lo0, hi0] = house.bounds();
+    for (int f = 0; f < house.floorCount(); ++f) {
+      EXPECT_DOUBLE_EQ(house.elevation(f), f * kGeneratedStoreyM);
+      int rooms = 0;
+      for (const auto& room : house.rooms) rooms += room.floor == f ? 1 : 0;
+      EXPECT_GT(rooms, 0) << "floor " << f;
+    }
+    // Objects stand on their room's floor (door leaves reach 1 cm into it); only the ground
+    // floor has a way outside.
+    for (const auto& o : house.objects) {
+      const double z0 = house.elevation(house.roomFloor(o.room_id));
+      EXPECT_GE(o.position.z() - 0.5 * o.size.z(), z0 - 0.0101) << o.category << " " << o.id;
+      EXPECT_LE(o.position.z() + 0.5 * o.size.z(), z0 + 3.0) << o.category << " " << o.id;
+    }
+    for (const auto& w : house.walls) {
+      if (house.wallFloor(w) == 0 || (w.rooms[0] >= 0 && w.rooms[1] >= 0)) continue;
+      for (const auto& o : w.openings) EXPECT_NE(o.type, OpeningType::kDoor) << "wall " << w.id;
+    }
+    // The risers stay within the climb limit.
+    for (const auto& stair : house.stairs) {
+      EXPECT_LE((house.elevation(stair.floor + 1) - house.elevation(stair.floor)) / stair.steps,
+                kMaxStepRiseM);
+    }
+  }
+  EXPECT_THROW(generateMultiFloorHouse(1, 4, {}), core::InputError);
+}
+
 TEST(HouseGenerator, ObjectsNeverInterpenetrate) {
   for (std::uint64_t seed : {4u, 9u, 23u}) {
     const Scene house = generateHouse(seed, {});

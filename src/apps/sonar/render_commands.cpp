@@ -57,7 +57,7 @@ void addRenderCommands(CLI::App& app, Action& action) {
   struct RenderOptions {
     std::string scene, out;
     double x = 0, y = 0, yaw_deg = 0;
-    int threads = 2;
+    int threads = 2, floor = 0;
   };
   auto ro = std::make_shared<RenderOptions>();
   CLI::App* render =
@@ -66,12 +66,17 @@ void addRenderCommands(CLI::App& app, Action& action) {
   render->add_option("--x", ro->x, "Camera x [m], world frame")->required();
   render->add_option("--y", ro->y, "Camera y [m], world frame")->required();
   render->add_option("--yaw", ro->yaw_deg, "Heading [deg], CCW from +x")->required();
+  render->add_option("--floor", ro->floor, "Floor the camera stands on (default 0)");
   render->add_option("--threads", ro->threads, "Render threads (default 2)");
   render->add_option("--out", ro->out, "Output folder")->required();
   render->callback([ro, &action] {
     action = [ro] {
       if (ro->threads < 1) throw core::InputError("--threads", "", "expected a positive integer");
       const sim::Scene scene = sim::loadScene(ro->scene);
+      if (ro->floor < 0 || ro->floor >= scene.floorCount())
+        throw core::InputError("--floor", "",
+                               "expected a floor of the scene, 0 to " +
+                                   std::to_string(scene.floorCount() - 1));
       fs::create_directories(ro->out);
       sim::RendererConfig config;
       const sim::Renderer renderer(scene, config);
@@ -79,9 +84,10 @@ void addRenderCommands(CLI::App& app, Action& action) {
       pose.position_m = {ro->x, ro->y};
       pose.yaw_rad = core::degToRad(ro->yaw_deg);
       sim::RenderedFrame frame;
-      renderer.render(pose, frame, ro->threads);  // warm-up: first touch of the buffers
+      const double floor_z = scene.elevation(ro->floor);
+      renderer.render(pose, frame, ro->threads, floor_z);  // warm-up: first touch of the buffers
       const auto t0 = std::chrono::steady_clock::now();
-      renderer.render(pose, frame, ro->threads);
+      renderer.render(pose, frame, ro->threads, floor_z);
       const double ms = msSince(t0);
       sim::writeFramePngs(frame.rgb, frame.depth, frame.ground_truth, scene, ro->out);
       std::cout << "frame " << config.camera.width_px << "x" << config.camera.height_px << " in "

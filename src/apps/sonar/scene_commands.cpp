@@ -76,6 +76,7 @@ struct HouseOptions {
 
 struct GenerateOptions {
   std::uint64_t seed = 0;
+  int floors = 1;
   HouseOptions house;
   std::string out;
 };
@@ -111,6 +112,8 @@ void addSceneCommands(CLI::App& app, Action& action) {
   CLI::App* generate = scene->add_subcommand("generate", "Generate a furnished house from a seed");
   generate->add_option("--seed", gen->seed, "Random seed")->required();
   gen->house.add(*generate);
+  generate->add_option("--floors", gen->floors,
+                       "Storeys, 1 to 3, joined by stairs (docs/house-generator.md)");
   generate->add_option("--out", gen->out, "Output scene JSON")->required();
   generate->callback([gen, &action] {
     action = [gen] {
@@ -118,10 +121,12 @@ void addSceneCommands(CLI::App& app, Action& action) {
       const auto priors = gen->house.priors();
       const sim::HouseGeneratorConfig config = gen->house.config(*priors);
       const auto t0 = std::chrono::steady_clock::now();
-      const sim::Scene house = sim::generateHouse(gen->seed, config, *priors);
+      const sim::Scene house =
+          sim::generateMultiFloorHouse(gen->seed, gen->floors, config, *priors);
       const double ms = elapsedMs(t0);
       sim::saveScene(house, gen->out);
-      std::cerr << "wrote " << gen->out << ": " << house.rooms.size() << " rooms, "
+      std::cerr << "wrote " << gen->out << ": " << house.floorCount() << " floor"
+                << (house.floorCount() > 1 ? "s, " : ", ") << house.rooms.size() << " rooms, "
                 << house.objects.size() << " objects, " << house.floorArea() << " m2 in " << ms
                 << " ms\n";
       return 0;

@@ -7,6 +7,8 @@
 #include "sonar/core/error.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/sim/floor_plan.hpp"
+#include "sonar/core/geometry.hpp"
+#include "sonar/core/geometry.hpp"
 #include "sonar/sim/furnisher.hpp"
 #include "sonar/sim/scene_check.hpp"
 
@@ -146,6 +148,271 @@ Scene generateHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
   }
   throw std::runtime_error("house generator: no valid house for seed " + std::to_string(seed) +
                            " within " + std::to_string(config.max_attempts) + " attempts");
+}
+
+namespace {
+
+void translate(Scene& scene, const Eigen::Vector2d& d) {
+  for (auto& room : scene.rooms) {
+    for (auto& p : room.polygon) p += d;
+  }
+  for (auto& wall : scene.walls) {
+    wall.start += d;
+    wall.end += d;
+  }
+  for (auto& object : scene.objects) object.position.head<2>() += d;
+}
+
+/// Turns a scene by 90° about the origin (counter-clockwise polygons stay so).
+void quarterTurn(Scene& scene) {
+  auto turn = [](Eigen::Vector2d& p) { p = Eigen::Vector2d(-p.y(), p.x()); };
+  for (auto& room : scene.rooms) {
+    for (auto& p : room.polygon) turn(p);
+  }
+  for (auto& wall : scene.walls) {
+    turn(wall.start);
+    turn(wall.end);
+  }
+  for (auto& object : scene.objects) {
+    Eigen::Vector2d p = object.position.head<2>();
+    turn(p);
+    object.position.head<2>() = p;
+    object.yaw_rad = core::wrapAngle(object.yaw_rad + 0.5 * M_PI);
+  }
+}
+
+/// Lays `upper` on the ground floor's footprint [lo0, hi0] from its lower corner, turned if
+/// that is what makes it fit; false when it fits neither way.
+bool fitOnto(Scene& upper, const Eigen::Vector2d& lo0, const Eigen::Vector2d& hi0) {
+  for (int turn = 0; turn < 2; ++turn) {
+    if (turn == 1) quarterTurn(upper);
+    const auto [lo, hi] = upper.bounds();
+    if (((hi - lo).array() <= (hi0 - lo0).array() + 1e-9).all()) {
+      translate(upper, lo0 - lo);
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Drops the exterior doors of an upper floor (openings to the outside, and their leaves).
+void dropExteriorDoors(Scene& scene) {
+  std::set<int> leaves;
+  for (auto& wall : scene.walls) {
+    if (wall.rooms[0] >= 0 && wall.rooms[1] >= 0) continue;
+    const Eigen::Vector2d dir = (wall.end - wall.start).normalized();
+    auto& openings = wall.openings;
+    for (const auto& op : openings) {
+      if (op.type != OpeningType::kDoor) continue;
+      const Eigen::Vector2d mid = wall.start + 0.5 * (op.start + op.end) * dir;
+      for (const auto& o : scene.objects) {
+        if (o.category == "door" && (o.position.head<2>() - mid).norm() < 0.01) leaves.insert(o.id);
+      }
+    }
+    openings.erase(std::remove_if(openings.begin(), openings.end(),
+                                  [](const Opening& op) { return op.type == OpeningType::kDoor; }),
+                   openings.end());
+  }
+  removeObjects(scene, leaves);
+}
+
+/// The footprint of a flight's stretch [s0, s1] along it, `grow` wider on every side.
+core::OrientedBox flightRegion(const Stair& stair, double s0, double s1, double grow) {
+  const Eigen::Vector2d u = (stair.top - stair.bottom) / stair.run();
+  const Eigen::Vector2d c = stair.bottom + 0.5 * (s0 + s1) * u;
+  core::OrientedBox box;
+  box.center = {c.x(), c.y(), 0.0};
+  box.half_size = {0.5 * (s1 - s0) + grow, 0.5 * stair.width_m + grow, 1.0};
+  box.yaw_rad = std::atan2(u.y(), u.x());
+  return box;
+}
+
+/// Is a region inside one room of a floor, clear of its walls (corners inside, 6 cm in)?
+bool insideOneRoom(const Scene& floor, const core::OrientedBox& region) {
+  const double c = std::cos(region.yaw_rad), s = std::sin(region.yaw_rad);
+  const double hx = region.half_size.x() + 0.06, hy = region.half_size.y() + 0.06;
+  for (const auto& room : floor.rooms) {
+    bool inside = true;
+    for (const auto& [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {0, 0}}) {
+      const Eigen::Vector2d p(region.center.x() + c * sx * hx - s * sy * hy,
+                              region.center.y() + s * sx * hx + c * sy * hy);
+      inside = inside && core::pointInPolygon(room.polygon, p);
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
+/// Candidate flights along the walls of a floor's rooms: each axis direction, flush with
+/// either side wall, starting at either end of the room; in a seeded order.
+std::vector<Stair> stairCandidates(const Scene& floor, core::Rng& rng) {
+  std::vector<Stair> out;
+  const double run = kGeneratedStairRunM, half = 0.5 * kGeneratedStairWidthM;
+  const double inset = 0.08 + half, landing = kStairLandingM + 0.08;
+  for (const auto& room : floor.rooms) {
+    Eigen::Vector2d lo = room.polygon.front(), hi = lo;
+    for (const auto& p : room.polygon) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      const int other = 1 - axis;
+      for (const double lateral : {lo[other] + inset, hi[other] - inset}) {
+        for (const int sign : {1, -1}) {
+          // From the room's near end (the foot's landing inside it), or ending at its far end.
+          const double start = sign > 0 ? lo[axis] + landing : hi[axis] - landing;
+          const double end_anchor = sign > 0 ? hi[axis] - 0.08 - run : lo[axis] + 0.08 + run;
+          for (const double b : {start, end_anchor}) {
+            Stair stair;
+            stair.bottom[axis] = b;
+            stair.bottom[other] = lateral;
+            stair.top = stair.bottom;
+            stair.top[axis] = b + sign * run;
+            stair.width_m = kGeneratedStairWidthM;
+            stair.steps = kGeneratedStairSteps;
+            out.push_back(stair);
+          }
+        }
+      }
+    }
+  }
+  for (int i = static_cast<int>(out.size()) - 1; i > 0; --i)
+    std::swap(out[i], out[rng.uniformInt(0, i)]);
+  return out;
+}
+
+/// Removes a floor's furniture in a region (and what rests on it); false when a door or window
+/// leaf is in it (the flight would close an opening).
+bool clearRegion(Scene& scene, int floor, const core::OrientedBox& region) {
+  std::set<int> doomed;
+  for (const auto& o : scene.objects) {
+    if (scene.roomFloor(o.room_id) != floor || !core::footprintsOverlap(o.envelope(), region)) continue;
+    if (o.category == "door" || o.category == "window") return false;
+    doomed.insert(o.id);
+  }
+  removeObjects(scene, doomed);
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+/// Adds floor f (a house `upper`) on top of `house`, joined by a flight from floor f - 1; the
+/// joined house, or nullopt when no candidate flight gives a valid house.
+std::optional<Scene> addFloor(const Scene& house, int f, const Scene& upper, core::Rng& rng,
+                              const HouseGeneratorConfig& config) {
+  Scene lower_floor;
+  for (const auto& room : house.rooms) {
+    if (room.floor == f - 1) lower_floor.rooms.push_back(room);
+  }
+  for (const Stair& candidate : stairCandidates(lower_floor, rng)) {
+    // The flight and its foot in a room of the floor below; its stairwell and the upper
+    // landing in a room of the new floor.
+    const double run = candidate.run();
+    if (!insideOneRoom(lower_floor, flightRegion(candidate, -kStairLandingM, run, 0.0)) ||
+        !insideOneRoom(upper, flightRegion(candidate, 0.0, run + kStairLandingM, 0.0)))
+      continue;
+    Scene merged = house;
+    merged.floors.push_back({f * kGeneratedStoreyM});
+    const int room_base = static_cast<int>(merged.rooms.size());
+    int wall_base = 0, object_base = 0;
+    for (const auto& w : merged.walls) wall_base = std::max(wall_base, w.id + 1);
+    for (const auto& o : merged.objects) object_base = std::max(object_base, o.id + 1);
+    for (Room room : upper.rooms) {
+      room.id += room_base;
+      room.floor = f;
+      merged.rooms.push_back(room);
+    }
+    for (Wall wall : upper.walls) {
+      wall.id += wall_base;
+      for (int& r : wall.rooms) r = r >= 0 ? r + room_base : r;
+      merged.walls.push_back(wall);
+    }
+    for (SceneObject o : upper.objects) {
+      o.id += object_base;
+      o.room_id += room_base;
+      if (o.support_id >= 0) o.support_id += object_base;
+      o.position.z() += f * kGeneratedStoreyM;
+      merged.objects.push_back(o);
+    }
+    Stair stair = candidate;
+    stair.id = f - 1;
+    stair.floor = f - 1;
+    merged.stairs.push_back(stair);
+    // Room for the body at the foot and at the head (0.4 m beyond the landings).
+    if (!clearRegion(merged, f - 1, flightRegion(stair, -kStairLandingM - 0.4, run, 0.1)) ||
+        !clearRegion(merged, f, flightRegion(stair, 0.0, run + kStairLandingM + 0.4, 0.1)))
+      continue;
+    // Every room and the flight reachable (cheap), then the whole check (view points).
+    const LayeredNav nav = buildLayeredNav(merged, config.navigability);
+    if (!unreachableRooms(merged, nav).empty()) continue;
+    SceneCheckConfig check;
+    check.navigability = config.navigability;
+    check.view_points = config.view_points;
+    if (checkScene(merged, check).valid) return merged;
+  }
+  return std::nullopt;
+}
+
+/// generateHouse, or nullopt when that seed gives no house.
+std::optional<Scene> tryHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
+                              const HousePriors& priors) {
+  try {
+    return generateHouse(seed, config, priors);
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+}
+
+/// Does a flight with its foot fit in some room of the house?
+bool flightFits(const Scene& house, core::Rng rng) {
+  for (const Stair& candidate : stairCandidates(house, rng)) {
+    if (insideOneRoom(house, flightRegion(candidate, -kStairLandingM, candidate.run(), 0.0)))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGeneratorConfig& config,
+                              const HousePriors& priors) {
+  if (floors < 1 || floors > 3) throw core::InputError("--floors", "", "expected 1, 2 or 3");
+  if (floors == 1) return generateHouse(seed, config, priors);
+  const core::Rng base(core::mixSeed(seed, 0x5354414952ULL));  // "STAIR"
+  constexpr int kGroundAttempts = 8, kUpperAttempts = 16;
+  for (int ground = 0; ground < kGroundAttempts; ++ground) {
+    auto ground_house = tryHouse(ground == 0 ? seed : core::mixSeed(seed, ground), config, priors);
+    if (!ground_house || !flightFits(*ground_house, base.fork(ground))) continue;
+    Scene house = std::move(*ground_house);
+    const auto [lo0, hi0] = house.bounds();
+    house.name = "house_" + std::to_string(seed);
+    house.generator.seed = seed;
+    house.generator.name += "-" + std::to_string(floors) + "floors";
+    house.floors = {{0.0}};
+    HouseGeneratorConfig upper_config = config;
+    upper_config.max_rooms =
+        std::max(config.min_rooms, std::min(config.max_rooms, static_cast<int>(house.rooms.size())));
+    bool complete = true;
+    for (int f = 1; f < floors && complete; ++f) {
+      complete = false;
+      for (int attempt = 0; attempt < kUpperAttempts && !complete; ++attempt) {
+        const std::uint64_t stream = 1000 * (ground * 10 + f) + attempt;
+        auto upper = tryHouse(core::mixSeed(seed, stream), upper_config, priors);
+        if (!upper || !fitOnto(*upper, lo0, hi0)) continue;
+        dropExteriorDoors(*upper);
+        core::Rng rng = base.fork(stream);
+        if (auto joined = addFloor(house, f, *upper, rng, config)) {
+          house = std::move(*joined);
+          complete = true;
+        }
+      }
+    }
+    if (complete) return house;
+  }
+  throw std::runtime_error("house generator: no " + std::to_string(floors) +
+                           "-floor house with stairs for seed " + std::to_string(seed));
 }
 
 }  // namespace sonar::sim

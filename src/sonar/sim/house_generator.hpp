@@ -35,4 +35,22 @@ HouseGeneratorConfig houseConfigForPriors(const HousePriors& priors);
 Scene generateHouse(std::uint64_t seed, const HouseGeneratorConfig& config,
                     const HousePriors& priors = defaultHousePriors());
 
+/// Storeys of generated multi-floor houses: floor to floor [m] (2.7 m walls, 0.3 m slab), and
+/// their flights: 16 risers of 0.1875 m on treads of 0.22 m (a 3.52 m run, pitch 40°, within
+/// the 42° that building codes allow for homes), 1.1 m wide.
+inline constexpr double kGeneratedStoreyM = 3.0;
+inline constexpr int kGeneratedStairSteps = 16;
+inline constexpr double kGeneratedStairRunM = 3.52, kGeneratedStairWidthM = 1.1;
+
+/// Generates a furnished house of `floors` storeys (1 to 3; 1 gives generateHouse(seed)).
+/// The ground floor is generateHouse(seed) when a flight fits in one of its rooms, else a house
+/// of a seed drawn from `seed`; each upper floor is a house of its own seed, with no more rooms
+/// than the ground floor, that fits in the ground floor's footprint (laid from the same corner,
+/// turned by 90° if that makes it fit; its front door dropped), joined to the floor below by a
+/// straight flight along a wall of a room on each floor, with the furniture in the flight's way
+/// removed. Deterministic; the result passes checkScene() (all floors reachable through the
+/// stairs). Throws as generateHouse does.
+Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGeneratorConfig& config,
+                              const HousePriors& priors = defaultHousePriors());
+
 }  // namespace sonar::sim
