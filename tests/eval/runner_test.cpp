@@ -11,6 +11,8 @@
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/policy/random_agent.hpp"
+#include "sonar/sim/scene_io.hpp"
+#include "sim/test_worlds.hpp"
 #include "test_util.hpp"
 
 namespace sonar::eval {
@@ -137,6 +139,51 @@ TEST(Runner, OracleSucceedsAndRandomDoesNot) {
                           "steps_mean", "per_category", "failure_reasons"}) {
     EXPECT_TRUE(oracle.summary.contains(key)) << key;
   }
+}
+
+// The two-floor house with a bed upstairs and a sofa downstairs: episodes across floors are
+// made, written and read with their floors, and the oracle walks the stairs to solve them.
+TEST(Runner, CrossFloorEpisodesAreMadeSavedAndSolvedByTheOracle) {
+  sim::Scene house = sim::test::twoFloorHouse();
+  house.objects.push_back(
+      sim::test::boxObject(2, "bed", {1.2, 3.0, 3.3}, {1.6, 1.0, 0.6}, 0.0, /*room=*/1));
+  house.objects.push_back(
+      sim::test::boxObject(3, "sofa", {6.6, 3.3, 0.4}, {1.6, 0.8, 0.8}, 0.0, /*room=*/0));
+  const std::string dir = ::testing::TempDir() + "/floor_episodes";
+  fs::create_directories(dir + "/scenes");
+  sim::saveScene(house, dir + "/scenes/two_floors.json");
+  EpisodeDataset made;
+  makeSceneEpisodes(house, "scenes/two_floors.json", 12, 11, {}, made);
+  ASSERT_EQ(made.episodes.size(), 12u);
+  int cross = 0;
+  for (const auto& e : made.episodes) {
+    ASSERT_TRUE(e.floors.has_value()) << e.episode_id;
+    EXPECT_EQ(e.start_height_m, house.elevation(e.floors->start_floor)) << e.episode_id;
+    const bool bed = e.object_category == "bed";
+    EXPECT_EQ(e.floors->goal_floor, bed ? 1 : 0) << e.episode_id;
+    if (!e.floors->sameFloor()) {
+      ++cross;
+      EXPECT_GT(e.geodesic_distance_m, 5.0) << e.episode_id;  // up or down the 5 m flight
+    }
+  }
+  EXPECT_GT(cross, 0);
+  for (const auto& g : made.goals_by_category.at(goalsKey("scenes/two_floors.json", "bed")))
+    EXPECT_EQ(g.floor_height_m, 3.0);
+  saveDataset(made, dir + "/floors.json.gz");
+  const EpisodeDataset ds = loadDataset(dir + "/floors.json.gz");
+  for (std::size_t i = 0; i < ds.episodes.size(); ++i) {
+    EXPECT_EQ(ds.episodes[i].start_height_m, made.episodes[i].start_height_m);
+    EXPECT_EQ(ds.episodes[i].floors->start_floor, made.episodes[i].floors->start_floor);
+    EXPECT_EQ(ds.episodes[i].floors->goal_floor, made.episodes[i].floors->goal_floor);
+  }
+  RunnerConfig c = config("floor_oracle", 2);
+  c.agent_name = "oracle";
+  c.max_steps = 500;
+  const auto oracle = runEvaluation(
+      ds, [](const Privileged& p) { return std::make_unique<OracleAgent>(p); }, c);
+  EXPECT_EQ(oracle.summary["by_floor"]["cross_floor"]["episodes"].get<int>(), cross);
+  EXPECT_EQ(oracle.summary["by_floor"]["cross_floor"]["success"].get<double>(), 1.0);
+  EXPECT_EQ(oracle.summary["by_floor"]["same_floor"]["success"].get<double>(), 1.0);
 }
 
 TEST(Runner, ResumeNamesABadLineOfEpisodesJsonl) {

@@ -171,8 +171,8 @@ TEST(Floors, TheCameraSeesTheUpperFloorFromItsHeight) {
   Simulator sim(config);
   auto house = std::make_shared<const Scene>(test::twoFloorHouse());
   core::Pose2 start;
-  start.position_m = {7.5, 3.0};
-  start.yaw_rad = M_PI;  // towards the wardrobe, along y = 3
+  start.position_m = {7.5, 3.3};
+  start.yaw_rad = M_PI;  // towards the wardrobe, along y = 3.3
   const auto& upper = sim.reset(house, start, -1, 3.0);
   EXPECT_EQ(sim.layer(), kUpper);
   const int centre = (48 / 2) * 64 + 32;

@@ -63,7 +63,8 @@ inline Scene lRoom(double thickness = 0.1) {
 
 /// Two storeys 3 m apart, each one room [0, 8] x [0, 4] with walls 2.7 m high, joined by a
 /// straight flight 1.2 m wide along y = 1 from (2, 1) up to (6, 1): 16 steps of 0.1875 m over a
-/// 4 m run. A wardrobe 2 m long, 1 m deep and 2 m high stands on the upper floor at (4, 3).
+/// 4 m run. A wardrobe 2 m long, 0.7 m deep and 2 m high stands against the upper floor's north
+/// wall, over [3, 5] x [3, 3.7].
 inline Scene twoFloorHouse() {
   Scene s = emptyScene("two_floors");
   s.floors = {{0.0}, {3.0}};
@@ -92,8 +93,8 @@ inline Scene twoFloorHouse() {
   wardrobe.id = 1;
   wardrobe.category = "wardrobe";
   wardrobe.room_id = 1;
-  wardrobe.position = {4.0, 3.0, 4.0};
-  wardrobe.size = {2.0, 1.0, 2.0};
+  wardrobe.position = {4.0, 3.35, 4.0};
+  wardrobe.size = {2.0, 0.7, 2.0};
   wardrobe.parts = {{Eigen::Vector3d::Zero(), wardrobe.size}};
   s.objects.push_back(wardrobe);
   return s;

@@ -50,7 +50,8 @@ json datasetToJson(const EpisodeDataset& dataset) {
     episodes.push_back(
         {{"episode_id", e.episode_id},
          {"scene_id", e.scene_id},
-         {"start_position", toHabitatPosition({e.start_position.x(), e.start_position.y(), 0.0})},
+         {"start_position",
+          toHabitatPosition({e.start_position.x(), e.start_position.y(), e.start_height_m})},
          {"start_rotation", yawToHabitatRotation(e.start_yaw_rad)},
          {"object_category", e.object_category},
          {"info",
@@ -59,6 +60,12 @@ json datasetToJson(const EpisodeDataset& dataset) {
          {"goals", json::array()},
          {"start_room", nullptr},
          {"shortest_paths", nullptr}});
+    if (e.floors) {
+      auto& info = episodes.back()["info"];
+      info["start_floor"] = e.floors->start_floor;
+      info["goal_floor"] = e.floors->goal_floor;
+      info["same_floor"] = e.floors->sameFloor();
+    }
   }
   json goals = json::object();
   for (const auto& [key, list] : dataset.goals_by_category) {
@@ -67,7 +74,7 @@ json datasetToJson(const EpisodeDataset& dataset) {
       json vps = json::array();
       for (const auto& v : g.view_points) {
         vps.push_back({{"agent_state",
-                        {{"position", toHabitatPosition({v.x(), v.y(), 0.0})},
+                        {{"position", toHabitatPosition({v.x(), v.y(), g.floor_height_m})},
                          {"rotation", json::array({0.0, 0.0, 0.0, 1.0})}}}});
       }
       arr.push_back({{"object_id", g.object_id},
@@ -112,6 +119,10 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
         const Eigen::Vector3d p =
             fromHabitatPosition(vps.at(k).field("agent_state").field("position").point3());
         goal.view_points.emplace_back(p.x(), p.y());
+        // An object's view points all stand on its floor.
+        if (k == 0) goal.floor_height_m = p.z();
+        if (p.z() != goal.floor_height_m)
+          vps.at(k).fail("expected the height of the goal's other view points");
       }
       objects.push_back(std::move(goal));
     }
@@ -131,6 +142,7 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
       e.field("object_category").fail("not a goal category");
     const Eigen::Vector3d start = fromHabitatPosition(e.field("start_position").point3());
     ep.start_position = {start.x(), start.y()};
+    ep.start_height_m = start.z();
     const auto rot = e.field("start_rotation");
     if (rot.arraySize() != 4) rot.fail("expected 4 numbers (x, y, z, w)");
     Eigen::Vector4d q;
@@ -141,6 +153,14 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
     ep.geodesic_distance_m = info.field("geodesic_distance").nonNegativeNumber();
     if (const auto eu = info.optionalField("euclidean_distance"))
       ep.euclidean_distance_m = eu->nonNegativeNumber();
+    if (const auto start_floor = info.optionalField("start_floor")) {
+      EpisodeFloors floors;
+      floors.start_floor = start_floor->integer();
+      floors.goal_floor = info.field("goal_floor").integer();
+      if (floors.start_floor < 0 || floors.goal_floor < 0)
+        info.fail("expected floor indices of at least 0");
+      ep.floors = floors;
+    }
     if (!ds.goals_by_category.count(goalsKey(ep.scene_id, ep.object_category))) {
       e.field("object_category")
           .fail("no goals_by_category entry '" + goalsKey(ep.scene_id, ep.object_category) + "'");

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,16 @@ struct GoalObject {
   std::string object_category;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Object centre, world [m].
   std::vector<Eigen::Vector2d> view_points;            ///< Floor positions, world x-y [m].
+  double floor_height_m = 0.0;  ///< Height of the floor the view points stand on [m].
+};
+
+/// Floors of a multi-floor house's episode: the start's, and the nearest goal's (the goal whose
+/// view points are geodesically closest to the start). Episode info: start_floor, goal_floor,
+/// same_floor.
+struct EpisodeFloors {
+  int start_floor = 0;
+  int goal_floor = 0;
+  bool sameFloor() const { return start_floor == goal_floor; }
 };
 
 /// One ObjectNav episode.
@@ -25,6 +36,8 @@ struct Episode {
   std::string object_category;  ///< Goal category name.
   Eigen::Vector2d start_position = Eigen::Vector2d::Zero();  ///< World x-y [m].
   double start_yaw_rad = 0.0;                                ///< World yaw [rad].
+  double start_height_m = 0.0;  ///< Height of the start's floor [m] (0 in one-floor houses).
+  std::optional<EpisodeFloors> floors;  ///< Multi-floor houses only.
   double geodesic_distance_m = 0.0;   ///< Start to the nearest view point [m].
   double euclidean_distance_m = 0.0;  ///< Start to the nearest goal object's centre (x-y) [m].
 };

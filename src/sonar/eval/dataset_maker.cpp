@@ -28,18 +28,29 @@ struct SplitRow {
   int episodes_per_house;
   std::uint64_t episode_stream;
   int keep_first;
-  bool hard;  // mp3d houses, realistic perception
+  bool hard;    // mp3d houses, realistic perception
+  bool floors;  // 2-3 storeys joined by stairs
 };
 constexpr SplitRow kSplits[] = {
-    {"val", 1001, 1011, 200, 7001, 0, false},
-    {"val_mini", 1001, 1011, 200, 7001, 20, false},
-    {"train", 1, 100, 20, 7002, 0, false},
-    {"dev", 1, 11, 20, 7003, 0, false},
-    {"val_hard", 4001, 4011, 200, 7101, 0, true},
-    {"val_hard_mini", 4001, 4011, 200, 7101, 20, true},
-    {"train_hard", 3001, 3100, 20, 7102, 0, true},
-    {"dev_hard", 3001, 3011, 20, 7103, 0, true},
+    {"val", 1001, 1011, 200, 7001, 0, false, false},
+    {"val_mini", 1001, 1011, 200, 7001, 20, false, false},
+    {"train", 1, 100, 20, 7002, 0, false, false},
+    {"dev", 1, 11, 20, 7003, 0, false, false},
+    {"val_hard", 4001, 4011, 200, 7101, 0, true, false},
+    {"val_hard_mini", 4001, 4011, 200, 7101, 20, true, false},
+    {"train_hard", 3001, 3100, 20, 7102, 0, true, false},
+    {"dev_hard", 3001, 3011, 20, 7103, 0, true, false},
+    {"val_floors", 6001, 6011, 200, 7201, 0, true, true},
+    {"val_floors_mini", 6001, 6011, 200, 7201, 20, true, true},
+    {"train_floors", 5001, 5100, 20, 7202, 0, true, true},
+    {"dev_floors", 5001, 5011, 20, 7203, 0, true, true},
 };
+
+/// Storeys of a floors split's house: 3 for every third seed, else 2.
+int storeys(std::uint64_t seed) { return seed % 3 == 0 ? 3 : 2; }
+
+/// Share of a multi-floor house's episodes drawn to start on another floor than their goal.
+constexpr double kCrossFloorShare = 0.2;
 
 }  // namespace
 
@@ -56,6 +67,7 @@ SplitSpec splitSpec(const std::string& name) {
       s.profile = "mp3d";
       s.detector = "realistic";
     }
+    s.multi_floor = row.floors;
     return s;
   }
   std::string names;
@@ -74,37 +86,71 @@ const std::vector<std::string>& splitNames() {
 
 sim::Scene splitHouse(const SplitSpec& split, std::size_t index) {
   const sim::HousePriors& priors = sim::housePriorsForProfile(split.profile);
-  return sim::generateHouse(split.house_seeds.at(index), sim::houseConfigForPriors(priors), priors);
+  const std::uint64_t seed = split.house_seeds.at(index);
+  if (split.multi_floor)
+    return sim::generateMultiFloorHouse(seed, storeys(seed), sim::houseConfigForPriors(priors),
+                                        priors);
+  return sim::generateHouse(seed, sim::houseConfigForPriors(priors), priors);
 }
 
 void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int count,
                        std::uint64_t seed, const DatasetMakerConfig& config, EpisodeDataset& out) {
-  const sim::NavGrid grid = sim::buildNavGrid(scene, config.navigability);
-  const auto view_points = sim::computeViewPoints(scene, grid, config.view_points);
+  const sim::LayeredNav nav = sim::buildLayeredNav(scene, config.navigability);
+  const int floors = scene.floorCount();
+  std::vector<const sim::NavGrid*> floor_grids;
+  for (int f = 0; f < floors; ++f) floor_grids.push_back(&nav.layers[f]);
+  const auto& geometry = nav.geometry();
+  const auto view_points = sim::computeViewPoints(scene, floor_grids, config.view_points);
   std::map<int, std::vector<std::size_t>> objects_of;  // goal category id -> object indices
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const auto label = core::labelId(scene.objects[i].category);
     if (label && core::isGoalCategory(*label) && !view_points[i].empty())
       objects_of[*label].push_back(i);
   }
-  std::vector<core::CellIndex> starts;
-  for (int r = 0; r < grid.geometry.rows(); ++r) {
-    for (int c = 0; c < grid.geometry.cols(); ++c) {
-      if (grid.inMainComponent({r, c})) starts.push_back({r, c});
+  // Starts: the main component's cells of every floor (never on a flight).
+  std::vector<std::pair<core::CellIndex, int>> starts;
+  for (int f = 0; f < floors; ++f) {
+    for (int r = 0; r < geometry.rows(); ++r) {
+      for (int c = 0; c < geometry.cols(); ++c) {
+        if (nav.layers[f].inMainComponent({r, c})) starts.push_back({{r, c}, f});
+      }
     }
   }
   std::map<int, sim::GeodesicField> fields;
+  // In a multi-floor house, also the distance to the goals of each floor alone: the nearest
+  // goal's floor is the one whose field is smallest at the start.
+  std::map<int, std::vector<sim::GeodesicField>> floor_fields;
   for (const auto& [category, indices] : objects_of) {
-    std::vector<Eigen::Vector2d> sources;
+    std::vector<std::pair<Eigen::Vector2d, int>> sources;
+    std::vector<std::vector<std::pair<Eigen::Vector2d, int>>> by_floor(floors);
     std::vector<GoalObject> goals;
     for (std::size_t i : indices) {
-      sources.insert(sources.end(), view_points[i].begin(), view_points[i].end());
       const auto& o = scene.objects[i];
-      goals.push_back({o.id, o.category, o.position, view_points[i]});
+      const int floor = scene.roomFloor(o.room_id);
+      for (const auto& v : view_points[i]) {
+        sources.emplace_back(v, floor);
+        by_floor[floor].emplace_back(v, floor);
+      }
+      goals.push_back({o.id, o.category, o.position, view_points[i], scene.elevation(floor)});
     }
-    fields.emplace(category, sim::GeodesicField(grid, sources));
+    fields.emplace(category, sim::GeodesicField(nav, sources));
+    if (floors > 1) {
+      for (const auto& s : by_floor) floor_fields[category].emplace_back(nav, s);
+    }
     out.goals_by_category[goalsKey(scene_id, core::goalCategories()[category])] = std::move(goals);
   }
+  auto nearest_goal_floor = [&](int category, const Eigen::Vector2d& p, int layer) {
+    int best = -1;
+    double best_d = 1e18;
+    for (int f = 0; f < floors; ++f) {
+      const auto d = floor_fields.at(category)[f].at(p, layer);
+      if (d && *d < best_d) {
+        best_d = *d;
+        best = f;
+      }
+    }
+    return best;
+  };
 
   core::Rng rng(seed);
   std::vector<int> categories;
@@ -122,17 +168,28 @@ void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int
     }
     const int category = deck[dealt++];
     const auto& field = fields.at(category);
+    // Multi-floor houses: a seeded share of the episodes wants its goal on another floor (for
+    // the first three quarters of the attempts; then any start in range will do).
+    const bool want_cross = floors > 1 && rng.bernoulli(kCrossFloorShare);
     bool found = false;
     for (int attempt = 0; attempt < config.start_attempts && !found; ++attempt) {
-      const auto& cell = starts[rng.uniformInt(0, static_cast<int>(starts.size()) - 1)];
-      const Eigen::Vector2d p = grid.geometry.position(cell);
-      const auto d = field.at(p);
+      const auto& [cell, layer] = starts[rng.uniformInt(0, static_cast<int>(starts.size()) - 1)];
+      const Eigen::Vector2d p = geometry.position(cell);
+      const auto d = field.at(p, layer);
       if (!d || *d < config.min_geodesic_m || *d > config.max_geodesic_m) continue;
+      std::optional<EpisodeFloors> episode_floors;
+      if (floors > 1) {
+        episode_floors = EpisodeFloors{layer, nearest_goal_floor(category, p, layer)};
+        if (attempt < 3 * config.start_attempts / 4 && episode_floors->sameFloor() == want_cross)
+          continue;
+      }
       Episode e;
       e.episode_id = fs::path(scene_id).stem().string() + "_" + std::to_string(made);
       e.scene_id = scene_id;
       e.object_category = core::goalCategories()[category];
       e.start_position = p;
+      e.start_height_m = scene.elevation(layer);
+      e.floors = episode_floors;
       e.start_yaw_rad = rng.uniform(-M_PI, M_PI);
       e.geodesic_distance_m = *d;
       double best = 1e18;
@@ -173,6 +230,10 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
     ds.info["generator"] = "sonar-house-generator-v1-" + split.profile;
     ds.info["profile"] = split.profile;
     ds.info["detector"] = split.detector;
+  }
+  if (split.multi_floor) {
+    ds.info["storeys"] = "2, or 3 for every third house seed";
+    ds.info["cross_floor_share"] = kCrossFloorShare;
   }
   int index = 0;
   for (std::size_t h = 0; h < split.house_seeds.size(); ++h) {

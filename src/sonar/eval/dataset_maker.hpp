@@ -21,6 +21,7 @@ struct SplitSpec {
   std::string profile = "default";   ///< House generator profile (sim::housePriorsForProfile).
   /// Simulated detector preset the split is evaluated with unless --detector says otherwise.
   std::string detector = "default";
+  bool multi_floor = false;  ///< Houses of 2 or 3 storeys (every third seed: 3) with stairs.
 };
 
 /// The fixed splits. Easy benchmark (default profile): val (houses 1001-1011, 200 episodes
@@ -28,8 +29,11 @@ struct SplitSpec {
 /// TPM), dev (houses 1-11 of train, 20 other episodes each). Hard benchmark (mp3d profile,
 /// `realistic` perception; docs/benchmark.md): val_hard (houses 4001-4011, 200 each),
 /// val_hard_mini (the first 20 of each), train_hard (houses 3001-3100, 20 each), dev_hard
-/// (houses 3001-3011 of train_hard, 20 other episodes each). Throws core::InputError for
-/// another name.
+/// (houses 3001-3011 of train_hard, 20 other episodes each). Multi-floor benchmark (mp3d
+/// houses of 2-3 storeys, `realistic` perception; docs/benchmark.md): val_floors (houses
+/// 6001-6011, 200 each), val_floors_mini (the first 20 of each), train_floors (5001-5100, 20
+/// each), dev_floors (5001-5011, 20 other episodes each). Throws core::InputError for another
+/// name.
 SplitSpec splitSpec(const std::string& name);
 
 /// Names of the fixed splits, in the order splitSpec documents them.

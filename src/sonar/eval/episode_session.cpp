@@ -9,6 +9,15 @@
 
 namespace sonar::eval {
 
+int floorAt(const sim::Scene& scene, double height_m) {
+  int best = 0;
+  for (int f = 1; f < scene.floorCount(); ++f) {
+    if (std::abs(scene.elevation(f) - height_m) < std::abs(scene.elevation(best) - height_m))
+      best = f;
+  }
+  return best;
+}
+
 SceneAssets& SceneCache::get(const Episode& episode) {
   const std::string path = dataset_.scenePath(episode);
   std::unique_lock<std::mutex> lock(mutex_);
@@ -16,7 +25,7 @@ SceneAssets& SceneCache::get(const Episode& episode) {
   if (!slot) {
     slot = std::make_unique<SceneAssets>();
     auto scene = std::make_shared<const sim::Scene>(sim::loadScene(path));
-    slot->grid = std::make_unique<sim::NavGrid>(sim::buildNavGrid(*scene, nav_));
+    slot->nav = std::make_unique<sim::LayeredNav>(sim::buildLayeredNav(*scene, nav_));
     for (const auto& o : scene->objects)
       slot->label_of_object[o.id] = core::labelId(o.category).value_or(-1);
     slot->scene = std::move(scene);
@@ -28,11 +37,12 @@ const sim::GeodesicField& SceneCache::field(SceneAssets& assets, const Episode& 
   std::unique_lock<std::mutex> lock(assets.mutex);
   auto& f = assets.fields[episode.object_category];
   if (!f) {
-    std::vector<Eigen::Vector2d> sources;
+    std::vector<std::pair<Eigen::Vector2d, int>> sources;
     for (const auto& goal : dataset_.goals(episode)) {
-      sources.insert(sources.end(), goal.view_points.begin(), goal.view_points.end());
+      const int layer = floorAt(*assets.scene, goal.floor_height_m);
+      for (const auto& v : goal.view_points) sources.emplace_back(v, layer);
     }
-    f = std::make_unique<sim::GeodesicField>(*assets.grid, sources);
+    f = std::make_unique<sim::GeodesicField>(*assets.nav, sources);
   }
   return *f;
 }
@@ -47,7 +57,8 @@ EpisodeSession::EpisodeSession(const Episode& episode, SceneCache& cache, sim::S
       goal_(*core::labelId(episode.object_category)) {
   start_.position_m = episode.start_position;
   start_.yaw_rad = episode.start_yaw_rad;
-  observation_ = &simulator_.reset(assets_.scene, start_, goal_);
+  observation_ = &simulator_.reset(assets_.scene, start_, goal_, episode.start_height_m);
+  start_layer_ = simulator_.layer();
   seen_ = showsGoal(*observation_);
   trail_.push_back(start_.position_m);
 }
@@ -88,8 +99,8 @@ EpisodeResult EpisodeSession::result(const nlohmann::json& agent_info) const {
   r.scene_id = episode_.scene_id;
   r.object_category = episode_.object_category;
   const core::Pose2 pose = simulator_.pose();
-  const auto d_final = field_.at(pose.position_m);
-  const auto d_start = field_.at(start_.position_m);
+  const auto d_final = field_.at(pose.position_m, simulator_.layer());
+  const auto d_start = field_.at(start_.position_m, start_layer_);
   r.geodesic_start_m = d_start.value_or(episode_.geodesic_distance_m);
   r.path_length_m = simulator_.pathLength();
   r.scores = scoreEpisode(r.geodesic_start_m, r.path_length_m, d_final.value_or(1e9), stopped_);
@@ -111,6 +122,7 @@ EpisodeResult EpisodeSession::result(const nlohmann::json& agent_info) const {
   }
   r.failure_reason = failureReason(r.scores.success, stopped_, stuck, seen_);
   r.agent_info = agent_info;
+  if (episode_.floors) r.same_floor = episode_.floors->sameFloor();
   return r;
 }
 

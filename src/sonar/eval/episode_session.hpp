@@ -24,11 +24,14 @@ namespace sonar::eval {
 /// the workers (fields are built on first use).
 struct SceneAssets {
   std::shared_ptr<const sim::Scene> scene;
-  std::unique_ptr<sim::NavGrid> grid;
+  std::unique_ptr<sim::LayeredNav> nav;  ///< Every walking layer (one: a one-floor house).
   std::map<int, int> label_of_object;  ///< object id -> label id
   std::mutex mutex;
   std::map<std::string, std::unique_ptr<sim::GeodesicField>> fields;  ///< by category
 };
+
+/// The floor of a house at a height (the nearest floor's index).
+int floorAt(const sim::Scene& scene, double height_m);
 
 /// The scenes of a dataset, each loaded once (thread-safe). Throws core::InputError for a
 /// scene that cannot be read.
@@ -92,6 +95,7 @@ class EpisodeSession {
   EpisodeRules rules_;
   int goal_ = -1;
   core::Pose2 start_;
+  int start_layer_ = 0;
   const core::Observation* observation_ = nullptr;
   std::vector<Eigen::Vector2d> trail_;
   bool seen_ = false, stopped_ = false;

@@ -28,7 +28,7 @@ std::string failureReason(bool success, bool stop_called, bool stuck, bool targe
 }
 
 nlohmann::json resultToJson(const EpisodeResult& r) {
-  return {{"episode_id", r.episode_id},
+  nlohmann::json j = {{"episode_id", r.episode_id},
           {"scene_id", r.scene_id},
           {"object_category", r.object_category},
           {"success", r.scores.success},
@@ -45,6 +45,8 @@ nlohmann::json resultToJson(const EpisodeResult& r) {
           {"target_in_view_at_end", r.target_in_view_at_end},
           {"failure_reason", r.failure_reason},
           {"agent_info", r.agent_info}};
+  if (r.same_floor) j["same_floor"] = *r.same_floor;  // multi-floor houses only
+  return j;
 }
 
 EpisodeResult resultFromJson(const nlohmann::json& j) {
@@ -71,6 +73,7 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   r.target_in_view_at_end = j.value("target_in_view_at_end", false);
   r.failure_reason = j.at("failure_reason").get<std::string>();
   r.agent_info = j.value("agent_info", nlohmann::json::object());
+  if (j.contains("same_floor")) r.same_floor = j.at("same_floor").get<bool>();
   return r;
 }
 
@@ -117,6 +120,7 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   double success = 0, spl = 0, soft = 0, dts = 0, steps = 0;
   std::vector<double> spls;
   std::map<std::string, std::array<double, 3>> per_cat;  // episodes, successes, spl sum
+  std::map<std::string, std::array<double, 3>> per_floor;  // same_floor / cross_floor
   std::map<std::string, int> reasons;
   std::map<std::string, double> anatomy = {
       {"timeout", 0.0}, {"false_positive_stop", 0.0}, {"stop_short_of_goal", 0.0}, {"stuck", 0.0}};
@@ -131,6 +135,12 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
     c[0] += 1;
     c[1] += r.scores.success;
     c[2] += r.scores.spl;
+    if (r.same_floor) {
+      auto& f = per_floor[*r.same_floor ? "same_floor" : "cross_floor"];
+      f[0] += 1;
+      f[1] += r.scores.success;
+      f[2] += r.scores.spl;
+    }
     ++reasons[r.failure_reason];
     if (r.scores.success) continue;
     if (!r.stop_called) {
@@ -160,6 +170,17 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
         {"episodes", static_cast<int>(c[0])}, {"success", c[1] / c[0]}, {"spl", c[2] / c[0]}};
   }
   j["per_category"] = cats;
+  if (!per_floor.empty()) {
+    // Multi-floor datasets: both groups, an empty one with zeros.
+    nlohmann::json floors = nlohmann::json::object();
+    for (const char* group : {"same_floor", "cross_floor"}) {
+      const auto& c = per_floor[group];
+      const double k = std::max(1.0, c[0]);
+      floors[group] = {
+          {"episodes", static_cast<int>(c[0])}, {"success", c[1] / k}, {"spl", c[2] / k}};
+    }
+    j["by_floor"] = floors;
+  }
   j["failure_reasons"] = reasons;
   for (auto& [name, count] : anatomy) count /= denom;
   j["failure_anatomy"] = anatomy;
@@ -182,6 +203,13 @@ std::string summaryMarkdown(const nlohmann::json& s) {
   for (const auto& [cat, c] : s["per_category"].items()) {
     md << "| " << cat << " | " << c["episodes"].get<int>() << " | " << c["success"].get<double>()
        << " | " << c["spl"].get<double>() << " |\n";
+  }
+  if (s.contains("by_floor")) {
+    md << "\n## By floor\n\n| goal | episodes | SR | SPL |\n|---|---|---|---|\n";
+    for (const auto& [group, c] : s["by_floor"].items()) {
+      md << "| " << group << " | " << c["episodes"].get<int>() << " | "
+         << c["success"].get<double>() << " | " << c["spl"].get<double>() << " |\n";
+    }
   }
   md << "\n## Outcomes\n\n| outcome | episodes |\n|---|---|\n";
   for (const auto& [reason, count] : s["failure_reasons"].items()) {

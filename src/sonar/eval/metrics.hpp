@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,8 @@ struct EpisodeResult {
   bool target_in_view_at_end = false;
   std::string failure_reason;
   nlohmann::json agent_info = nlohmann::json::object();  ///< Agent::episodeInfo().
+  /// Multi-floor houses: whether the nearest goal is on the start's floor (episode info).
+  std::optional<bool> same_floor;
 };
 
 /// The published failure anatomies' "false-positive stop": STOP called with no goal object of
