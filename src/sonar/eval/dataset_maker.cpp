@@ -49,8 +49,10 @@ constexpr SplitRow kSplits[] = {
 /// Storeys of a floors split's house: 3 for every third seed, else 2.
 int storeys(std::uint64_t seed) { return seed % 3 == 0 ? 3 : 2; }
 
-/// Share of a multi-floor house's episodes drawn to start on another floor than their goal.
-constexpr double kCrossFloorShare = 0.2;
+/// Share of a multi-floor house's episodes drawn to want their nearest goal on another floor
+/// than the start. Many categories have instances on every floor, so fewer episodes end up
+/// cross-floor: 0.4 gives about a fifth (docs/benchmark.md).
+constexpr double kCrossFloorDraw = 0.4;
 
 }  // namespace
 
@@ -170,7 +172,7 @@ void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int
     const auto& field = fields.at(category);
     // Multi-floor houses: a seeded share of the episodes wants its goal on another floor (for
     // the first three quarters of the attempts; then any start in range will do).
-    const bool want_cross = floors > 1 && rng.bernoulli(kCrossFloorShare);
+    const bool want_cross = floors > 1 && rng.bernoulli(kCrossFloorDraw);
     bool found = false;
     for (int attempt = 0; attempt < config.start_attempts && !found; ++attempt) {
       const auto& [cell, layer] = starts[rng.uniformInt(0, static_cast<int>(starts.size()) - 1)];
@@ -233,7 +235,7 @@ EpisodeDataset makeSplit(const SplitSpec& split, const std::string& out_dir,
   }
   if (split.multi_floor) {
     ds.info["storeys"] = "2, or 3 for every third house seed";
-    ds.info["cross_floor_share"] = kCrossFloorShare;
+    ds.info["cross_floor_draw"] = kCrossFloorDraw;
   }
   int index = 0;
   for (std::size_t h = 0; h < split.house_seeds.size(); ++h) {

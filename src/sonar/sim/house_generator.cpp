@@ -181,18 +181,29 @@ void quarterTurn(Scene& scene) {
   }
 }
 
-/// Lays `upper` on the ground floor's footprint [lo0, hi0] from its lower corner, turned if
-/// that is what makes it fit; false when it fits neither way.
-bool fitOnto(Scene& upper, const Eigen::Vector2d& lo0, const Eigen::Vector2d& hi0) {
+/// The ways to lay `upper` on the ground floor's footprint [lo0, hi0]: as it is or turned by
+/// 90°, its lower corner at the footprint's, or shifted by half or all of the slack along each
+/// axis; none when it fits neither way.
+std::vector<Scene> placementsOnto(Scene upper, const Eigen::Vector2d& lo0,
+                                  const Eigen::Vector2d& hi0) {
+  std::vector<Scene> out;
   for (int turn = 0; turn < 2; ++turn) {
     if (turn == 1) quarterTurn(upper);
     const auto [lo, hi] = upper.bounds();
-    if (((hi - lo).array() <= (hi0 - lo0).array() + 1e-9).all()) {
-      translate(upper, lo0 - lo);
-      return true;
+    const Eigen::Vector2d slack = (hi0 - lo0) - (hi - lo);
+    if ((slack.array() < -1e-9).any()) continue;
+    for (const double fx : {0.0, 0.5, 1.0}) {
+      for (const double fy : {0.0, 0.5, 1.0}) {
+        // Whole centimetres, so the shifted plan's shared edges stay exact.
+        const Eigen::Vector2d shift(std::round(fx * std::max(0.0, slack.x()) * 100.0) / 100.0,
+                                    std::round(fy * std::max(0.0, slack.y()) * 100.0) / 100.0);
+        Scene placed = upper;
+        translate(placed, lo0 - lo + shift);
+        out.push_back(std::move(placed));
+      }
     }
   }
-  return false;
+  return out;
 }
 
 /// Drops the exterior doors of an upper floor (openings to the outside, and their leaves).
@@ -281,6 +292,17 @@ std::vector<Stair> stairCandidates(const Scene& floor, core::Rng& rng) {
   return out;
 }
 
+/// Is a door leaf of a floor within `region`? (A flight there would close the door or the way
+/// to it.)
+bool doorNear(const Scene& scene, int floor, const core::OrientedBox& region) {
+  for (const auto& o : scene.objects) {
+    if (o.category == "door" && scene.roomFloor(o.room_id) == floor &&
+        core::footprintsOverlap(o.envelope(), region))
+      return true;
+  }
+  return false;
+}
+
 /// Removes a floor's furniture in a region (and what rests on it); false when a door or window
 /// leaf is in it (the flight would close an opening).
 bool clearRegion(Scene& scene, int floor, const core::OrientedBox& region) {
@@ -302,6 +324,8 @@ namespace {
 /// joined house, or nullopt when no candidate flight gives a valid house.
 std::optional<Scene> addFloor(const Scene& house, int f, const Scene& upper, core::Rng& rng,
                               const HouseGeneratorConfig& config) {
+  constexpr int kCheckedPerPlacement = 3;
+  int checked = 0;
   Scene lower_floor;
   for (const auto& room : house.rooms) {
     if (room.floor == f - 1) lower_floor.rooms.push_back(room);
@@ -313,6 +337,19 @@ std::optional<Scene> addFloor(const Scene& house, int f, const Scene& upper, cor
     if (!insideOneRoom(lower_floor, flightRegion(candidate, -kStairLandingM, run, 0.0)) ||
         !insideOneRoom(upper, flightRegion(candidate, 0.0, run + kStairLandingM, 0.0)))
       continue;
+    // No door within 0.8 m of the flight on either floor, nor of a stairwell below it.
+    if (doorNear(house, f - 1, flightRegion(candidate, -kStairLandingM, run, 0.8)) ||
+        doorNear(upper, 0, flightRegion(candidate, 0.0, run + kStairLandingM, 0.8)))
+      continue;
+    bool over_stairwell = false;
+    for (const auto& below : house.stairs) {
+      over_stairwell = over_stairwell ||
+                       core::footprintsOverlap(flightRegion(below, 0.0, below.run(), 0.8),
+                                               flightRegion(candidate, -kStairLandingM, run, 0.0));
+    }
+    if (over_stairwell) continue;
+    // The expensive checks, for a few candidates of this placement only.
+    if (++checked > kCheckedPerPlacement) break;
     Scene merged = house;
     merged.floors.push_back({f * kGeneratedStoreyM});
     const int room_base = static_cast<int>(merged.rooms.size());
@@ -400,12 +437,15 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
       for (int attempt = 0; attempt < kUpperAttempts && !complete; ++attempt) {
         const std::uint64_t stream = 1000 * (ground * 10 + f) + attempt;
         auto upper = tryHouse(core::mixSeed(seed, stream), upper_config, priors);
-        if (!upper || !fitOnto(*upper, lo0, hi0)) continue;
+        if (!upper) continue;
         dropExteriorDoors(*upper);
         core::Rng rng = base.fork(stream);
-        if (auto joined = addFloor(house, f, *upper, rng, config)) {
-          house = std::move(*joined);
-          complete = true;
+        for (const Scene& placed : placementsOnto(*upper, lo0, hi0)) {
+          if (auto joined = addFloor(house, f, placed, rng, config)) {
+            house = std::move(*joined);
+            complete = true;
+            break;
+          }
         }
       }
     }

@@ -45,8 +45,8 @@ inline constexpr double kGeneratedStairRunM = 3.52, kGeneratedStairWidthM = 1.1;
 /// Generates a furnished house of `floors` storeys (1 to 3; 1 gives generateHouse(seed)).
 /// The ground floor is generateHouse(seed) when a flight fits in one of its rooms, else a house
 /// of a seed drawn from `seed`; each upper floor is a house of its own seed, with no more rooms
-/// than the ground floor, that fits in the ground floor's footprint (laid from the same corner,
-/// turned by 90° if that makes it fit; its front door dropped), joined to the floor below by a
+/// than the ground floor, that fits in the ground floor's footprint (laid at one of its corners
+/// or midway, turned by 90° or not; its front door dropped), joined to the floor below by a
 /// straight flight along a wall of a room on each floor, with the furniture in the flight's way
 /// removed. Deterministic; the result passes checkScene() (all floors reachable through the
 /// stairs). Throws as generateHouse does.
