@@ -418,7 +418,7 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
   if (floors < 1 || floors > 3) throw core::InputError("--floors", "", "expected 1, 2 or 3");
   if (floors == 1) return generateHouse(seed, config, priors);
   const core::Rng base(core::mixSeed(seed, 0x5354414952ULL));  // "STAIR"
-  constexpr int kGroundAttempts = 8, kUpperAttempts = 16;
+  constexpr int kGroundAttempts = 16, kUpperAttempts = 24;
   for (int ground = 0; ground < kGroundAttempts; ++ground) {
     auto ground_house = tryHouse(ground == 0 ? seed : core::mixSeed(seed, ground), config, priors);
     if (!ground_house || !flightFits(*ground_house, base.fork(ground))) continue;
