@@ -217,7 +217,8 @@ TEST(Cli, DatasetMakeValAndValMini) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err,
             "sonar: --split: expected one of val, val_mini, train, dev, val_hard, val_hard_mini, "
-            "train_hard, dev_hard, got 'test'\n");
+            "train_hard, dev_hard, val_floors, val_floors_mini, train_floors, dev_floors, got "
+            "'test'\n");
 }
 
 // The hard benchmark's command contract: val_hard_mini is written where the checks look, and

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -198,11 +199,26 @@ TEST(Splits, HardSplitsUseTheMp3dProfileAndRealisticPerception) {
     EXPECT_EQ(splitSpec(name).profile, "mp3d") << name;
     EXPECT_EQ(splitSpec(name).detector, "realistic") << name;
   }
-  EXPECT_EQ(splitNames().size(), 8u);
+  // The multi-floor splits: mp3d houses of 2-3 storeys, on seeds of their own.
+  for (const char* name : {"val_floors", "val_floors_mini", "train_floors", "dev_floors"}) {
+    EXPECT_EQ(splitSpec(name).profile, "mp3d") << name;
+    EXPECT_TRUE(splitSpec(name).multi_floor) << name;
+  }
+  EXPECT_FALSE(splitSpec("val_hard").multi_floor);
+  EXPECT_EQ(splitSpec("val_floors_mini").keep_first, 20);
+  const auto floors_train = splitSpec("train_floors").house_seeds;
+  for (auto s : splitSpec("val_floors").house_seeds) {
+    EXPECT_EQ(std::count(floors_train.begin(), floors_train.end(), s), 0);
+    EXPECT_EQ(std::count(train.begin(), train.end(), s), 0);
+  }
+  for (auto s : splitSpec("dev_floors").house_seeds)
+    EXPECT_EQ(std::count(floors_train.begin(), floors_train.end(), s), 1);
+  EXPECT_EQ(splitNames().size(), 12u);
   for (const auto& name : splitNames()) EXPECT_EQ(splitSpec(name).name, name);
   EXPECT_EQ(test::errorOf([] { splitSpec("hard"); }),
             "--split: expected one of val, val_mini, train, dev, val_hard, val_hard_mini, "
-            "train_hard, dev_hard, got 'hard'");
+            "train_hard, dev_hard, val_floors, val_floors_mini, train_floors, dev_floors, got "
+            "'hard'");
 }
 
 }  // namespace
