@@ -48,9 +48,9 @@ TEST(Cli, GenerateAndCheckAMultiFloorHouse) {
   EXPECT_EQ(nlohmann::json::parse(info.out)["floors"], 2);
   const CliRun check = run("scene check " + scene);
   EXPECT_EQ(check.status, 0) << check.out;
-  EXPECT_EQ(run("render --scene " + scene + " --x 1 --y 1 --yaw 0 --floor 1 --out " + dir + "/r")
-                .status,
-            0);
+  EXPECT_EQ(
+      run("render --scene " + scene + " --x 1 --y 1 --yaw 0 --floor 1 --out " + dir + "/r").status,
+      0);
   const CliRun bad_floor =
       run("render --scene " + scene + " --x 1 --y 1 --yaw 0 --floor 2 --out " + dir + "/r");
   EXPECT_EQ(bad_floor.status, 2);
@@ -100,7 +100,9 @@ TEST(Cli, MalformedSceneIsRejectedNamingFileAndField) {
     const CliRun r = run(std::string(cmd) + bad +
                          (std::string(cmd) == "scene topdown " ? " --out " + dir + "/t.png" : ""));
     EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_EQ(r.err, "sonar: " + bad + ": objects[3].size: expected 3 positive numbers of at most 400 m\n") << cmd;
+    EXPECT_EQ(r.err,
+              "sonar: " + bad + ": objects[3].size: expected 3 positive numbers of at most 400 m\n")
+        << cmd;
   }
   EXPECT_FALSE(fs::exists(dir + "/t.png"));  // nothing half-written
 }

@@ -8,11 +8,11 @@
 #include <map>
 #include <set>
 
+#include "sim/test_worlds.hpp"
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/policy/random_agent.hpp"
 #include "sonar/sim/scene_io.hpp"
-#include "sim/test_worlds.hpp"
 #include "test_util.hpp"
 
 namespace sonar::eval {

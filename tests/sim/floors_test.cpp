@@ -44,12 +44,15 @@ TEST(Floors, BadFloorsAndStairsNameTheField) {
             "h.json: floors[0].elevation_m: expected 0 (the ground floor)");
   EXPECT_EQ(with([](auto& c) { c["rooms"][1]["floor"] = 2; }),
             "h.json: rooms[1].floor: expected a floor index in [0, 1]");
-  EXPECT_EQ(with([](auto& c) { c["rooms"][1].erase("floor"); }), "h.json: rooms[1].floor: missing field");
+  EXPECT_EQ(with([](auto& c) { c["rooms"][1].erase("floor"); }),
+            "h.json: rooms[1].floor: missing field");
   EXPECT_EQ(with([](auto& c) { c["stairs"][0]["steps"] = 14; }),
             "h.json: stairs[0].steps: expected 15 to 100 steps (risers of at most 0.2 m)");
   EXPECT_EQ(with([](auto& c) { c["stairs"][0]["floor"] = 1; }),
             "h.json: stairs[0].floor: expected the index of a floor with one above it");
-  EXPECT_EQ(with([](auto& c) { c["walls"][0]["rooms"] = {0, 1}; }),
+  EXPECT_EQ(with([](auto& c) {
+              c["walls"][0]["rooms"] = {0, 1};
+            }),
             "h.json: walls[0].rooms: expected two rooms of one floor");
   EXPECT_EQ(with([](auto& c) { c["format_version"] = 1; }), "h.json: floors: unknown field");
 }

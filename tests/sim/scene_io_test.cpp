@@ -55,9 +55,13 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
             "house.json: walls[0].thickness: expected a positive number");
   // Far points would overflow the navigation grid's cell count (the procthor fuzzer's finding,
   // here in our own format).
-  EXPECT_EQ(with([](auto& c) { c["rooms"][0]["polygon"][1] = {1e25, 0.0}; }),
+  EXPECT_EQ(with([](auto& c) {
+              c["rooms"][0]["polygon"][1] = {1e25, 0.0};
+            }),
             "house.json: rooms[0].polygon[1]: expected 2 numbers within 200 m of the origin");
-  EXPECT_EQ(with([](auto& c) { c["walls"][0]["end"] = {0.0, -250.0}; }),
+  EXPECT_EQ(with([](auto& c) {
+              c["walls"][0]["end"] = {0.0, -250.0};
+            }),
             "house.json: walls[0].end: expected 2 numbers within 200 m of the origin");
   EXPECT_EQ(with([](auto& c) { c["walls"][0]["height"] = 1e30; }),
             "house.json: walls[0].height: expected a length of at most 400 m");

@@ -74,9 +74,9 @@ void addRenderCommands(CLI::App& app, Action& action) {
       if (ro->threads < 1) throw core::InputError("--threads", "", "expected a positive integer");
       const sim::Scene scene = sim::loadScene(ro->scene);
       if (ro->floor < 0 || ro->floor >= scene.floorCount())
-        throw core::InputError("--floor", "",
-                               "expected a floor of the scene, 0 to " +
-                                   std::to_string(scene.floorCount() - 1));
+        throw core::InputError(
+            "--floor", "",
+            "expected a floor of the scene, 0 to " + std::to_string(scene.floorCount() - 1));
       fs::create_directories(ro->out);
       sim::RendererConfig config;
       const sim::Renderer renderer(scene, config);

@@ -38,8 +38,8 @@ struct Episode {
   double start_yaw_rad = 0.0;                                ///< World yaw [rad].
   double start_height_m = 0.0;  ///< Height of the start's floor [m] (0 in one-floor houses).
   std::optional<EpisodeFloors> floors;  ///< Multi-floor houses only.
-  double geodesic_distance_m = 0.0;   ///< Start to the nearest view point [m].
-  double euclidean_distance_m = 0.0;  ///< Start to the nearest goal object's centre (x-y) [m].
+  double geodesic_distance_m = 0.0;     ///< Start to the nearest view point [m].
+  double euclidean_distance_m = 0.0;    ///< Start to the nearest goal object's centre (x-y) [m].
 };
 
 /// An episode dataset in Habitat's ObjectNav v1 layout (DESIGN.md §6).

@@ -25,7 +25,7 @@ namespace sonar::eval {
 struct SceneAssets {
   std::shared_ptr<const sim::Scene> scene;
   std::unique_ptr<sim::LayeredNav> nav;  ///< Every walking layer (one: a one-floor house).
-  std::map<int, int> label_of_object;  ///< object id -> label id
+  std::map<int, int> label_of_object;    ///< object id -> label id
   std::mutex mutex;
   std::map<std::string, std::unique_ptr<sim::GeodesicField>> fields;  ///< by category
 };

@@ -28,23 +28,24 @@ std::string failureReason(bool success, bool stop_called, bool stuck, bool targe
 }
 
 nlohmann::json resultToJson(const EpisodeResult& r) {
-  nlohmann::json j = {{"episode_id", r.episode_id},
-          {"scene_id", r.scene_id},
-          {"object_category", r.object_category},
-          {"success", r.scores.success},
-          {"spl", r.scores.spl},
-          {"soft_spl", r.scores.soft_spl},
-          {"dts", r.scores.dts},
-          {"steps", r.steps},
-          {"path_length_m", r.path_length_m},
-          {"geodesic_start_m", r.geodesic_start_m},
-          {"collisions", r.collisions},
-          {"stop_called", r.stop_called},
-          {"target_seen", r.target_seen},
-          {"end_pose", {{"x_m", r.end_x_m}, {"y_m", r.end_y_m}, {"yaw_deg", r.end_yaw_deg}}},
-          {"target_in_view_at_end", r.target_in_view_at_end},
-          {"failure_reason", r.failure_reason},
-          {"agent_info", r.agent_info}};
+  nlohmann::json j = {
+      {"episode_id", r.episode_id},
+      {"scene_id", r.scene_id},
+      {"object_category", r.object_category},
+      {"success", r.scores.success},
+      {"spl", r.scores.spl},
+      {"soft_spl", r.scores.soft_spl},
+      {"dts", r.scores.dts},
+      {"steps", r.steps},
+      {"path_length_m", r.path_length_m},
+      {"geodesic_start_m", r.geodesic_start_m},
+      {"collisions", r.collisions},
+      {"stop_called", r.stop_called},
+      {"target_seen", r.target_seen},
+      {"end_pose", {{"x_m", r.end_x_m}, {"y_m", r.end_y_m}, {"yaw_deg", r.end_yaw_deg}}},
+      {"target_in_view_at_end", r.target_in_view_at_end},
+      {"failure_reason", r.failure_reason},
+      {"agent_info", r.agent_info}};
   if (r.same_floor) j["same_floor"] = *r.same_floor;  // multi-floor houses only
   return j;
 }
@@ -119,7 +120,7 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   const int n = static_cast<int>(results.size());
   double success = 0, spl = 0, soft = 0, dts = 0, steps = 0;
   std::vector<double> spls;
-  std::map<std::string, std::array<double, 3>> per_cat;  // episodes, successes, spl sum
+  std::map<std::string, std::array<double, 3>> per_cat;    // episodes, successes, spl sum
   std::map<std::string, std::array<double, 3>> per_floor;  // same_floor / cross_floor
   std::map<std::string, int> reasons;
   std::map<std::string, double> anatomy = {

@@ -21,8 +21,9 @@ struct AgentConfig {
 /// The agent's body: a cylinder moved by discrete actions on the house's walking layers. A
 /// forward step whose end pose would not fit (CollisionWorld::stepLayer) leaves the body where
 /// it was and reports a collision: no sliding. Its feet follow the surface of its layer (a floor,
-/// or a flight's ramp), as Habitat snaps the agent to its navmesh. The heading is kept as start yaw + an integer number of turns,
-/// so turning never drifts (12 turns of 30° give back the start heading exactly).
+/// or a flight's ramp), as Habitat snaps the agent to its navmesh. The heading is kept as start yaw
+/// + an integer number of turns, so turning never drifts (12 turns of 30° give back the start
+/// heading exactly).
 class AgentBody {
  public:
   AgentBody(const CollisionWorld& world, const AgentConfig& config);

@@ -82,7 +82,8 @@ void joinComponents(LayeredNav& nav) {
       const int* ca = nav.layers[a].component.data();
       const int* cb = nav.layers[b].component.data();
       for (int i = 0; i < cells; ++i) {
-        if (ca[i] < 0 || cb[i] < 0 || std::abs(nav.height_m[a][i] - nav.height_m[b][i]) > 1e-3f)
+        if (ca[i] < 0 || cb[i] < 0 ||
+            std::abs(nav.height_m[a][i] - nav.height_m[b][i]) > kSameSurfaceM)
           continue;
         parent[find(offset[a] + ca[i])] = find(offset[b] + cb[i]);
       }
@@ -217,7 +218,7 @@ void GeodesicField::solve(const std::vector<const NavGrid*>& layers, const Layer
     for (int next : nav->neighbours[layer]) {
       const int nidx = next * cells + idx;
       if (!navigable_[nidx] || d >= distance_m_[nidx]) continue;
-      if (std::abs(nav->height_m[next][idx] - height[idx]) > 1e-3f) continue;
+      if (std::abs(nav->height_m[next][idx] - height[idx]) > kSameSurfaceM) continue;
       distance_m_[nidx] = d;
       open.push({d, nidx});
     }

@@ -61,7 +61,7 @@ class GeodesicField {
              const std::vector<std::pair<Eigen::Vector2d, int>>& sources);
 
   core::GridGeometry geometry_;
-  std::vector<double> distance_m_;      ///< Layer-major: layer · cells + cell.
+  std::vector<double> distance_m_;       ///< Layer-major: layer · cells + cell.
   std::vector<std::uint8_t> navigable_;  ///< Same layout.
 };
 

@@ -5,10 +5,9 @@
 #include <stdexcept>
 
 #include "sonar/core/error.hpp"
+#include "sonar/core/geometry.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/sim/floor_plan.hpp"
-#include "sonar/core/geometry.hpp"
-#include "sonar/core/geometry.hpp"
 #include "sonar/sim/furnisher.hpp"
 #include "sonar/sim/scene_check.hpp"
 
@@ -308,7 +307,8 @@ bool doorNear(const Scene& scene, int floor, const core::OrientedBox& region) {
 bool clearRegion(Scene& scene, int floor, const core::OrientedBox& region) {
   std::set<int> doomed;
   for (const auto& o : scene.objects) {
-    if (scene.roomFloor(o.room_id) != floor || !core::footprintsOverlap(o.envelope(), region)) continue;
+    if (scene.roomFloor(o.room_id) != floor || !core::footprintsOverlap(o.envelope(), region))
+      continue;
     if (o.category == "door" || o.category == "window") return false;
     doomed.insert(o.id);
   }
@@ -429,8 +429,8 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
     house.generator.name += "-" + std::to_string(floors) + "floors";
     house.floors = {{0.0}};
     HouseGeneratorConfig upper_config = config;
-    upper_config.max_rooms =
-        std::max(config.min_rooms, std::min(config.max_rooms, static_cast<int>(house.rooms.size())));
+    upper_config.max_rooms = std::max(
+        config.min_rooms, std::min(config.max_rooms, static_cast<int>(house.rooms.size())));
     bool complete = true;
     for (int f = 1; f < floors && complete; ++f) {
       complete = false;

@@ -10,6 +10,12 @@ namespace sonar::sim {
 
 namespace {
 constexpr double kBucketSizeM = 0.5;
+
+/// Does a box meet the body's band over a surface at some height in [z0, z1]?
+bool meetsBand(const core::OrientedBox& box, double z0, double z1,
+               const NavigabilityConfig& config) {
+  return box.zMin() < z1 + config.agent_height_m && box.zMax() > z0 + config.floor_clearance_m;
+}
 }  // namespace
 
 CollisionWorld::CollisionWorld(const Scene& scene, const NavigabilityConfig& config)
@@ -27,9 +33,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, const NavigabilityConfig& con
     std::vector<core::OrientedBox> out;
     for (const auto& solid : solids) {
       if (solid.kind == SolidKind::kStep && solid.owner_id == skip_stair) continue;
-      const auto& box = solid.box;
-      if (box.zMin() < z1 + config.agent_height_m && box.zMax() > z0 + config.floor_clearance_m)
-        out.push_back(box);
+      if (meetsBand(solid.box, z0, z1, config)) out.push_back(solid.box);
     }
     return out;
   };
@@ -100,22 +104,20 @@ double CollisionWorld::clearance(const Eigen::Vector2d& p_world, double cap_m, i
   double best = cap_m;
   for (int i : bucketsNear(l, p_world, cap_m)) {
     const auto& box = l.blockers[i];
-    if (flight && !(box.zMin() < z + config_.agent_height_m &&
-                    box.zMax() > z + config_.floor_clearance_m))
-      continue;
+    if (flight && !meetsBand(box, z, z, config_)) continue;
     best = std::min(best, box.footprintDistance(p_world));
   }
   return best;
 }
 
 bool CollisionWorld::onFloor(const Layer& floor, const Eigen::Vector2d& p) const {
-  bool in_room = false;
-  for (const auto& room : floor.rooms) in_room = in_room || core::pointInPolygon(room.polygon, p);
-  if (!in_room) return false;
-  for (const auto& hole : floor.holes) {
-    if (core::pointInPolygon(hole, p)) return false;
-  }
-  return true;
+  const auto in = [&](const std::vector<Eigen::Vector2d>& polygon) {
+    return core::pointInPolygon(polygon, p);
+  };
+  if (std::none_of(floor.rooms.begin(), floor.rooms.end(),
+                   [&](const Room& room) { return in(room.polygon); }))
+    return false;
+  return std::none_of(floor.holes.begin(), floor.holes.end(), in);
 }
 
 bool CollisionWorld::onSurface(const Eigen::Vector2d& p_world, int layer) const {
@@ -160,7 +162,8 @@ int CollisionWorld::stepLayer(int layer, const Eigen::Vector2d& from,
   // A change of layer starts where both hold the body at one height: on a flight's landing.
   const double height = surfaceHeight(from, layer);
   for (int next : neighbourLayers(layer)) {
-    if (!onSurface(from, next) || std::abs(surfaceHeight(from, next) - height) > 1e-6) continue;
+    if (!onSurface(from, next) || std::abs(surfaceHeight(from, next) - height) > kSameSurfaceM)
+      continue;
     if (bodyFits(to, next) && bodyFits(mid, next)) return next;
   }
   return -1;
@@ -232,9 +235,16 @@ NavGrid buildNavGrid(const Scene& scene, const CollisionWorld& world, int layer)
     // Stairwells of this floor: no floor to stand on.
     for (const auto& stair : scene.stairs) {
       if (stair.floor + 1 != floor) continue;
-      for (int r = 0; r < g.rows(); ++r) {
-        for (int c = 0; c < g.cols(); ++c) {
-          if (grid.navigable(r, c) && !world.onSurface(g.position({r, c}), layer))
+      const auto foot = stairFootprint(stair);
+      Eigen::Vector2d slo = foot.front(), shi = slo;
+      for (const auto& p : foot) {
+        slo = slo.cwiseMin(p);
+        shi = shi.cwiseMax(p);
+      }
+      const auto c0 = g.index(slo), c1 = g.index(shi);
+      for (int r = std::max(0, c0.row); r <= std::min(g.rows() - 1, c1.row); ++r) {
+        for (int c = std::max(0, c0.col); c <= std::min(g.cols() - 1, c1.col); ++c) {
+          if (grid.navigable(r, c) && core::pointInPolygon(foot, g.position({r, c})))
             grid.navigable(r, c) = 0;
         }
       }

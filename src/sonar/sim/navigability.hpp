@@ -22,6 +22,10 @@ struct NavigabilityConfig {
 /// body changes between a floor and a flight where both hold it at the same height.
 inline constexpr double kStairLandingM = 0.6;
 
+/// Two layers hold the body at one height (where it may change between them) when their
+/// surfaces there are this close [m].
+inline constexpr double kSameSurfaceM = 1e-3;
+
 /// Continuous collision queries for the agent's body on the house's walking layers: layer
 /// f < floorCount() is floor f, layer floorCount() + k is flight scene.stairs[k]. The body fits
 /// at a position of a layer when its centre is on that layer's surface (a room of the floor

@@ -171,7 +171,7 @@ std::vector<std::vector<core::OrientedBox>> sceneWallPieces(const Scene& scene) 
     for (const auto& other : scene.walls) {
       if (other.id == w.id) continue;
       if (scene.wallFloor(other) != scene.wallFloor(w)) continue;
-    const bool touches = (other.start - point).norm() < 1e-6 || (other.end - point).norm() < 1e-6;
+      const bool touches = (other.start - point).norm() < 1e-6 || (other.end - point).norm() < 1e-6;
       const Eigen::Vector2d odir = (other.end - other.start).normalized();
       if (touches && std::abs(dir.x() * odir.y() - dir.y() * odir.x()) < 1e-9) return true;
     }

@@ -83,7 +83,8 @@ Polygon2 clipToSide(const Polygon2& poly, const Eigen::Vector2d& a, const Eigen:
     const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
     const double sp = side(p), sq = side(q);
     if (sp >= 0.0) out.push_back(p);
-    if ((sp > 0.0 && sq < 0.0) || (sp < 0.0 && sq > 0.0)) out.push_back(p + (sp / (sp - sq)) * (q - p));
+    if ((sp > 0.0 && sq < 0.0) || (sp < 0.0 && sq > 0.0))
+      out.push_back(p + (sp / (sp - sq)) * (q - p));
   }
   return out;
 }
@@ -95,7 +96,8 @@ std::vector<Polygon2> subtractConvex(Polygon2 poly, const Polygon2& hole) {
     const Eigen::Vector2d& a = hole[i];
     const Eigen::Vector2d& b = hole[(i + 1) % hole.size()];
     Polygon2 outside = clipToSide(poly, a, b, false);
-    if (outside.size() >= 3 && core::polygonArea(outside) > 1e-9) pieces.push_back(std::move(outside));
+    if (outside.size() >= 3 && core::polygonArea(outside) > 1e-9)
+      pieces.push_back(std::move(outside));
     poly = clipToSide(poly, a, b, true);
   }
   return pieces;  // what is left of `poly` lies inside the hole
@@ -323,7 +325,8 @@ SceneMesh buildSceneMesh(const Scene& scene) {
       const Polygon2 triangle = {room.polygon[t[0]], room.polygon[t[1]], room.polygon[t[2]]};
       for (const auto& piece : outsideHoles(triangle, floor_holes[room.floor])) {
         for (std::size_t k = 1; k + 1 < piece.size(); ++k)
-          builder.addTriangle(lift(piece[0], z0), lift(piece[k], z0), lift(piece[k + 1], z0), floor);
+          builder.addTriangle(lift(piece[0], z0), lift(piece[k], z0), lift(piece[k + 1], z0),
+                              floor);
       }
       for (const auto& piece : outsideHoles(triangle, ceiling_holes[room.floor])) {
         for (std::size_t k = 1; k + 1 < piece.size(); ++k)
