@@ -157,8 +157,13 @@ AgentSetup makeAgent(const AgentOptions& o) {
   // Checked for every agent, so a bad URL or file fails even where perception is not used.
   const std::optional<PerceptionConfig> http =
       perceptionConfig(o.perception_url, o.perception_config);
-  if (!o.disabled.empty() && o.agent != "sonar")
-    throw core::InputError("--disable", "", "only the sonar agent has components to disable");
+  const bool map_agent = o.agent == "sonar" || o.agent == "frontier" || o.agent == "fbe";
+  for (const std::string& name : o.disabled) {
+    if (o.agent != "sonar" && !(map_agent && name == "FLOORS"))
+      throw core::InputError("--disable", "",
+                             "only the sonar agent has components to disable (frontier and fbe: "
+                             "FLOORS only)");
+  }
   if (o.agent == "random")
     return {[](const eval::Privileged&) { return std::make_unique<policy::RandomAgent>(); },
             nullptr};

@@ -26,6 +26,10 @@ struct Observation {
   Eigen::Vector2d gps_m = Eigen::Vector2d::Zero();
   /// Habitat compass: heading relative to the start heading, wrapped to (-pi, pi] [rad].
   double compass_rad = 0.0;
+  /// The vertical part of a 3-D GPS (Habitat's GPS sensor with `dimensionality: 3`): the
+  /// body's height above its start [m]. 0 in a one-floor house. Only agents that track floors
+  /// read it (docs/agent.md, "Floors").
+  double gps_height_m = 0.0;
   bool collided = false;   ///< The last MOVE_FORWARD was blocked (the agent did not move).
   int step = 0;            ///< Actions taken so far in the episode.
   int goal_category = -1;  ///< Goal category id (0..20), set by the episode runner.

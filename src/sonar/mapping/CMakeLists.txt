@@ -1,5 +1,6 @@
 add_library(sonar_mapping
-  fusion_map_builder.cpp)
+  fusion_map_builder.cpp
+  stair_cues.cpp)
 add_library(sonar::mapping ALIAS sonar_mapping)
 target_link_libraries(sonar_mapping
   PUBLIC sonar::core

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -101,14 +102,23 @@ class FrameProjection {
   /// Height [m] above the floor of the point seen at `depth_m` in image row `row`.
   double height(double depth_m, int row) const { return camera_height_m_ - depth_m * yo_[row]; }
   /// Map cell of the point seen at `depth_m` in image column `col` (may be off the map).
-  core::CellIndex cell(double depth_m, int col) const {
+  core::CellIndex cell(double depth_m, int col) const { return geometry_.index(point(depth_m, col)); }
+  /// Map-frame position [m] of the point seen at `depth_m` in image column `col`.
+  Eigen::Vector2d point(double depth_m, int col) const {
     // Optical z along the heading, optical x to the right (sin, -cos), optical y down:
     // p = position + d (cos, sin) + d xo (sin, -cos), evaluated in this order.
     const double across = depth_m * xo_[col];
     const double x = (position_m_.x() + depth_m * cos_) + across * sin_;
     const double y = (position_m_.y() + depth_m * sin_) + across * -cos_;
-    return geometry_.index(Eigen::Vector2d(x, y));
+    return {x, y};
   }
+  /// The depth [m] at which image row `row` would see a level floor; infinity for rows at or
+  /// above the horizon.
+  double floorDepth(int row) const {
+    return yo_[row] > 0.0 ? camera_height_m_ / yo_[row] : std::numeric_limits<double>::infinity();
+  }
+  double maxDepth() const { return max_depth_m_; }
+  const Eigen::Vector2d& position() const { return position_m_; }
   /// Map cell and height of pixel (row, col) of `depth`; false for a clipped reading or a
   /// point off the map.
   bool project(const core::ImageF32& depth, int row, int col, core::CellIndex& cell, double& height,

@@ -1,7 +1,9 @@
 add_library(sonar_policy
   dar_scorer.cpp
+  floor_exits.cpp
   navigation_map.cpp
   phase_approach.cpp
+  phase_change_floor.cpp
   phase_end_game.cpp
   phase_explore.cpp
   phase_recover.cpp

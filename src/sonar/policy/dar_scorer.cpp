@@ -20,9 +20,11 @@ Components componentsWithout(const std::vector<std::string>& disabled, const std
       c.tpm = false;
     } else if (name == "VM") {
       c.vm = false;
+    } else if (name == "FLOORS") {
+      c.floors = false;
     } else {
-      throw core::InputError(flag, "",
-                             "unknown component '" + name + "' (expected STL, MOL, TPM or VM)");
+      throw core::InputError(
+          flag, "", "unknown component '" + name + "' (expected STL, MOL, TPM, VM or FLOORS)");
     }
   }
   if (!c.stl && !c.mol)
@@ -41,6 +43,7 @@ std::vector<std::string> disabledNames(const Components& c) {
   if (!c.mol) out.push_back("MOL");
   if (!c.tpm) out.push_back("TPM");
   if (!c.vm) out.push_back("VM");
+  if (!c.floors) out.push_back("FLOORS");
   return out;
 }
 

@@ -15,13 +15,16 @@ struct Components {
   bool mol = true;  ///< Multi-Object Localization: CMap_multi in target locking.
   bool tpm = true;  ///< Target Prediction Module: the 1/(D + eps) term of DAR.
   bool vm = true;   ///< Value Map: the V term of DAR.
+  /// Not in the paper: a map per floor and stairs taken as exits (docs/agent.md, "Floors");
+  /// off, one map for the whole episode, as a single-floor agent.
+  bool floors = true;
 };
 
-/// Parses "STL,MOL,TPM,VM" style lists of disabled components (case-sensitive names);
+/// Parses "STL,MOL,TPM,VM,FLOORS" style lists of disabled components (case-sensitive names);
 /// throws core::InputError naming `flag` for an unknown name, or for a combination that leaves
 /// nothing to lock with (STL and MOL) or nothing to score frontiers with (TPM and VM).
 Components componentsWithout(const std::vector<std::string>& disabled, const std::string& flag);
-/// The disabled names of a component set, in the order STL, MOL, TPM, VM.
+/// The disabled names of a component set, in the order STL, MOL, TPM, VM, FLOORS.
 std::vector<std::string> disabledNames(const Components& components);
 
 /// The paper's dynamic weights (§3.4 item 3): w_pred = 1 − SCI, w_vlm = SCI; without TPM

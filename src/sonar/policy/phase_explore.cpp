@@ -133,8 +133,11 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
   }
   trace_.planning_ms += msSince(t0);
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (rechoose && !chooseFrontier(pose, ctx.reach, weights, incumbent ? &*incumbent : nullptr))
-      break;
+    if (rechoose) {
+      if (!chooseFrontier(pose, ctx.reach, weights, incumbent ? &*incumbent : nullptr)) break;
+      // A fresh choice: an exit to another floor may be cheaper (phase_change_floor.cpp).
+      if (const auto action = leaveFloor(ctx, goal->best_cost)) return action;
+    }
     rechoose = true;
     weights = trace_.weights;  // a goal that cannot be planned to is replaced from this frame
     incumbent.reset();

@@ -6,6 +6,7 @@
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/mapping/stair_cues.hpp"
 #include "sonar/policy/sonar_agent_detail.hpp"
 #include "sonar/prediction/target_prediction_module.hpp"
 
@@ -32,6 +33,7 @@ const char* phaseName(Phase phase) {
     case Phase::kExplore: return "explore";
     case Phase::kRecover: return "recover";
     case Phase::kEndGame: return "end_game";
+    case Phase::kChangeFloor: return "change_floor";
   }
   return "?";
 }
@@ -82,6 +84,14 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   explore_ = {};
   narrow_step_ = -1;
   end_ = {};
+  look_until_ = config_.initial_spin_turns;
+  floors_.clear();
+  floors_.emplace_back();
+  floors_.back().stairs = StairMap(config_.floors.exits);
+  floor_ = 0;
+  exit_.reset();
+  last_action_ = core::Action::kStop;
+  floor_changes_ = failed_exits_ = 0;
   locks_ = endgame_locks_ = false_locks_ = frontier_choices_ = plan_failures_ = blacklisted_ = 0;
   first_lock_step_ = -1;
   perception_failures_ = 0;
@@ -93,9 +103,14 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
 }
 
 nlohmann::json SonarAgent::episodeInfo() const {
+  // The floor keys only where floors played a part, so that one-floor results read as before.
+  const int change_floor = static_cast<int>(Phase::kChangeFloor);
+  const bool floors = floors_.size() > 1 || failed_exits_ > 0 || phase_steps_[change_floor] > 0;
   nlohmann::json phases = nlohmann::json::object();
-  for (int p = 0; p < kNumPhases; ++p) phases[phaseName(static_cast<Phase>(p))] = phase_steps_[p];
-  return {{"locks", locks_},
+  for (int p = 0; p < kNumPhases; ++p) {
+    if (p != change_floor || floors) phases[phaseName(static_cast<Phase>(p))] = phase_steps_[p];
+  }
+  nlohmann::json info = {{"locks", locks_},
           {"endgame_locks", endgame_locks_},
           {"false_locks", false_locks_},
           {"first_lock_step", first_lock_step_},
@@ -109,12 +124,22 @@ nlohmann::json SonarAgent::episodeInfo() const {
           {"lock_rejections", reject_reasons_},
           {"phase_steps", phases},
           {"stop_reason", stop_reason_}};
+  if (floors) {
+    info["floors_visited"] = floors_.size();
+    info["floor_changes"] = floor_changes_;
+    info["failed_exits"] = failed_exits_;
+  }
+  return info;
 }
 
 core::Action SonarAgent::act(const core::Observation& obs) {
   trace_ = {};
   const core::Pose2 pose = mapping::FusionMapBuilder::agentPose(obs);
-  visited_m_.push_back(pose.position_m);
+  // Off the floor's height (on a flight) the frame would be projected from the wrong height:
+  // the maps wait for the next floor.
+  trace_.on_stairs =
+      floorsOn() && std::abs(obs.gps_height_m - floorHeight()) > config_.floors.on_floor_m;
+  if (!trace_.on_stairs) visited_m_.push_back(pose.position_m);
 
   auto t0 = Clock::now();
   last_detection_ = detector_->detect(obs, core::allLabelIds());
@@ -136,9 +161,15 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   trace_.perception_ms = msSince(t0);
 
   t0 = Clock::now();
-  // The FBE baseline keeps geometry maps only: no detection reaches the semantic layers.
-  trace_.map = builder_.update(
-      obs, firstDetectionTargeting() ? std::vector<core::Detection>{} : det.detections, score);
+  if (!trace_.on_stairs) {
+    // The FBE baseline keeps geometry maps only: no detection reaches the semantic layers.
+    trace_.map = builder_.update(
+        obs, firstDetectionTargeting() ? std::vector<core::Detection>{} : det.detections, score);
+    if (floorsOn() && !obs.depth.empty()) {
+      floors_[floor_].stairs.add(mapping::detectStairCues(
+          obs.depth, builder_.projection(obs, pose), config_.floors.cues));
+    }
+  }
   trace_.mapping_ms = msSince(t0);
   sci_sum_ += trace_.map.sci;
   trace_.weights = darWeights(trace_.map.sci, config_.components);
@@ -147,11 +178,13 @@ core::Action SonarAgent::act(const core::Observation& obs) {
 
   const core::Action action = decide(obs, det);
   trace_.action = action;
+  trace_.floor = floor_;
   trace_.locked = lock_.target.has_value();
   trace_.lock_confirmed = lock_.confirmed;
   trace_.lock = lock_.target;
   ++phase_steps_[static_cast<int>(trace_.phase)];
   ++step_;
+  last_action_ = action;
   return action;
 }
 
@@ -167,8 +200,12 @@ core::Action SonarAgent::stop(Phase phase, const std::string& reason) {
 
 core::Action SonarAgent::decide(const core::Observation& obs,
                                 const perception::DetectionResult& det) {
-  const auto t0 = Clock::now();
   StepContext ctx{obs, det, mapping::FusionMapBuilder::agentPose(obs), {}};
+  // On a flight nothing else is asked: the maps are those of the floor it left.
+  if (exit_ && exit_->walking) {
+    if (const auto action = walkStairs(ctx)) return *action;
+  }
+  const auto t0 = Clock::now();
   nav_ = buildNavigationMap(builder_, visited_m_, navigationConfig());
   ctx.reach = reach_cache_.field(nav_.grid, nav_.cell(ctx.pose.position_m));
   trace_.planning_ms += msSince(t0);
@@ -179,9 +216,11 @@ core::Action SonarAgent::decide(const core::Observation& obs,
   if (lock_.target) {
     if (const auto action = approachLock(ctx)) return *action;
   }
-  if (step_ < config_.initial_spin_turns) return in(Phase::kLookAround, core::Action::kTurnLeft);
+  if (step_ < look_until_) return in(Phase::kLookAround, core::Action::kTurnLeft);
+  if (const auto action = changeFloor(ctx)) return *action;
   if (const auto action = explore(ctx)) return *action;
   if (const auto action = recoverOnNarrowMap()) return *action;
+  if (const auto action = leaveFloor(ctx, std::numeric_limits<float>::infinity())) return *action;
   return endGame(ctx);
 }
 

@@ -16,6 +16,7 @@
 #include "sonar/planning/local_planner.hpp"
 #include "sonar/policy/agent.hpp"
 #include "sonar/policy/dar_scorer.hpp"
+#include "sonar/policy/floor_exits.hpp"
 #include "sonar/policy/navigation_map.hpp"
 #include "sonar/policy/target_locker.hpp"
 
@@ -48,6 +49,27 @@ struct NarrowPassageConfig {
   double clearance_margin_m = 0.0;  ///< The local planner's depth check beyond the body.
 };
 
+/// Floors (docs/agent.md, "Floors"): the agent reads its height from a 3-D GPS, keeps one set
+/// of fusion maps per floor and takes stairs it recognised from depth as exits to another
+/// floor. Components::floors off: one map, height ignored.
+struct FloorChangeConfig {
+  mapping::StairCueConfig cues;
+  FloorExitConfig exits;
+  double on_floor_m = 0.1;      ///< Within this of the floor's height the maps are updated.
+  double same_floor_m = 1.0;    ///< An arrival this close to a known floor's height is that floor.
+  double arrival_rise_m = 1.0;  ///< A level step this far above or below the start: arrived.
+  /// The rule for changing floor: an exit to a floor not visited yet competes with the chosen
+  /// frontier at its path cost plus this [m]; with no frontier left the cheapest exit is taken.
+  /// An exit back to a visited floor is taken only then, and never to a floor left with nothing
+  /// to explore; exits that led nowhere are not taken again.
+  double exit_cost_m = 8.0;
+  double entry_reached_m = 0.35;  ///< At the exit's entry this close, the stairs are walked.
+  int leave_steps = 10;           ///< Walking steps to leave the floor, else the exit is false.
+  int max_walk_steps = 60;        ///< A flight not finished in this many steps is given up.
+  double lead_m = 2.0;            ///< The walk heads for the flight's axis this far ahead.
+  double failed_exit_radius_m = 1.0;  ///< Exits this close to a false one are not taken again.
+};
+
 /// Everything tunable in the agent. Distances in the map frame [m], counts in steps.
 struct SonarAgentConfig {
   mapping::FusionMapConfig map;
@@ -57,6 +79,7 @@ struct SonarAgentConfig {
   DarConfig dar;
   TargetLockerConfig lock;
   Components components;
+  FloorChangeConfig floors;
   Exploration exploration = Exploration::kDar;
   Targeting targeting = Targeting::kFusedLock;
   /// kFirstDetection: a detection of the target at least this confident becomes the goal (the
@@ -109,9 +132,10 @@ enum class Phase {
   kExplore,     ///< Path to a frontier goal (DAR or nearest).
   kRecover,     ///< Switching to the narrow-passage map (for the episode or for a lock).
   kEndGame,     ///< Nothing left to explore: second chance, weaker evidence, then STOP.
+  kChangeFloor,  ///< Path to a stair exit, then up or down the flight to another floor.
 };
-inline constexpr int kNumPhases = 6;
-/// "look_around", "approach", "verify", "explore", "recover", "end_game".
+inline constexpr int kNumPhases = 7;
+/// "look_around", "approach", "verify", "explore", "recover", "end_game", "change_floor".
 const char* phaseName(Phase phase);
 
 /// What the agent did in the last step, for panels, benchmarks and tests.
@@ -126,6 +150,8 @@ struct StepTrace {
   std::optional<Eigen::Vector2d> goal_m;  ///< Exploration goal or the lock's final goal.
   std::optional<Eigen::Vector2d> waypoint_m;
   std::vector<Eigen::Vector2d> path_m;
+  int floor = 0;           ///< Index of the floor the agent believes it is on (0: the start's).
+  bool on_stairs = false;  ///< Off its floor's height: the maps were not updated.
   // Wall time of each part of the step [ms].
   double perception_ms = 0.0, mapping_ms = 0.0, tpm_ms = 0.0, dar_ms = 0.0, planning_ms = 0.0;
 };
@@ -169,6 +195,13 @@ class SonarAgent : public Agent {
   /// What the detector returned for the last observation.
   const perception::DetectionResult& lastDetections() const { return last_detection_; }
   const mapping::FusionMapBuilder& mapBuilder() const { return builder_; }
+  /// Floors met in this episode (1 until it changes floor), the current one, and floor `k`'s
+  /// maps (the current floor's are mapBuilder()).
+  int floorCount() const { return static_cast<int>(floors_.size()); }
+  int currentFloor() const { return floor_; }
+  const mapping::FusionMapBuilder& floorMaps(int k) const {
+    return k == floor_ ? builder_ : *floors_.at(static_cast<std::size_t>(k)).maps;
+  }
   const SonarAgentConfig& config() const { return config_; }
 
  private:
@@ -253,6 +286,21 @@ class SonarAgent : public Agent {
   bool narrow() const { return narrow_step_ >= 0 || lock_.narrow; }
   const NavigationMapConfig& navigationConfig() const;
 
+  // Floors (phase_change_floor.cpp).
+  /// An exit being approached or a flight being walked: its action, else nullopt.
+  std::optional<core::Action> changeFloor(const StepContext& ctx);
+  /// Picks an exit (cheapest path) and starts for it when its path cost plus exit_cost_m is
+  /// below `frontier_cost` (infinity: no frontier left); returns its first action.
+  std::optional<core::Action> leaveFloor(const StepContext& ctx, float frontier_cost);
+  /// The action along the flight; handles arrival and failure.
+  std::optional<core::Action> walkStairs(const StepContext& ctx);
+  void failExit(const char* why);
+  void arrive(const core::Pose2& pose);
+  /// Parks the current floor's maps and brings floor `k`'s in.
+  void switchFloor(int k);
+  bool floorsOn() const { return config_.components.floors; }
+  double floorHeight() const;
+
   // End game (phase_end_game.cpp).
   core::Action endGame(const StepContext& ctx);
 
@@ -286,6 +334,38 @@ class SonarAgent : public Agent {
   ExploreState explore_;
   int narrow_step_ = -1;  // when the narrow-passage mode was switched on; -1: not (yet)
   EndGameState end_;
+  int look_until_ = 0;  // turn in place until this step (the start, a new floor)
+
+  /// One floor's memory. The current floor's maps, visited cells, rejected cells and
+  /// blacklist are the agent's members; the others' are parked here.
+  struct FloorMemory {
+    double elevation_m = 0.0;  ///< Height above the start.
+    std::optional<mapping::FusionMapBuilder> maps;
+    std::vector<Eigen::Vector2d> visited_m, blacklist_m;
+    std::vector<std::uint8_t> rejected;
+    StairMap stairs;
+    std::vector<Eigen::Vector2d> failed_exits_m;
+    std::vector<std::pair<Eigen::Vector2d, int>> links;  ///< Exit entry -> the floor it led to.
+    bool exhausted = false;  ///< Left with no frontier to explore.
+  };
+  /// The exit chosen, and its walk once started.
+  struct ExitState {
+    StairExit exit;
+    bool exhausted = false;  ///< Chosen because no frontier was left.
+    int chosen_step = 0;
+    float best_cost = 1e30f;
+    int best_step = 0;
+    bool walking = false;
+    int walk_step = 0;
+    double start_height_m = 0.0, last_height_m = 0.0;
+    bool left_floor = false;
+    bool turn_left = true;  // the side to turn after a bump with the axis straight ahead
+    bool escape = false;    // after a bump's turn: one step whatever the bearing
+  };
+  std::vector<FloorMemory> floors_;
+  int floor_ = 0;
+  std::optional<ExitState> exit_;
+  core::Action last_action_ = core::Action::kStop;
 
   // Episode statistics (episodeInfo()).
   int locks_ = 0, endgame_locks_ = 0, false_locks_ = 0, frontier_choices_ = 0, plan_failures_ = 0,
@@ -293,6 +373,7 @@ class SonarAgent : public Agent {
   int first_lock_step_ = -1, perception_failures_ = 0, narrow_lock_approaches_ = 0;
   double sci_sum_ = 0.0;
   std::array<int, kNumPhases> phase_steps_{};
+  int floor_changes_ = 0, failed_exits_ = 0;
   std::map<std::string, int> reject_reasons_;
   std::string stop_reason_;
 };

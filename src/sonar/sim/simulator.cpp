@@ -24,6 +24,7 @@ const core::Observation& Simulator::reset(std::shared_ptr<const Scene> scene,
                                std::to_string(start.position_m.x()) + ", " +
                                std::to_string(start.position_m.y()) + ")");
   }
+  start_height_m_ = body_->height();
   stopped_ = false;
   goal_category_ = goal_category;
   path_length_m_ = 0.0;
@@ -63,6 +64,7 @@ void Simulator::observe() {
   const double c = std::cos(start.yaw_rad), s = std::sin(start.yaw_rad);
   observation_.gps_m = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
   observation_.compass_rad = body_->relativeYaw();
+  observation_.gps_height_m = body_->height() - start_height_m_;
   observation_.goal_category = goal_category_;
   if (renderer_) {
     // Render into the spare buffers, then swap them in: no per-step allocation or copy.

@@ -62,6 +62,7 @@ class Simulator {
   std::unique_ptr<AgentBody> body_;
   RenderedFrame frame_;
   core::Observation observation_;
+  double start_height_m_ = 0.0;  // the feet's height at reset (3-D GPS origin)
   bool stopped_ = false;
   int goal_category_ = -1;
   double path_length_m_ = 0.0;

@@ -1,0 +1,138 @@
+#include "sonar/mapping/stair_cues.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sonar::mapping {
+
+namespace {
+
+struct Sample {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double t = 0.0;  // horizontal distance from the camera [m]
+  double h = 0.0;  // height above the floor [m]
+};
+
+/// One image column, bottom to top: the floor, then perhaps a rising run or a drop.
+class ColumnScan {
+ public:
+  ColumnScan(const StairCueConfig& config, StairCues& out) : c_(config), out_(out) {}
+
+  /// Called before each sample: whether it is the column's first usable one.
+  void next(bool first) { first_ = first; }
+  void floor(const Sample& s) {
+    finishRun();
+    floor_ = s;
+    after_floor_ = true;
+  }
+  /// A sample that is not the floor, or none (clipped): it ends a run or the floor.
+  void other() {
+    finishRun();
+    after_floor_ = false;
+  }
+  void drop(const Eigen::Vector2d& camera) {
+    if (after_floor_ && !edge_done_ && floor_.t <= c_.max_edge_range_m && floor_.t > 1e-6) {
+      out_.drops.push_back({floor_.p, (floor_.p - camera) / floor_.t});
+      edge_done_ = true;
+    }
+    other();
+  }
+  void above(const Sample& s) {
+    if (!run_) {
+      // A flight starts from the floor, or at the bottom of the image when the body stands so
+      // near its foot that no floor shows below it.
+      if (first_ && s.h <= c_.max_step_m) {
+        floor_ = s;
+        floor_.h = 0.0;
+        after_floor_ = true;
+      }
+      if (!after_floor_ || s.t - floor_.t > c_.max_step_m) return other();
+      run_ = true;
+      run_start_t_ = floor_.t;
+      last_ = floor_;
+      max_h_ = 0.0;
+      points_.clear();
+    }
+    const bool continues = s.h >= last_.h - 0.05 && s.t >= last_.t - 0.05 &&
+                           s.t - last_.t <= c_.max_step_m && s.h - last_.h <= c_.max_step_m;
+    if (!continues) return other();
+    if (s.h > c_.slope_check_m) {
+      const double run = s.t - run_start_t_;
+      const double slope = s.h / (run + c_.slope_offset_m);
+      if (slope > c_.max_slope) {
+        points_.clear();  // a wall or furniture face: nothing here is a flight
+        return other();
+      }
+      if (slope < c_.min_slope) return other();
+    }
+    points_.push_back(s);
+    max_h_ = std::max(max_h_, s.h);
+    last_ = s;
+    after_floor_ = false;
+  }
+  void finishRun() {
+    if (run_ && max_h_ >= c_.min_rise_m) {
+      for (const Sample& s : points_) out_.rising.push_back({s.p, s.h});
+    }
+    run_ = false;
+    points_.clear();
+  }
+
+ private:
+  const StairCueConfig& c_;
+  StairCues& out_;
+  Sample floor_;
+  bool after_floor_ = false;
+  bool first_ = false;
+  bool edge_done_ = false;
+  bool run_ = false;
+  double run_start_t_ = 0.0, max_h_ = 0.0;
+  Sample last_;
+  std::vector<Sample> points_;
+};
+
+}  // namespace
+
+StairCues detectStairCues(const core::ImageF32& depth, const FrameProjection& projection,
+                          const StairCueConfig& config) {
+  StairCues out;
+  const int stride = std::max(1, config.stride_px);
+  const Eigen::Vector2d camera = projection.position();
+  const double far = projection.maxDepth();
+  for (int col = stride / 2; col < depth.width; col += stride) {
+    ColumnScan scan(config, out);
+    bool first = true;
+    for (int row = depth.height - 1 - stride / 2; row >= 0; row -= stride) {
+      const double d = depth.at(row, col);
+      scan.next(first);
+      if (!projection.usable(d)) {
+        first = false;
+        const bool far_clip = d >= far - 1e-4;
+        if (far_clip && projection.floorDepth(row) < far - config.floor_margin_m) {
+          scan.drop(camera);
+        } else {
+          scan.other();
+        }
+        continue;
+      }
+      first = false;
+      Sample s;
+      s.p = projection.point(d, col);
+      s.t = (s.p - camera).norm();
+      s.h = projection.height(d, row);
+      if (std::abs(s.h) <= config.floor_tolerance_m) {
+        scan.floor(s);
+      } else if (s.h < -config.drop_m) {
+        scan.drop(camera);
+      } else if (s.h < 0.0) {
+        scan.other();
+      } else {
+        scan.above(s);
+      }
+    }
+    scan.finishRun();
+  }
+  return out;
+}
+
+}  // namespace sonar::mapping
