@@ -55,7 +55,7 @@ sonar_test(planning_test
 sonar_test(policy_test
   SOURCES policy/dar_scorer_test.cpp policy/sonar_agent_test.cpp policy/agent_phases_test.cpp
     policy/floors_test.cpp
-  LIBS sonar::policy sonar::sim)
+  LIBS sonar::policy sonar::sim sonar::eval)
 
 sonar_test(viz_test
   SOURCES viz/viz_test.cpp

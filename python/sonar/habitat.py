@@ -11,6 +11,9 @@ the habitat-lab source it comes from, is in docs/python.md:
   in both, as ours.
 - ``gps``: (2,) float32, ``[forward, right]`` of the episode start's frame in metres (habitat:
   ``[-z, x]`` of the start frame, -z forward, +x right); ours is (forward, left): y = -gps[1].
+  With habitat's ``gps_sensor.dimensionality: 3`` it is (3,), ``[x, y, z]`` of the start frame
+  (+y up): forward = -z, left = -x, and y is the height the agent tracks floors with
+  (``gps_height``; docs/agent.md, "Floors").
 - ``compass``: (1,) float32, the heading relative to the start, positive to the left, wrapped
   to (-pi, pi]: the same as ours.
 - ``objectgoal``: (1,) int64, ``category_to_task_category_id[category]`` of the dataset; pass
@@ -110,18 +113,25 @@ class SonarAgent:
             depth = np.float32(self._min_depth) + depth * np.float32(self._max_depth -
                                                                       self._min_depth)
         gps = _array(observations["gps"]).reshape(-1)
-        if gps.shape != (2,):
-            raise sonar.InputError(f"observations['gps']: expected 2 numbers, got {gps.shape}")
+        if gps.shape not in ((2,), (3,)):
+            raise sonar.InputError(f"observations['gps']: expected 2 or 3 numbers, got "
+                                   f"{gps.shape}")
         compass = _array(observations["compass"]).reshape(-1)
         if compass.shape != (1,):
             raise sonar.InputError(f"observations['compass']: expected 1 number, got "
                                    f"{compass.shape}")
+        if gps.shape == (3,):
+            gps, height = np.array([-float(gps[2]), float(gps[0])]), float(gps[1])
+        else:
+            height = None
         out = {
             "depth": depth,
             "gps": np.array([float(gps[0]), -float(gps[1])]),
             "compass": _wrap(float(compass[0])),
             "step": self._steps,
         }
+        if height is not None:
+            out["gps_height"] = height
         if "rgb" in observations:
             out["rgb"] = np.asarray(observations["rgb"])[:, :, :3]
         if self._label_of_instance is not None and "semantic" in observations:

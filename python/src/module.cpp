@@ -130,13 +130,15 @@ PyObservation currentObservation(const std::shared_ptr<PySimulator>& s) { return
 
 /// The keys of an observation as a mapping (docs/python.md).
 const std::vector<std::string>& observationKeys() {
-  static const std::vector<std::string> keys = {"rgb",     "depth",    "semantic", "gps",
-                                                "compass", "collided", "step"};
+  static const std::vector<std::string> keys = {"rgb",     "depth",    "semantic",
+                                                "gps",     "gps_height", "compass",
+                                                "collided", "step"};
   return keys;
 }
 
 /// observation[key]: images as numpy copies (rgb H x W x 3 uint8, depth H x W x 1 float32 [m],
-/// semantic H x W int32 instance ids), gps as a (2,) array (forward, left) [m], compass [rad].
+/// semantic H x W int32 instance ids), gps as a (2,) array (forward, left) [m], gps_height
+/// (the 3-D GPS's height above the start) [m], compass [rad].
 py::object observationItem(const core::Observation& x, const std::string& key) {
   if (key == "rgb") return imageArray(x.rgb, true, 3);
   if (key == "depth") return imageArray(x.depth, true);
@@ -147,6 +149,7 @@ py::object observationItem(const core::Observation& x, const std::string& key) {
     a.mutable_at(1) = x.gps_m.y();
     return std::move(a);
   }
+  if (key == "gps_height") return py::float_(x.gps_height_m);
   if (key == "compass") return py::float_(x.compass_rad);
   if (key == "collided") return py::bool_(x.collided);
   if (key == "step") return py::int_(x.step);
@@ -221,6 +224,7 @@ core::Observation observationFrom(const py::dict& d, int step) {
   if (gps.size() != 2)
     throw core::InputError("observation['gps']", "", "expected 2 numbers (forward, left) [m]");
   o.gps_m = {gps.data()[0], gps.data()[1]};
+  if (d.contains("gps_height")) o.gps_height_m = scalarFrom(d, "gps_height");
   if (!d.contains("compass")) throw core::InputError("observation", "compass", "missing");
   o.compass_rad = scalarFrom(d, "compass");
   o.collided = d.contains("collided") && py::bool_(d["collided"]);
@@ -430,7 +434,7 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<PyObservation> observation_class(
       m, "Observation",
-      "One frame: a read-only mapping (and attributes) rgb, depth, semantic, gps, compass, "
+      "One frame: a read-only mapping (and attributes) rgb, depth, semantic, gps, gps_height, compass, "
       "collided, step, each a numpy copy or a number");
   for (const std::string& key : observationKeys()) {
     observation_class.def_property_readonly(

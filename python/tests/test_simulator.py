@@ -81,8 +81,10 @@ def test_an_observation_is_a_mapping_of_numpy_arrays(val_mini):
     sim = sonar.Simulator(ds.scene(3))
     obs = sim.reset(ds[3]["start_position"], 0.5)
     d = dict(obs)
-    assert set(d) == {"rgb", "depth", "semantic", "gps", "compass", "collided", "step"}
-    assert len(obs) == 7 and "depth" in obs and "pose" not in obs
+    assert set(d) == {"rgb", "depth", "semantic", "gps", "gps_height", "compass", "collided",
+                      "step"}
+    assert d["gps_height"] == 0.0
+    assert len(obs) == 8 and "depth" in obs and "pose" not in obs
     np.testing.assert_array_equal(d["depth"], obs.depth)
     np.testing.assert_array_equal(obs["semantic"], obs.to_dict()["object_id"])
     assert d["rgb"].shape == (480, 640, 3) and d["gps"].shape == (2,)

@@ -55,6 +55,12 @@ TEST(Cli, GenerateAndCheckAMultiFloorHouse) {
       run("render --scene " + scene + " --x 1 --y 1 --yaw 0 --floor 2 --out " + dir + "/r");
   EXPECT_EQ(bad_floor.status, 2);
   EXPECT_EQ(bad_floor.err, "sonar: --floor: expected a floor of the scene, 0 to 1\n");
+  EXPECT_EQ(run("scene topdown " + scene + " --floor 1 --out " + dir + "/top1.png").status, 0);
+  EXPECT_TRUE(fs::exists(dir + "/top1.png"));
+  const CliRun bad_top = run("scene topdown " + scene + " --floor 2 --out " + dir + "/top2.png");
+  EXPECT_EQ(bad_top.status, 2);
+  EXPECT_EQ(bad_top.err, "sonar: --floor: expected a floor of the scene, 0 to 1\n");
+  EXPECT_FALSE(fs::exists(dir + "/top2.png"));
   const CliRun bad = run("scene generate --seed 4 --floors 4 --out " + dir + "/no.json");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err, "sonar: --floors: expected 1, 2 or 3\n");
@@ -465,6 +471,11 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
       run("eval --dataset " + ds + " --agent frontier --disable TPM --out " + dir + "/o");
   EXPECT_EQ(b.status, 2);
   EXPECT_EQ(lines(b.err), 1) << b.err;
+  // FLOORS is the one switch the baselines have too.
+  const CliRun floors = run("eval --dataset " + ds +
+                            " --agent frontier --disable FLOORS --episodes 1 --max-steps 3 "
+                            "--no-progress --out " + dir + "/one_floor");
+  EXPECT_EQ(floors.status, 0) << floors.err;
   std::ofstream(dir + "/bad.pt") << "not a checkpoint";
   const CliRun c =
       run("eval --dataset " + ds + " --agent sonar --tpm " + dir + "/bad.pt --out " + dir + "/o");

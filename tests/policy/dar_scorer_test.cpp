@@ -118,6 +118,11 @@ TEST(Dar, ComponentListParsing) {
   EXPECT_TRUE(c.tpm);
   EXPECT_FALSE(c.vm);
   EXPECT_EQ(disabledNames(c), (std::vector<std::string>{"MOL", "VM"}));
+  EXPECT_TRUE(c.floors);
+  const Components one_floor = componentsWithout({"FLOORS"}, "--disable");
+  EXPECT_FALSE(one_floor.floors);
+  EXPECT_TRUE(one_floor.stl && one_floor.mol && one_floor.tpm && one_floor.vm);
+  EXPECT_EQ(disabledNames(one_floor), (std::vector<std::string>{"FLOORS"}));
   EXPECT_NE(test::errorOf([] { componentsWithout({"XYZ"}, "--disable"); }).find("XYZ"),
             std::string::npos);
   EXPECT_NE(test::errorOf([] { componentsWithout({"STL", "MOL"}, "--disable"); }), "(no error)");

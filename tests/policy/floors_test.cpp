@@ -94,12 +94,16 @@ TEST(StairCues, AFlightRisesSeenFromItsFootAndItsTopEdgeDropsSeenFromAbove) {
 
 TEST(StairCues, WallsAndFurnitureAreNotStairs) {
   sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.objects.push_back(sim::test::boxObject(1, "bed", {5.0, 1.5, 0.3}, {2.0, 1.6, 0.6}));
+  sim::SceneObject bed = sim::test::boxObject(1, "bed", {5.0, 1.5, 0.3}, {2.0, 1.6, 0.6});
+  bed.parts.push_back({{0.95, 0.0, 0.25}, {0.1, 1.6, 1.1}});  // a headboard at the far end
+  room.objects.push_back(bed);
   room.objects.push_back(sim::test::boxObject(2, "cabinet", {4.0, 4.2, 0.9}, {0.6, 1.0, 1.8}));
   room.objects.push_back(sim::test::boxObject(3, "table", {3.5, 2.8, 0.74}, {1.2, 0.8, 0.04}));
   room.objects.push_back(sim::test::boxObject(4, "chair", {2.8, 3.3, 0.23}, {0.45, 0.45, 0.45}));
   for (int turn = 0; turn < 12; ++turn) {
-    for (const Eigen::Vector2d p : {Eigen::Vector2d(1.0, 2.5), Eigen::Vector2d(7.0, 3.5)}) {
+    // From afar, and so near the bed's foot (0.6 m) that the floor before it is not seen.
+    for (const Eigen::Vector2d p :
+         {Eigen::Vector2d(1.0, 2.5), Eigen::Vector2d(7.0, 3.5), Eigen::Vector2d(3.4, 1.5)}) {
       const mapping::StairCues cues = cuesFrom(room, pose(p.x(), p.y(), turn * M_PI / 6), 0.0);
       EXPECT_TRUE(cues.rising.empty()) << "turn " << turn;
       EXPECT_TRUE(cues.drops.empty()) << "turn " << turn;

@@ -9,6 +9,7 @@
 #include "sonar/sim/scene_check.hpp"
 #include "sonar/sim/scene_io.hpp"
 #include "sonar/sim/simulator.hpp"
+#include "sonar/sim/topdown.hpp"
 #include "test_worlds.hpp"
 
 namespace sonar::sim {
@@ -194,6 +195,27 @@ TEST(Floors, TheCameraSeesTheUpperFloorFromItsHeight) {
   EXPECT_EQ(sim.collisions(), 0);
   EXPECT_NEAR(sim.pathLength(), 2.0 + 5.0, 1e-6);
   EXPECT_DOUBLE_EQ(sim.height(), 3.0);
+  // The 3-D GPS's height is the climb from the start.
+  EXPECT_DOUBLE_EQ(sim.observation().gps_height_m, 3.0);
+}
+
+TEST(Floors, TheTopdownDrawsOneFloorAtATime) {
+  const Scene house = test::twoFloorHouse();
+  const LayeredNav nav = buildLayeredNav(house, {});
+  TopdownConfig tc;
+  tc.labels = false;
+  tc.floor = 0;
+  const cv::Mat ground = drawTopdown(house, nav.layers[0], tc);
+  tc.floor = kUpper;
+  const cv::Mat upper = drawTopdown(house, nav.layers[kUpper], tc);
+  // The wardrobe upstairs is drawn on floor 1 only; downstairs its place is living-room floor.
+  const cv::Point wardrobe = topdownPixel(house, tc, {4.0, 3.35});
+  const cv::Scalar living = roomTypeColor(RoomType::kLivingRoom);
+  const cv::Vec3b g = ground.at<cv::Vec3b>(wardrobe), u = upper.at<cv::Vec3b>(wardrobe);
+  EXPECT_EQ(g, cv::Vec3b(living[0], living[1], living[2]));
+  const cv::Scalar bedroom = roomTypeColor(RoomType::kBedroom);
+  EXPECT_NE(u, cv::Vec3b(bedroom[0], bedroom[1], bedroom[2]));
+  EXPECT_NE(u, g);
 }
 
 }  // namespace

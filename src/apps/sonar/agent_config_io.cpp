@@ -68,6 +68,17 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"map.sci_confidence", &c.map.sci_confidence},
       {"map.sci_dense", &c.map.sci_dense},
       {"map.sci_sparse", &c.map.sci_sparse},
+      {"floors.exit_cost_m", &c.floors.exit_cost_m},
+      {"floors.on_floor_m", &c.floors.on_floor_m},
+      {"floors.same_floor_m", &c.floors.same_floor_m},
+      {"floors.arrival_rise_m", &c.floors.arrival_rise_m},
+      {"floors.entry_reached_m", &c.floors.entry_reached_m},
+      {"floors.leave_steps", &c.floors.leave_steps},
+      {"floors.max_walk_steps", &c.floors.max_walk_steps},
+      {"floors.lead_m", &c.floors.lead_m},
+      {"floors.failed_exit_radius_m", &c.floors.failed_exit_radius_m},
+      {"floors.standoff_m", &c.floors.exits.standoff_m},
+      {"floors.min_rise_m", &c.floors.cues.min_rise_m},
   };
 }
 

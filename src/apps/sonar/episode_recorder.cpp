@@ -3,12 +3,15 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
+#include "sonar/eval/episode_session.hpp"
+#include "sonar/sim/geodesic.hpp"
 #include "sonar/policy/sonar_agent.hpp"
 #include "sonar/sim/topdown.hpp"
 #include "sonar/viz/step_panel.hpp"
@@ -38,12 +41,12 @@ class EpisodeRecorder : public eval::EpisodeObserver {
  public:
   EpisodeRecorder(const RecorderOptions& options, std::shared_ptr<RecorderStats> stats,
                   const eval::Episode& episode, std::shared_ptr<const sim::Scene> scene,
-                  const sim::NavGrid& grid)
+                  const sim::LayeredNav& nav)
       : options_(options),
         stats_(std::move(stats)),
         episode_(episode),
         scene_(std::move(scene)),
-        grid_(grid) {
+        nav_(nav) {
     const auto t0 = Clock::now();
     fs::create_directories(fs::path(options_.out_dir) / "videos");
     video_ = std::make_unique<viz::VideoWriter>(videoPath(), viz::kPanelWidth, viz::kPanelHeight,
@@ -52,8 +55,9 @@ class EpisodeRecorder : public eval::EpisodeObserver {
   }
 
   void onStep(const core::Observation& obs, const policy::Agent& agent, core::Action action,
-              const sim::Simulator&) override {
+              const sim::Simulator& simulator) override {
     const auto t0 = Clock::now();
+    body_floors_.push_back(eval::floorAt(*scene_, simulator.height()));
     viz::PanelInput in;
     in.observation = &obs;
     in.target = episode_.object_category;
@@ -77,6 +81,10 @@ class EpisodeRecorder : public eval::EpisodeObserver {
       in.w_pred = t.weights.w_pred;
       in.w_vlm = t.weights.w_vlm;
       in.lock_state = lockState(t);
+      // The agent's own belief (its floor index counts from the start's floor), and the maps
+      // shown are that floor's.
+      if (scene_->floors.size() > 1)
+        in.floor = "agent's floor " + std::to_string(t.floor) + (t.on_stairs ? " (on stairs)" : "");
       const policy::FrontierChoice& c = sonar->lastChoice();
       in.predicted_m = c.predicted_m;
       const auto& g = sonar->mapBuilder().maps().geometry;
@@ -105,11 +113,12 @@ class EpisodeRecorder : public eval::EpisodeObserver {
     ++stats_->videos;
     fs::create_directories(fs::path(options_.out_dir) / "trajectories");
     const sim::TopdownConfig tc;
-    cv::Mat img = sim::drawTopdown(*scene_, grid_, tc);
+    cv::Mat img = sim::drawTopdown(*scene_, nav_.layers.front(), tc);
     sim::drawTrajectory(img, *scene_, tc, trail, result.scores.success);
     sim::writePng(
         img,
         (fs::path(options_.out_dir) / "trajectories" / (episode_.episode_id + ".png")).string());
+    if (scene_->floors.size() > 1) writeFloorTrajectories(trail, result.scores.success);
     if (options_.key_panels) {
       fs::create_directories(fs::path(options_.out_dir) / "panels");
       for (const auto& [name, panel] : {std::pair<const char*, const cv::Mat*>{"low_sci", &low_},
@@ -146,11 +155,42 @@ class EpisodeRecorder : public eval::EpisodeObserver {
     if (lock_.empty() && t.locked) lock_ = viz::drawPanel(capture);
   }
 
+  /// In a house of several floors, trajectories/<id>_floor<k>.png for each floor the body was
+  /// on: that floor alone, with the parts of the path walked on it (a ring where each part
+  /// begins).
+  void writeFloorTrajectories(const std::vector<Eigen::Vector2d>& trail, bool success) const {
+    // trail[i] is the position before step i (the last one after the last step, on the floor
+    // of the last step).
+    const auto floor_of = [&](std::size_t i) {
+      return body_floors_.empty() ? 0 : body_floors_[std::min(i, body_floors_.size() - 1)];
+    };
+    std::set<int> floors;
+    for (std::size_t i = 0; i < trail.size(); ++i) floors.insert(floor_of(i));
+    for (const int k : floors) {
+      sim::TopdownConfig tc;
+      tc.floor = k;
+      cv::Mat img = sim::drawTopdown(*scene_, nav_.layers.at(static_cast<std::size_t>(k)), tc);
+      std::vector<Eigen::Vector2d> part;
+      for (std::size_t i = 0; i <= trail.size(); ++i) {
+        if (i < trail.size() && floor_of(i) == k) {
+          part.push_back(trail[i]);
+        } else if (!part.empty()) {
+          sim::drawTrajectory(img, *scene_, tc, part, success);
+          part.clear();
+        }
+      }
+      sim::writePng(img, (fs::path(options_.out_dir) / "trajectories" /
+                          (episode_.episode_id + "_floor" + std::to_string(k) + ".png"))
+                             .string());
+    }
+  }
+
   RecorderOptions options_;
   std::shared_ptr<RecorderStats> stats_;
   eval::Episode episode_;
   std::shared_ptr<const sim::Scene> scene_;
-  const sim::NavGrid& grid_;
+  const sim::LayeredNav& nav_;
+  std::vector<int> body_floors_;  // the body's floor at each step
   std::unique_ptr<viz::VideoWriter> video_;
   std::vector<Eigen::Vector2d> trajectory_m_;
   cv::Mat low_, high_, lock_;
@@ -166,8 +206,8 @@ eval::ObserverFactory makeRecorder(const RecorderOptions& options,
   cv::setNumThreads(1);
   return
       [options, stats](const eval::Episode& episode, const std::shared_ptr<const sim::Scene>& scene,
-                       const sim::NavGrid& grid) -> std::unique_ptr<eval::EpisodeObserver> {
-        return std::make_unique<EpisodeRecorder>(options, stats, episode, scene, grid);
+                       const sim::LayeredNav& nav) -> std::unique_ptr<eval::EpisodeObserver> {
+        return std::make_unique<EpisodeRecorder>(options, stats, episode, scene, nav);
       };
 }
 

@@ -29,7 +29,8 @@ struct RecorderStats {
 };
 
 /// An observer factory writing, per kept episode, videos/<id>.mp4 (one panel per step, see
-/// viz::drawStepPanel) and trajectories/<id>.png (the path over the ground-truth house).
+/// viz::drawStepPanel) and trajectories/<id>.png (the path over the ground-truth house; in a
+/// house of several floors also trajectories/<id>_floor<k>.png per floor the body was on).
 /// Null factory for VideoMode::kNone.
 eval::ObserverFactory makeRecorder(const RecorderOptions& options,
                                    std::shared_ptr<RecorderStats> stats);

@@ -134,7 +134,8 @@ void addEvalCommands(CLI::App& app, Action& action) {
   ev->add_option("--dataset", eo->dataset, "Episodes (.json.gz)")->required();
   ev->add_option("--agent", eo->agent, "sonar, frontier, fbe, oracle or random");
   ev->add_option("--disable", eo->disable,
-                 "Comma list of SONAR components to disable (STL,MOL,TPM,VM)");
+                 "Comma list of SONAR components to disable (STL,MOL,TPM,VM; FLOORS: one map, "
+                 "no floor changes, also for frontier and fbe)");
   addAgentFlags(*ev, eo->agent_flags);
   addRunFlags(*ev, eo->run);
   ev->add_option("--video", eo->video,

@@ -17,6 +17,7 @@
 #include "sonar/core/error.hpp"
 #include "sonar/core/json_reader.hpp"
 #include "sonar/core/statistics.hpp"
+#include "sonar/sim/geodesic.hpp"
 #include "sonar/sim/house_generator.hpp"
 #include "sonar/sim/house_priors.hpp"
 #include "sonar/sim/scene_check.hpp"
@@ -170,11 +171,26 @@ void addSceneCommands(CLI::App& app, Action& action) {
   CLI::App* topdown = scene->add_subcommand("topdown", "Draw a house from above as PNG");
   topdown->add_option("scene", *top_path, "Scene JSON")->required();
   topdown->add_option("--out", *top_out, "Output PNG")->required();
-  topdown->callback([top_path, top_out, &action] {
-    action = [top_path, top_out] {
+  auto top_floor = std::make_shared<int>(-1);
+  topdown->add_option("--floor", *top_floor,
+                      "Draw only this floor (0 = ground) of a multi-floor house (default: all)");
+  topdown->callback([top_path, top_out, top_floor, &action] {
+    action = [top_path, top_out, top_floor] {
       requireParentDir(*top_out, "--out");
       const sim::Scene house = sim::loadScene(*top_path);
-      sim::writePng(sim::drawTopdown(house, sim::buildNavGrid(house, {})), *top_out);
+      const int floors = std::max<int>(1, static_cast<int>(house.floors.size()));
+      if (*top_floor < -1 || *top_floor >= floors)
+        throw core::InputError("--floor", "",
+                               "expected a floor of the scene, 0 to " + std::to_string(floors - 1));
+      sim::TopdownConfig tc;
+      tc.floor = house.floors.size() > 1 ? *top_floor : -1;
+      if (house.floors.size() > 1) {
+        // Floor k's walking layer is layer k (floors first, then flights).
+        const sim::LayeredNav nav = sim::buildLayeredNav(house, {});
+        sim::writePng(sim::drawTopdown(house, nav.layers[std::max(0, tc.floor)], tc), *top_out);
+      } else {
+        sim::writePng(sim::drawTopdown(house, sim::buildNavGrid(house, {}), tc), *top_out);
+      }
       std::cerr << "wrote " << *top_out << "\n";
       return 0;
     };

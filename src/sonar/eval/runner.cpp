@@ -161,7 +161,7 @@ std::optional<EpisodeResult> playEpisode(const Episode& ep, SceneCache& cache, s
   agent.reset(session.goal(), session.agentSeed());
   std::unique_ptr<EpisodeObserver> observer =
       config.observer
-          ? config.observer(ep, session.assets().scene, session.assets().nav->layers.front())
+          ? config.observer(ep, session.assets().scene, *session.assets().nav)
           : nullptr;
   while (!session.done()) {
     if (g_stop_requested.load()) return std::nullopt;

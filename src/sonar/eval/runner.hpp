@@ -40,11 +40,12 @@ class EpisodeObserver {
                      const std::vector<Eigen::Vector2d>& trail_world) = 0;
 };
 
-/// Makes an observer for an episode, or null to watch nothing. `grid` is the scene's
-/// navigability grid (for pictures of the house); both outlive the observer.
+/// Makes an observer for an episode, or null to watch nothing. `nav` is the scene's
+/// navigability, one grid per walking layer (floors first; for pictures of the house); both
+/// outlive the observer.
 using ObserverFactory = std::function<std::unique_ptr<EpisodeObserver>(
     const Episode& episode, const std::shared_ptr<const sim::Scene>& scene,
-    const sim::NavGrid& grid)>;
+    const sim::LayeredNav& nav)>;
 
 /// Workers elsewhere (the MPI ranks of `sonar eval --mpi`) that take episodes from the same
 /// queue as the runner's own threads.

@@ -3,6 +3,7 @@
 // approached on the map, then walked along the flight's axis with the maps held until the body
 // stands level at another height; there the floor's maps are brought in (new or kept).
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -114,11 +115,15 @@ std::optional<core::Action> SonarAgent::walkStairs(const StepContext& ctx) {
   const double h = ctx.obs.gps_height_m;
   const double dz = h - e.start_height_m;
   if (std::abs(dz) > c.on_floor_m) e.left_floor = true;
-  const bool level_step = last_action_ == core::Action::kMoveForward && !ctx.obs.collided &&
-                          std::abs(h - e.last_height_m) < 0.02;
+  const bool stepped = last_action_ == core::Action::kMoveForward && !ctx.obs.collided;
+  const bool level_step = stepped && std::abs(h - e.last_height_m) < 0.02;
   e.last_height_m = h;
   if (e.left_floor && level_step && std::abs(dz) >= c.arrival_rise_m) {
     arrive(ctx.pose);
+    return std::nullopt;
+  }
+  if (e.returning && level_step && std::abs(dz) <= c.on_floor_m) {
+    failExit("flight not finished");  // back where it started
     return std::nullopt;
   }
   if (!e.left_floor && step_ - e.walk_step >= c.leave_steps) {
@@ -126,30 +131,48 @@ std::optional<core::Action> SonarAgent::walkStairs(const StepContext& ctx) {
     return std::nullopt;
   }
   if (step_ - e.walk_step >= c.max_walk_steps) {
-    failExit("flight not finished");
-    return std::nullopt;
+    if (e.returning || !e.left_floor) {
+      failExit("flight not finished");
+      return std::nullopt;
+    }
+    // Stuck on the flight: walk it back rather than explore from a frozen map.
+    e.returning = true;
+    e.walk_step = step_;
+    e.searching = false;
+    e.heading_rad = core::wrapAngle(ctx.pose.yaw_rad + M_PI);
   }
-  // Head for the flight's axis a little ahead of the body: the body drifts back to the axis
-  // whatever its 30° heading grid allows.
+  const auto turn_to = [&](double yaw) {
+    const double d = core::wrapAngle(yaw - ctx.pose.yaw_rad);
+    if (std::abs(d) > core::degToRad(config_.local_planner.turn_tolerance_deg))
+      return in(Phase::kChangeFloor, d > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight);
+    return in(Phase::kChangeFloor, core::Action::kMoveForward);
+  };
+  // A bump (a side wall, a railing): headings around the one that bumped are tried in turn,
+  // 30° either side, then 60° and 90°, until a step goes through.
+  if (ctx.obs.collided && last_action_ == core::Action::kMoveForward) {
+    if (!e.searching) {
+      e.searching = true;
+      e.bump_yaw_rad = ctx.pose.yaw_rad;
+      e.tries = 0;
+    }
+    const int k = e.tries++ % 6;
+    const double offset = (k / 2 + 1) * M_PI / 6 * (k % 2 == 0 ? 1.0 : -1.0);
+    e.search_yaw_rad = core::wrapAngle(e.bump_yaw_rad + offset);
+  } else if (stepped) {
+    e.searching = false;
+    // On the flight a step that went through sets the heading: the flight's walls keep the
+    // body on it better than an axis estimated from afar.
+    if (e.left_floor) e.heading_rad = ctx.pose.yaw_rad;
+  }
+  if (e.searching) return turn_to(e.search_yaw_rad);
+  if (e.left_floor || e.returning) return turn_to(e.heading_rad);
+  // Not on the flight yet: head for its axis a little ahead of the body.
   const Eigen::Vector2d& u = e.exit.direction;
   const double along = (ctx.pose.position_m - e.exit.entry_m).dot(u);
   const Eigen::Vector2d target = e.exit.entry_m + (std::max(along, 0.0) + c.lead_m) * u;
-  const double bearing = detail::bearingTo(ctx.pose, target);
   trace_.goal_m = target;
   trace_.waypoint_m = target;
-  if (ctx.obs.collided && last_action_ == core::Action::kMoveForward) {
-    // A bump against a side wall: turn toward the axis, then one step whatever the bearing.
-    if (std::abs(bearing) > 1e-3) e.turn_left = bearing > 0.0;
-    e.escape = true;
-    return in(Phase::kChangeFloor, e.turn_left ? core::Action::kTurnLeft : core::Action::kTurnRight);
-  }
-  if (e.escape) {
-    e.escape = false;
-    return in(Phase::kChangeFloor, core::Action::kMoveForward);
-  }
-  if (std::abs(bearing) > core::degToRad(config_.local_planner.turn_tolerance_deg))
-    return in(Phase::kChangeFloor, bearing > 0.0 ? core::Action::kTurnLeft : core::Action::kTurnRight);
-  return in(Phase::kChangeFloor, core::Action::kMoveForward);
+  return turn_to(ctx.pose.yaw_rad + detail::bearingTo(ctx.pose, target));
 }
 
 void SonarAgent::failExit(const char* why) {

@@ -105,7 +105,9 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
 nlohmann::json SonarAgent::episodeInfo() const {
   // The floor keys only where floors played a part, so that one-floor results read as before.
   const int change_floor = static_cast<int>(Phase::kChangeFloor);
-  const bool floors = floors_.size() > 1 || failed_exits_ > 0 || phase_steps_[change_floor] > 0;
+  int exits_seen = 0;  // on the start floor (others' include the flight walked)
+  if (!floors_.empty()) exits_seen = static_cast<int>(floors_[0].stairs.exits().size());
+  const bool floors = floors_.size() > 1 || exits_seen > 0;
   nlohmann::json phases = nlohmann::json::object();
   for (int p = 0; p < kNumPhases; ++p) {
     if (p != change_floor || floors) phases[phaseName(static_cast<Phase>(p))] = phase_steps_[p];
@@ -128,6 +130,7 @@ nlohmann::json SonarAgent::episodeInfo() const {
     info["floors_visited"] = floors_.size();
     info["floor_changes"] = floor_changes_;
     info["failed_exits"] = failed_exits_;
+    info["start_floor_exits"] = exits_seen;
   }
   return info;
 }

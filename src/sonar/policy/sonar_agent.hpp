@@ -359,8 +359,11 @@ class SonarAgent : public Agent {
     int walk_step = 0;
     double start_height_m = 0.0, last_height_m = 0.0;
     bool left_floor = false;
-    bool turn_left = true;  // the side to turn after a bump with the axis straight ahead
-    bool escape = false;    // after a bump's turn: one step whatever the bearing
+    bool returning = false;  // stuck on the flight: walking it back
+    double heading_rad = 0.0;  // on the flight: the heading of the last step that went through
+    bool searching = false;    // after a bump: trying headings around it
+    double bump_yaw_rad = 0.0, search_yaw_rad = 0.0;
+    int tries = 0;
   };
   std::vector<FloorMemory> floors_;
   int floor_ = 0;

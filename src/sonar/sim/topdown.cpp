@@ -1,6 +1,7 @@
 #include "sonar/sim/topdown.hpp"
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -93,8 +94,17 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
   const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) * canvas.scale));
   const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) * canvas.scale));
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(250, 250, 250));
+  // With config.floor set, what belongs to another floor is left out.
+  std::map<int, int> floor_of_room;
+  for (const auto& room : scene.rooms) floor_of_room[room.id] = room.floor;
+  const auto shown = [&](int room_id) {
+    if (config.floor < 0) return true;
+    const auto it = floor_of_room.find(room_id);
+    return it != floor_of_room.end() && it->second == config.floor;
+  };
 
   for (const auto& room : scene.rooms) {
+    if (!shown(room.id)) continue;
     std::vector<cv::Point> pts;
     for (const auto& p : room.polygon) pts.push_back(canvas.px(p));
     cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, roomTypeColor(room.type),
@@ -116,7 +126,7 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
   // Objects: floor furniture first, things on top of it after.
   for (int pass = 0; pass < 2; ++pass) {
     for (const auto& o : scene.objects) {
-      if ((o.support_id >= 0) != (pass == 1)) continue;
+      if ((o.support_id >= 0) != (pass == 1) || !shown(o.room_id)) continue;
       const cv::Scalar fill(o.color[2], o.color[1], o.color[0]);
       for (const auto& part : o.parts) fillBox(img, canvas, o.partBox(part), fill, {60, 60, 60});
     }
@@ -124,6 +134,7 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
   const auto all_pieces = sceneWallPieces(scene);
   for (std::size_t w = 0; w < scene.walls.size(); ++w) {
     const Wall& wall = scene.walls[w];
+    if (!shown(wall.rooms[0] >= 0 ? wall.rooms[0] : wall.rooms[1])) continue;
     for (const auto& piece : all_pieces[w]) {
       // Pieces that reach the floor draw as wall; those above openings are omitted so
       // door gaps show, and pieces below windows are drawn light blue.
@@ -133,12 +144,30 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
               under_window ? cv::Scalar(160, 110, 60) : cv::Scalar(30, 30, 30));
     }
   }
+  // Flights that leave this floor (bottom here) or reach it, hatched across their treads.
+  for (const Stair& stair : scene.stairs) {
+    if (config.floor >= 0 && stair.floor != config.floor && stair.floor + 1 != config.floor)
+      continue;
+    std::vector<cv::Point> pts;
+    for (const auto& p : stairFootprint(stair)) pts.push_back(canvas.px(p));
+    cv::polylines(img, pts, true, {40, 40, 40}, 2, cv::LINE_AA);
+    const Eigen::Vector2d along = (stair.top - stair.bottom).normalized();
+    const Eigen::Vector2d across(-along.y(), along.x());
+    for (int k = 1; k < stair.steps; ++k) {
+      const Eigen::Vector2d c = stair.bottom + stair.run() * k / stair.steps * along;
+      cv::line(img, canvas.px(c - 0.5 * stair.width_m * across),
+               canvas.px(c + 0.5 * stair.width_m * across), {90, 90, 90}, 1, cv::LINE_AA);
+    }
+    cv::arrowedLine(img, canvas.px(stair.bottom), canvas.px(stair.top), {20, 20, 160}, 2,
+                    cv::LINE_AA, 0, 0.08);
+  }
   if (config.labels) {
     for (const auto& o : scene.objects) {
-      if (o.category == "window" || o.category == "door") continue;
+      if (o.category == "window" || o.category == "door" || !shown(o.room_id)) continue;
       centeredText(img, o.category, canvas.px(o.position.head<2>()), 0.33, {40, 40, 40}, 1);
     }
     for (const auto& room : scene.rooms) {
+      if (!shown(room.id)) continue;
       // Room labels sit in the room's top-left corner, clear of the furniture labels.
       Eigen::Vector2d top_left(room.polygon.front().x(), room.polygon.front().y());
       for (const auto& p : room.polygon) {
@@ -155,7 +184,9 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
   // 1 m scale bar and caption.
   const cv::Point bar0(10, height - 12);
   cv::line(img, bar0, bar0 + cv::Point(static_cast<int>(canvas.scale), 0), {0, 0, 0}, 3);
-  cv::putText(img, "1 m   " + scene.name, bar0 + cv::Point(0, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+  const std::string caption =
+      "1 m   " + scene.name + (config.floor >= 0 ? "   floor " + std::to_string(config.floor) : "");
+  cv::putText(img, caption, bar0 + cv::Point(0, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
               {0, 0, 0}, 1, cv::LINE_AA);
   return img;
 }

@@ -14,6 +14,9 @@ struct TopdownConfig {
   double pixels_per_m = 60.0;  ///< Drawing scale.
   double margin_m = 0.6;       ///< Blank border around the house.
   bool labels = true;          ///< Room and object labels.
+  /// In a house of several floors: draw only this floor's rooms, walls and objects, and the
+  /// flights that leave or reach it (hatched); -1: everything, one floor over another.
+  int floor = -1;
 };
 
 /// Fill colour (BGR) of a room type in pictures.

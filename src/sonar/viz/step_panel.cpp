@@ -161,6 +161,7 @@ cv::Mat drawPanel(const PanelCapture& cap) {
     std::snprintf(buf, sizeof buf, "w_pred %.2f  w_vlm %.2f", in.w_pred, in.w_vlm);
     line(buf);
     line("lock: " + in.lock_state);
+    if (!in.floor.empty()) line(in.floor);
   }
   if (!cap.has_maps) return panel;
 

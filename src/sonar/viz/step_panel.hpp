@@ -41,6 +41,7 @@ struct PanelInput {
   std::string sci_class;
   double w_pred = 0.0, w_vlm = 0.0;
   std::string lock_state;  ///< "none", "locked", "confirmed", ...
+  std::string floor;       ///< In multi-floor houses: "floor 1", "floor 0 (on stairs)"; else "".
 };
 
 /// Panel geometry [px]: top row RGB (with detections) and depth at 360 x 270 beside the caption;
