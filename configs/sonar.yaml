@@ -14,7 +14,7 @@ floors:
   exit_cost_m: 8.0
   failed_exit_radius_m: 1.0
   lead_m: 2.0
-  leave_steps: 10
+  leave_steps: 24
   max_walk_steps: 60
   min_rise_m: 0.45
   on_floor_m: 0.1

@@ -108,6 +108,22 @@ def test_normalised_depth_comes_back_in_metres(val_mini):
     np.testing.assert_allclose(metres, obs.depth[:, :, 0], rtol=0, atol=2e-6)
 
 
+def test_a_3d_gps_gives_the_height_the_agent_tracks_floors_with(val_mini):
+    ds = sonar.load_dataset(str(val_mini))
+    sim = sonar.Simulator(ds.scene(0), rgb=False)
+    hab = to_habitat(sim.reset(ds[0]["start_position"], 0.0), {}, normalise=True)
+    hab["objectgoal"] = np.array([3])
+    adapter = sonar.habitat.SonarAgent("frontier")
+    assert "gps_height" not in adapter.observation(hab)
+    # habitat's dimensionality 3: [x, y, z] of the start frame, +x right, +y up, -z forward.
+    hab["gps"] = np.array([0.5, 2.9, -1.5], np.float32)
+    out = adapter.observation(hab)
+    assert out["gps"].tolist() == [1.5, -0.5]
+    assert out["gps_height"] == pytest.approx(2.9)
+    with pytest.raises(sonar.InputError, match="2 or 3 numbers"):
+        adapter.observation(dict(hab, gps=np.zeros(4)))
+
+
 def test_hm3d_category_ids_map_to_our_categories():
     adapter = sonar.habitat.SonarAgent("random", categories=sonar.habitat.HM3D_CATEGORIES)
     assert adapter._category_of_id[3] == "toilet"

@@ -126,6 +126,14 @@ std::optional<core::Action> SonarAgent::walkStairs(const StepContext& ctx) {
     failExit("flight not finished");  // back where it started
     return std::nullopt;
   }
+  // Walked a metre from the entry without leaving the floor: the flight may lie the other way
+  // (an edge seen end-on gives the direction only up to its sign). Tried once.
+  if (!e.left_floor && !e.flipped &&
+      (ctx.pose.position_m - e.exit.entry_m).norm() > c.entry_reached_m + 1.0) {
+    e.flipped = true;
+    e.exit.direction = -e.exit.direction;
+    e.searching = false;
+  }
   if (!e.left_floor && step_ - e.walk_step >= c.leave_steps) {
     failExit("no flight");
     return std::nullopt;

@@ -64,7 +64,7 @@ struct FloorChangeConfig {
   /// to explore; exits that led nowhere are not taken again.
   double exit_cost_m = 8.0;
   double entry_reached_m = 0.35;  ///< At the exit's entry this close, the stairs are walked.
-  int leave_steps = 10;           ///< Walking steps to leave the floor, else the exit is false.
+  int leave_steps = 24;           ///< Walking steps to leave the floor, else the exit is false.
   int max_walk_steps = 60;        ///< A flight not finished in this many steps is given up.
   double lead_m = 2.0;            ///< The walk heads for the flight's axis this far ahead.
   double failed_exit_radius_m = 1.0;  ///< Exits this close to a false one are not taken again.
@@ -360,6 +360,7 @@ class SonarAgent : public Agent {
     double start_height_m = 0.0, last_height_m = 0.0;
     bool left_floor = false;
     bool returning = false;  // stuck on the flight: walking it back
+    bool flipped = false;    // the direction was reversed once before leaving the floor
     double heading_rad = 0.0;  // on the flight: the heading of the last step that went through
     bool searching = false;    // after a bump: trying headings around it
     double bump_yaw_rad = 0.0, search_yaw_rad = 0.0;
