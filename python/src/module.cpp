@@ -130,9 +130,8 @@ PyObservation currentObservation(const std::shared_ptr<PySimulator>& s) { return
 
 /// The keys of an observation as a mapping (docs/python.md).
 const std::vector<std::string>& observationKeys() {
-  static const std::vector<std::string> keys = {"rgb",     "depth",    "semantic",
-                                                "gps",     "gps_height", "compass",
-                                                "collided", "step"};
+  static const std::vector<std::string> keys = {"rgb",        "depth",   "semantic", "gps",
+                                                "gps_height", "compass", "collided", "step"};
   return keys;
 }
 
@@ -432,10 +431,10 @@ PYBIND11_MODULE(_core, m) {
                              })
       .def("__repr__", [](const PyScene& s) { return "<sonar.Scene " + s.scene->name + ">"; });
 
-  py::class_<PyObservation> observation_class(
-      m, "Observation",
-      "One frame: a read-only mapping (and attributes) rgb, depth, semantic, gps, gps_height, compass, "
-      "collided, step, each a numpy copy or a number");
+  py::class_<PyObservation> observation_class(m, "Observation",
+                                              "One frame: a read-only mapping (and attributes) "
+                                              "rgb, depth, semantic, gps, gps_height, compass, "
+                                              "collided, step, each a numpy copy or a number");
   for (const std::string& key : observationKeys()) {
     observation_class.def_property_readonly(
         key.c_str(), [key](const PyObservation& o) { return observationItem(o.get(), key); });

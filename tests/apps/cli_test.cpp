@@ -474,7 +474,8 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   // FLOORS is the one switch the baselines have too.
   const CliRun floors = run("eval --dataset " + ds +
                             " --agent frontier --disable FLOORS --episodes 1 --max-steps 3 "
-                            "--no-progress --out " + dir + "/one_floor");
+                            "--no-progress --out " +
+                            dir + "/one_floor");
   EXPECT_EQ(floors.status, 0) << floors.err;
   std::ofstream(dir + "/bad.pt") << "not a checkpoint";
   const CliRun c =

@@ -38,14 +38,17 @@ int count(const std::vector<Phase>& phases, Phase p) {
   return static_cast<int>(std::count(phases.begin(), phases.end(), p));
 }
 
-/// The phase steps of agent_info add up to the episode and match the per-step trace.
+/// The phase steps of agent_info add up to the episode and match the per-step trace
+/// (`change_floor` is written only where floors played a part: absent reads 0).
 void expectPhaseStepsMatch(const PhaseLog& log) {
   int total = 0;
   for (int p = 0; p < kNumPhases; ++p) {
     const Phase phase = static_cast<Phase>(p);
-    EXPECT_EQ(log.info["phase_steps"][phaseName(phase)].get<int>(), count(log.phases, phase))
+    const int steps = log.info["phase_steps"].value(phaseName(phase), 0);
+    EXPECT_EQ(steps, count(log.phases, phase)) << phaseName(phase);
+    EXPECT_TRUE(phase == Phase::kChangeFloor || log.info["phase_steps"].contains(phaseName(phase)))
         << phaseName(phase);
-    total += log.info["phase_steps"][phaseName(phase)].get<int>();
+    total += steps;
   }
   EXPECT_EQ(total, static_cast<int>(log.phases.size()));
 }

@@ -66,8 +66,8 @@ TEST(Dar, TravelCostIsChargedPerMetreOfPath) {
   const TwoFrontiers w;
   const DarWeights weights{0.05, 0.95};  // dense: the value map picks B
   const std::vector<float> path{12.0f, 3.0f};
-  const auto paper = DarScorer().score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights,
-                                       path);
+  const auto paper =
+      DarScorer().score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, path);
   EXPECT_EQ(paper[DarScorer::best(paper)].cell, w.b);
   DarConfig config;
   config.travel_cost_per_m = 0.05;
@@ -79,12 +79,12 @@ TEST(Dar, TravelCostIsChargedPerMetreOfPath) {
   }
   // B 27 m farther by path costs it 1.35, more than its lead in DAR (about 0.8): A wins.
   const std::vector<float> far_b{3.0f, 30.0f};
-  const auto s = DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi,
-                                         weights, far_b);
+  const auto s =
+      DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, far_b);
   EXPECT_EQ(s[DarScorer::best(s)].cell, w.a);
-  EXPECT_THROW(DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights,
-                                       {1.0f}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, {1.0f}),
+      std::invalid_argument);
 }
 
 TEST(Dar, WeightsFollowSciAndTheSwitches) {

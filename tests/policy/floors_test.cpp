@@ -102,7 +102,7 @@ TEST(StairCues, WallsAndFurnitureAreNotStairs) {
   room.objects.push_back(sim::test::boxObject(4, "chair", {2.8, 3.3, 0.23}, {0.45, 0.45, 0.45}));
   for (int turn = 0; turn < 12; ++turn) {
     // From afar, and so near the bed's foot (0.6 m) that the floor before it is not seen.
-    for (const Eigen::Vector2d p :
+    for (const Eigen::Vector2d& p :
          {Eigen::Vector2d(1.0, 2.5), Eigen::Vector2d(7.0, 3.5), Eigen::Vector2d(3.4, 1.5)}) {
       const mapping::StairCues cues = cuesFrom(room, pose(p.x(), p.y(), turn * M_PI / 6), 0.0);
       EXPECT_TRUE(cues.rising.empty()) << "turn " << turn;

@@ -8,6 +8,18 @@ dar:
   travel_cost_per_m: 0.0
 endgame_min_confidence: 0.0
 false_lock_misses: 3
+floors:
+  arrival_rise_m: 1.0
+  entry_reached_m: 0.35
+  exit_cost_m: 8.0
+  failed_exit_radius_m: 1.0
+  lead_m: 2.0
+  leave_steps: 24
+  max_walk_steps: 60
+  min_rise_m: 0.45
+  on_floor_m: 0.1
+  same_floor_m: 1.0
+  standoff_m: 0.4
 goal_failures_to_blacklist: 2
 goal_reached_m: 0.5
 initial_spin_turns: 12

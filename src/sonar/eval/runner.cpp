@@ -160,9 +160,8 @@ std::optional<EpisodeResult> playEpisode(const Episode& ep, SceneCache& cache, s
   privileged.goal_distance = &session.goalDistance();
   agent.reset(session.goal(), session.agentSeed());
   std::unique_ptr<EpisodeObserver> observer =
-      config.observer
-          ? config.observer(ep, session.assets().scene, *session.assets().nav)
-          : nullptr;
+      config.observer ? config.observer(ep, session.assets().scene, *session.assets().nav)
+                      : nullptr;
   while (!session.done()) {
     if (g_stop_requested.load()) return std::nullopt;
     const core::Action action = agent.act(session.observation());

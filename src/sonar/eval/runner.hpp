@@ -108,7 +108,8 @@ void runRemoteWorker(const EpisodeDataset& dataset, const AgentFactory& factory,
 /// Writes summary.json, summary.md and summary.html of `results` (the run's selected and
 /// finished episodes) into `out_dir`; `identity` is the run's run.json (agent, switches, seed,
 /// step limit, dataset info, agent config). Returns the summary.
-nlohmann::json writeRunSummary(const std::string& out_dir, const std::vector<EpisodeResult>& results,
+nlohmann::json writeRunSummary(const std::string& out_dir,
+                               const std::vector<EpisodeResult>& results,
                                const nlohmann::json& identity, bool complete);
 
 /// The order a single-worker run finishes episodes in: by scene, then dataset order. `index`

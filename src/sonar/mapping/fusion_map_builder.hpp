@@ -102,7 +102,9 @@ class FrameProjection {
   /// Height [m] above the floor of the point seen at `depth_m` in image row `row`.
   double height(double depth_m, int row) const { return camera_height_m_ - depth_m * yo_[row]; }
   /// Map cell of the point seen at `depth_m` in image column `col` (may be off the map).
-  core::CellIndex cell(double depth_m, int col) const { return geometry_.index(point(depth_m, col)); }
+  core::CellIndex cell(double depth_m, int col) const {
+    return geometry_.index(point(depth_m, col));
+  }
   /// Map-frame position [m] of the point seen at `depth_m` in image column `col`.
   Eigen::Vector2d point(double depth_m, int col) const {
     // Optical z along the heading, optical x to the right (sin, -cos), optical y down:

@@ -20,7 +20,7 @@ struct StairCueConfig {
   /// or a piece of furniture rises too steeply; the floor under a table breaks the run.
   double min_rise_m = 0.45;
   double max_step_m = 0.3;
-  double max_riser_m = 0.3;  ///< A run rising straight up (within 5 cm) more than this is a wall.
+  double max_riser_m = 0.3;   ///< A run rising straight up (within 5 cm) more than this is a wall.
   double max_tread_m = 0.45;  ///< A run level (within 3 cm) for longer than this is a top.
   /// A run may also start at the column's first usable sample (the body at the foot or on the
   /// landing, the floor before the steps hidden or within the near clip), at most this high.

@@ -12,19 +12,19 @@ namespace sonar::policy {
 
 /// How stair cues become exits to another floor (docs/agent.md, "Floors").
 struct FloorExitConfig {
-  double cell_m = 0.1;          ///< Cues are pooled on cells this size ...
-  int join_cells = 2;           ///< ... and cells this close (Chebyshev) join one flight.
-  int min_rising_cells = 8;     ///< A rising flight needs this many cells ...
-  double min_rise_m = 0.45;     ///< ... and to climb this high;
-  double min_gradient = 0.4;    ///< its fitted surface rises this steeply [m/m] ...
-  double max_gradient = 1.4;    ///< ... at most.
-  int min_drop_cells = 3;       ///< A drop needs this many edge cells.
-  double standoff_m = 0.4;      ///< The entry point stands this far before the first step.
+  double cell_m = 0.1;        ///< Cues are pooled on cells this size ...
+  int join_cells = 2;         ///< ... and cells this close (Chebyshev) join one flight.
+  int min_rising_cells = 8;   ///< A rising flight needs this many cells ...
+  double min_rise_m = 0.45;   ///< ... and to climb this high;
+  double min_gradient = 0.4;  ///< its fitted surface rises this steeply [m/m] ...
+  double max_gradient = 1.4;  ///< ... at most.
+  int min_drop_cells = 3;     ///< A drop needs this many edge cells.
+  double standoff_m = 0.4;    ///< The entry point stands this far before the first step.
 };
 
 /// A way to another floor: where the body stands to take it and the direction to walk.
 struct StairExit {
-  Eigen::Vector2d entry_m = Eigen::Vector2d::Zero();   ///< Map frame, on this floor.
+  Eigen::Vector2d entry_m = Eigen::Vector2d::Zero();     ///< Map frame, on this floor.
   Eigen::Vector2d direction = Eigen::Vector2d::UnitX();  ///< Unit, along the flight.
   bool up = true;
   int cells = 0;  ///< Cue cells behind it (its evidence).

@@ -18,7 +18,8 @@ constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
 /// Path cost to `p_m` on `nav`, from the nearest free planning cell within 3 cells of it (an
 /// entry point next to a flight's first step can fall in the obstacles' inflation).
-float reachAt(const NavigationMap& nav, const std::vector<float>& reach, const Eigen::Vector2d& p_m) {
+float reachAt(const NavigationMap& nav, const std::vector<float>& reach,
+              const Eigen::Vector2d& p_m) {
   const core::GridGeometry& g = nav.grid.geometry;
   const core::CellIndex c = nav.cell(p_m);
   float best = kUnreachable;
@@ -50,8 +51,7 @@ std::optional<core::Action> SonarAgent::leaveFloor(const StepContext& ctx, float
   std::optional<StairExit> best;
   float best_cost = kUnreachable;
   for (const StairExit& e : here.stairs.exits()) {
-    if (detail::nearestDistance(e.entry_m, here.failed_exits_m) <= c.failed_exit_radius_m)
-      continue;
+    if (detail::nearestDistance(e.entry_m, here.failed_exits_m) <= c.failed_exit_radius_m) continue;
     // Where it leads, if it was walked before: a floor already visited is returned to only
     // when this one has nothing left to explore, and never when that one had nothing either.
     int leads_to = -1;

@@ -27,13 +27,20 @@ planning::GreedyLocalPlannerConfig narrowLocalPlanner(const SonarAgentConfig& c)
 
 const char* phaseName(Phase phase) {
   switch (phase) {
-    case Phase::kLookAround: return "look_around";
-    case Phase::kApproach: return "approach";
-    case Phase::kVerify: return "verify";
-    case Phase::kExplore: return "explore";
-    case Phase::kRecover: return "recover";
-    case Phase::kEndGame: return "end_game";
-    case Phase::kChangeFloor: return "change_floor";
+    case Phase::kLookAround:
+      return "look_around";
+    case Phase::kApproach:
+      return "approach";
+    case Phase::kVerify:
+      return "verify";
+    case Phase::kExplore:
+      return "explore";
+    case Phase::kRecover:
+      return "recover";
+    case Phase::kEndGame:
+      return "end_game";
+    case Phase::kChangeFloor:
+      return "change_floor";
   }
   return "?";
 }
@@ -107,25 +114,26 @@ nlohmann::json SonarAgent::episodeInfo() const {
   const int change_floor = static_cast<int>(Phase::kChangeFloor);
   int exits_seen = 0;  // on the start floor (others' include the flight walked)
   if (!floors_.empty()) exits_seen = static_cast<int>(floors_[0].stairs.exits().size());
-  const bool floors = floors_.size() > 1 || exits_seen > 0;
+  const bool floors = floors_.size() > 1 || exits_seen > 0 || failed_exits_ > 0 ||
+                      phase_steps_[change_floor] > 0;
   nlohmann::json phases = nlohmann::json::object();
   for (int p = 0; p < kNumPhases; ++p) {
     if (p != change_floor || floors) phases[phaseName(static_cast<Phase>(p))] = phase_steps_[p];
   }
   nlohmann::json info = {{"locks", locks_},
-          {"endgame_locks", endgame_locks_},
-          {"false_locks", false_locks_},
-          {"first_lock_step", first_lock_step_},
-          {"frontier_choices", frontier_choices_},
-          {"plan_failures", plan_failures_},
-          {"blacklisted_goals", blacklisted_},
-          {"narrow_passage_step", narrow_step_},
-          {"narrow_lock_approaches", narrow_lock_approaches_},
-          {"sci_mean", step_ > 0 ? sci_sum_ / step_ : 0.0},
-          {"perception_failures", perception_failures_},
-          {"lock_rejections", reject_reasons_},
-          {"phase_steps", phases},
-          {"stop_reason", stop_reason_}};
+                         {"endgame_locks", endgame_locks_},
+                         {"false_locks", false_locks_},
+                         {"first_lock_step", first_lock_step_},
+                         {"frontier_choices", frontier_choices_},
+                         {"plan_failures", plan_failures_},
+                         {"blacklisted_goals", blacklisted_},
+                         {"narrow_passage_step", narrow_step_},
+                         {"narrow_lock_approaches", narrow_lock_approaches_},
+                         {"sci_mean", step_ > 0 ? sci_sum_ / step_ : 0.0},
+                         {"perception_failures", perception_failures_},
+                         {"lock_rejections", reject_reasons_},
+                         {"phase_steps", phases},
+                         {"stop_reason", stop_reason_}};
   if (floors) {
     info["floors_visited"] = floors_.size();
     info["floor_changes"] = floor_changes_;
@@ -169,8 +177,8 @@ core::Action SonarAgent::act(const core::Observation& obs) {
     trace_.map = builder_.update(
         obs, firstDetectionTargeting() ? std::vector<core::Detection>{} : det.detections, score);
     if (floorsOn() && !obs.depth.empty()) {
-      floors_[floor_].stairs.add(mapping::detectStairCues(
-          obs.depth, builder_.projection(obs, pose), config_.floors.cues));
+      floors_[floor_].stairs.add(
+          mapping::detectStairCues(obs.depth, builder_.projection(obs, pose), config_.floors.cues));
     }
   }
   trace_.mapping_ms = msSince(t0);

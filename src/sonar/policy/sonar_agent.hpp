@@ -63,10 +63,10 @@ struct FloorChangeConfig {
   /// An exit back to a visited floor is taken only then, and never to a floor left with nothing
   /// to explore; exits that led nowhere are not taken again.
   double exit_cost_m = 8.0;
-  double entry_reached_m = 0.35;  ///< At the exit's entry this close, the stairs are walked.
-  int leave_steps = 24;           ///< Walking steps to leave the floor, else the exit is false.
-  int max_walk_steps = 60;        ///< A flight not finished in this many steps is given up.
-  double lead_m = 2.0;            ///< The walk heads for the flight's axis this far ahead.
+  double entry_reached_m = 0.35;      ///< At the exit's entry this close, the stairs are walked.
+  int leave_steps = 24;               ///< Walking steps to leave the floor, else the exit is false.
+  int max_walk_steps = 60;            ///< A flight not finished in this many steps is given up.
+  double lead_m = 2.0;                ///< The walk heads for the flight's axis this far ahead.
   double failed_exit_radius_m = 1.0;  ///< Exits this close to a false one are not taken again.
 };
 
@@ -126,12 +126,12 @@ struct SonarAgentConfig {
 /// the body reach; else the agent looks around (the first steps) or explores; with nothing
 /// reachable left it recovers on the narrow-passage map, then plays the end game.
 enum class Phase {
-  kLookAround,  ///< The initial turn in place.
-  kApproach,    ///< Path to a locked target; STOP in range with the target in the frame.
-  kVerify,      ///< At the closest reachable point: face the lock until it shows or is rejected.
-  kExplore,     ///< Path to a frontier goal (DAR or nearest).
-  kRecover,     ///< Switching to the narrow-passage map (for the episode or for a lock).
-  kEndGame,     ///< Nothing left to explore: second chance, weaker evidence, then STOP.
+  kLookAround,   ///< The initial turn in place.
+  kApproach,     ///< Path to a locked target; STOP in range with the target in the frame.
+  kVerify,       ///< At the closest reachable point: face the lock until it shows or is rejected.
+  kExplore,      ///< Path to a frontier goal (DAR or nearest).
+  kRecover,      ///< Switching to the narrow-passage map (for the episode or for a lock).
+  kEndGame,      ///< Nothing left to explore: second chance, weaker evidence, then STOP.
   kChangeFloor,  ///< Path to a stair exit, then up or down the flight to another floor.
 };
 inline constexpr int kNumPhases = 7;
@@ -346,7 +346,7 @@ class SonarAgent : public Agent {
     StairMap stairs;
     std::vector<Eigen::Vector2d> failed_exits_m;
     std::vector<std::pair<Eigen::Vector2d, int>> links;  ///< Exit entry -> the floor it led to.
-    bool exhausted = false;  ///< Left with no frontier to explore.
+    bool exhausted = false;                              ///< Left with no frontier to explore.
   };
   /// The exit chosen, and its walk once started.
   struct ExitState {
@@ -359,8 +359,8 @@ class SonarAgent : public Agent {
     int walk_step = 0;
     double start_height_m = 0.0, last_height_m = 0.0;
     bool left_floor = false;
-    bool returning = false;  // stuck on the flight: walking it back
-    bool flipped = false;    // the direction was reversed once before leaving the floor
+    bool returning = false;    // stuck on the flight: walking it back
+    bool flipped = false;      // the direction was reversed once before leaving the floor
     double heading_rad = 0.0;  // on the flight: the heading of the last step that went through
     bool searching = false;    // after a bump: trying headings around it
     double bump_yaw_rad = 0.0, search_yaw_rad = 0.0;

@@ -186,8 +186,8 @@ cv::Mat drawTopdown(const Scene& scene, const NavGrid& grid, const TopdownConfig
   cv::line(img, bar0, bar0 + cv::Point(static_cast<int>(canvas.scale), 0), {0, 0, 0}, 3);
   const std::string caption =
       "1 m   " + scene.name + (config.floor >= 0 ? "   floor " + std::to_string(config.floor) : "");
-  cv::putText(img, caption, bar0 + cv::Point(0, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, caption, bar0 + cv::Point(0, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+              cv::LINE_AA);
   return img;
 }
 
