@@ -54,7 +54,7 @@ core::Pose2 pose(double x, double y, double yaw) {
 }
 
 // The test house: one 8 m x 4 m room per floor, a flight from (2, 1) up to (6, 1) (16 risers,
-// 3 m), a wardrobe upstairs.
+// 3 m), a wardrobe upstairs (the agent tests add a bed upstairs and a cabinet downstairs).
 TEST(StairCues, AFlightRisesSeenFromItsFootAndItsTopEdgeDropsSeenFromAbove) {
   const sim::Scene house = sim::test::twoFloorHouse();
   // From the foot, 1.2 m before the first riser, looking up the flight (+x).
@@ -136,17 +136,22 @@ TEST(StairMap, CuesBecomeOneExitUpAndOneDownAlongTheFlight) {
 struct FloorRun {
   bool stopped = false;
   double height_m = 0.0;
-  double wardrobe_distance_m = 1e9;
+  double bed_distance_m = 1e9;  ///< From the upstairs bed's footprint.
   int steps = 0;
 };
 
-/// The agent in the test house from the ground floor, told to find the wardrobe upstairs.
-FloorRun findWardrobeUpstairs(SonarAgent& agent, int max_steps) {
+/// The agent in the test house from the ground floor, told to find a bed (a goal category; the
+/// house's wardrobe is not one), which stands upstairs only.
+FloorRun findBedUpstairs(SonarAgent& agent, int max_steps) {
   sim::Scene house = sim::test::twoFloorHouse();
   // A cabinet downstairs only, where upstairs is free floor.
   house.objects.push_back(sim::test::boxObject(2, "cabinet", {4.5, 2.5, 0.6}, {0.8, 0.6, 1.2}));
   sim::Simulator sim({});
-  const int goal = *core::labelId("wardrobe");
+  // Upstairs at the far (west) end: the way there from the stairs' top passes where the
+  // cabinet stands downstairs.
+  house.objects.push_back(
+      sim::test::boxObject(3, "bed", {1.0, 3.2, 3.25}, {1.4, 1.2, 0.5}, 0.0, /*room=*/1));
+  const int goal = *core::labelId("bed");
   const core::Observation* obs =
       &sim.reset(std::make_shared<const sim::Scene>(house), pose(0.6, 1.8, -M_PI / 2), goal);
   agent.reset(goal, 11);
@@ -160,7 +165,10 @@ FloorRun findWardrobeUpstairs(SonarAgent& agent, int max_steps) {
     }
   }
   out.height_m = sim.height();
-  out.wardrobe_distance_m = (sim.pose().position_m - Eigen::Vector2d(4.0, 3.35)).norm();
+  // Distance from the bed's footprint (x 0.3..1.7, y 2.6..3.8).
+  const Eigen::Vector2d p = sim.pose().position_m;
+  const Eigen::Vector2d nearest(std::clamp(p.x(), 0.3, 1.7), std::clamp(p.y(), 2.6, 3.8));
+  out.bed_distance_m = (p - nearest).norm();
   return out;
 }
 
@@ -169,11 +177,15 @@ TEST(SonarAgent, ClimbsTheStairsToATargetUpstairsWithAMapPerFloor) {
     SonarAgentConfig config;
     config.exploration = exploration;
     auto agent = test::makeAgent(config);
-    const FloorRun r = findWardrobeUpstairs(*agent, 400);
+    const FloorRun r = findBedUpstairs(*agent, 400);
     EXPECT_TRUE(r.stopped) << agent->name();
     EXPECT_NEAR(r.height_m, 3.0, 0.01) << agent->name();
-    EXPECT_LE(r.wardrobe_distance_m, 1.6) << agent->name();
-    EXPECT_EQ(agent->episodeInfo()["floor_changes"], 1) << agent->name();
+    EXPECT_LE(r.bed_distance_m, 1.0) << agent->name();
+    // Up at least once and upstairs at the end (sonar may go down and up again when the
+    // upper floor's frontiers run out for a while before the bed shows).
+    const int changes = agent->episodeInfo()["floor_changes"].get<int>();
+    EXPECT_GE(changes, 1) << agent->name();
+    EXPECT_EQ(changes % 2, 1) << agent->name();
     ASSERT_EQ(agent->floorCount(), 2);
     EXPECT_EQ(agent->currentFloor(), 1);
 
@@ -202,7 +214,7 @@ TEST(SonarAgent, WithFloorsDisabledItKeepsToItsFloor) {
   SonarAgentConfig config;
   config.components.floors = false;
   auto agent = test::makeAgent(config);
-  const FloorRun r = findWardrobeUpstairs(*agent, 400);
+  const FloorRun r = findBedUpstairs(*agent, 400);
   EXPECT_NEAR(r.height_m, 0.0, 1e-9);
   EXPECT_EQ(agent->floorCount(), 1);
   EXPECT_FALSE(agent->episodeInfo().contains("floor_changes"));
