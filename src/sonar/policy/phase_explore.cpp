@@ -137,6 +137,8 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
       if (!chooseFrontier(pose, ctx.reach, weights, incumbent ? &*incumbent : nullptr)) break;
       // A fresh choice: an exit to another floor may be cheaper (phase_change_floor.cpp).
       if (const auto action = leaveFloor(ctx, goal->best_cost)) return action;
+      // An exit chosen and given up at once (no path after all) took the goal with it.
+      if (!goal) continue;
     }
     rechoose = true;
     weights = trace_.weights;  // a goal that cannot be planned to is replaced from this frame
