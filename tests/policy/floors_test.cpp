@@ -111,6 +111,23 @@ TEST(StairCues, WallsAndFurnitureAreNotStairs) {
   }
 }
 
+TEST(StairCues, ASofaSeenFromBesideItIsNotAFlight) {
+  // A sofa 0.4 m out from the wall x = 0, facing +x: seat 0.62 m high and 0.3 m deep, then a
+  // 0.85 m back. From under a metre the frame starts on its front (the floor before it is below the
+  // view): front, seat, back rise like two big steps; a flight has three risers or more.
+  sim::Scene room = sim::test::boxRoom(6.0, 5.0);
+  sim::SceneObject sofa = sim::test::boxObject(1, "sofa", {0.65, 2.5, 0.425}, {0.4, 2.0, 0.85});
+  sofa.parts = {{{0.05, 0.0, 0.31 - 0.425}, {0.3, 2.0, 0.62}},
+                {{-0.15, 0.0, 0.0}, {0.1, 2.0, 0.85}}};
+  room.objects.push_back(sofa);
+  for (const double gap : {0.7, 0.8, 0.86, 0.95, 1.1, 1.5, 2.5}) {
+    for (const double yaw : {M_PI - 0.3, M_PI, M_PI + 0.3}) {
+      const mapping::StairCues cues = cuesFrom(room, pose(0.85 + gap, 2.5, yaw), 0.0);
+      EXPECT_TRUE(cues.rising.empty()) << "gap " << gap << " yaw " << yaw;
+    }
+  }
+}
+
 TEST(StairMap, CuesBecomeOneExitUpAndOneDownAlongTheFlight) {
   const sim::Scene house = sim::test::twoFloorHouse();
   StairMap below;

@@ -59,6 +59,9 @@ class ColumnScan {
       last_ = floor_;
       rise_from_ = level_from_ = floor_;
       max_h_ = 0.0;
+      risers_ = 0;
+      counted_ = false;
+      step_base_h_ = floor_.h;
       points_.clear();
     }
     const bool continues = s.h >= last_.h - 0.05 && s.t >= last_.t - 0.05 &&
@@ -82,13 +85,22 @@ class ColumnScan {
       }
       if (slope < c_.min_slope) return other();
     }
+    // A rise of more than min_riser_m after a tread (or after a jump along the run to the next
+    // riser, seen from below) is a new riser.
+    if (s.t - last_.t > 0.05) {
+      step_base_h_ = s.h;
+      counted_ = false;
+    } else if (!counted_ && s.h - step_base_h_ > c_.min_riser_m) {
+      ++risers_;
+      counted_ = true;
+    }
     points_.push_back(s);
     max_h_ = std::max(max_h_, s.h);
     last_ = s;
     after_floor_ = false;
   }
   void finishRun() {
-    if (run_ && max_h_ - run_start_h_ >= c_.min_rise_m) {
+    if (run_ && max_h_ - run_start_h_ >= c_.min_rise_m && risers_ >= c_.min_risers) {
       for (const Sample& s : points_) out_.rising.push_back({s.p, s.h});
     }
     run_ = false;
@@ -104,6 +116,9 @@ class ColumnScan {
   bool edge_done_ = false;
   bool run_ = false;
   double run_start_t_ = 0.0, run_start_h_ = 0.0, max_h_ = 0.0;
+  int risers_ = 0;
+  bool counted_ = false;      // the current step's riser is counted
+  double step_base_h_ = 0.0;  // height where the current step's tread ended
   Sample last_;
   Sample rise_from_, level_from_;  // where the current rise and the current level part began
   std::vector<Sample> points_;

@@ -22,6 +22,12 @@ struct StairCueConfig {
   double max_step_m = 0.3;
   double max_riser_m = 0.3;   ///< A run rising straight up (within 5 cm) more than this is a wall.
   double max_tread_m = 0.45;  ///< A run level (within 3 cm) for longer than this is a top.
+  /// A flight climbs in separate risers, each after a tread (or, seen from below the camera's
+  /// height, after a jump back to the next riser): a run needs at least this many. A sofa seen
+  /// from beside it (front, seat, back: two rises) or a chest's top edge is not a flight, while
+  /// any flight that climbs min_rise_m in risers of at most 0.2 m has three.
+  int min_risers = 3;
+  double min_riser_m = 0.08;  ///< A riser rises this much above the tread before it.
   /// A run may also start at the column's first usable sample (the body at the foot or on the
   /// landing, the floor before the steps hidden or within the near clip), at most this high.
   double max_first_m = 0.7;
