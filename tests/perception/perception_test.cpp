@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -232,6 +233,41 @@ TEST(SimulatedVlm, VisibleTargetScoresHigherThanContextAlone) {
   }
   obs.step = 1;  // a new frame
   EXPECT_GT(vlm.score(obs, toilet).score, context + 0.2);
+}
+
+TEST(SimulatedVlm, WithTheRealisticDetectorItSharesItsLookAlikesAndHardCategories) {
+  const RelatednessTable t = table();
+  const int bed = *core::labelId("bed"), sofa = *core::labelId("sofa"),
+            plant = *core::labelId("plant");
+  // A living-room frame with a sofa filling a patch.
+  core::Observation obs;
+  obs.ground_truth.object_label = core::ImageI32(64, 48, 1, -1);
+  obs.ground_truth.room_type = core::ImageI32(64, 48, 1, 2);
+  obs.ground_truth.object_id = core::ImageI32(64, 48, 1, -1);
+  for (int r = 20; r < 40; ++r) {
+    for (int c = 10; c < 40; ++c) obs.ground_truth.object_label.at(r, c) = sofa;
+  }
+  const SimulatedVlmConfig plain = vlmFor(detectorPreset("default"));
+  EXPECT_TRUE(plain.lookalikes.empty());
+  EXPECT_EQ(plain.lookalike_weight, 0.0);
+  const SimulatedVlmConfig shared = vlmFor(detectorPreset("realistic"));
+  ASSERT_EQ(shared.lookalikes.size(), core::objectLabels().size());
+  // The detector may report a sofa as a bed: so may the VLM, less surely than a bed itself.
+  const SimulatedVlm a(t, plain), b(t, shared);
+  const double sofa_as_bed = b.evidenceLogit(obs, bed);
+  EXPECT_NEAR(sofa_as_bed - a.evidenceLogit(obs, bed),
+              3.8 * 0.6 * (1.0 - std::exp(-(600.0 / 3072.0) / 0.004)), 1e-9);
+  for (int r = 20; r < 40; ++r) {
+    for (int c = 10; c < 40; ++c) obs.ground_truth.object_label.at(r, c) = bed;
+  }
+  obs.step = 1;  // a new frame (the VLM counts a frame's pixels once)
+  EXPECT_GT(b.evidenceLogit(obs, bed), sofa_as_bed + 1.0);
+  // A category the detector finds hard (recall_scale < 1) counts less when seen.
+  for (int r = 20; r < 40; ++r) {
+    for (int c = 10; c < 40; ++c) obs.ground_truth.object_label.at(r, c) = plant;
+  }
+  obs.step = 2;
+  EXPECT_LT(b.evidenceLogit(obs, plant), a.evidenceLogit(obs, plant));
 }
 
 TEST(Relatedness, DerivedFromRoomPriors) {

@@ -10,7 +10,9 @@
 #include "sim/test_worlds.hpp"
 #include "sonar/core/categories.hpp"
 #include "sonar/perception/simulated_detector.hpp"
+#include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/policy/sonar_agent.hpp"
+#include "sonar/sim/house_priors.hpp"
 
 namespace sonar::policy {
 namespace {
@@ -171,6 +173,52 @@ TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
   EXPECT_GE(count(log.phases, Phase::kApproach), 1);
   EXPECT_GE(count(log.phases, Phase::kVerify), 1);
   expectPhaseStepsMatch(log);
+}
+
+/// The default simulated VLM without its noise (the test's scores are exact).
+std::unique_ptr<perception::VlmScorer> quietVlm() {
+  perception::SimulatedVlmConfig quiet;
+  quiet.logit_noise_sd = 0.0;
+  return std::make_unique<perception::SimulatedVlm>(
+      perception::RelatednessTable::fromLabelGivenRoom(
+          sim::labelGivenRoomType(sim::defaultHousePriors())),
+      quiet);
+}
+
+TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
+  // A cabinet seen as a toilet in every frame, confidently: the detector's verification cannot
+  // reject it, the VLM (which sees a cabinet in a bathroom) can.
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.5};
+  SonarAgentConfig asks;
+  asks.vlm_verify_min_score = 0.5;
+  for (const bool ask : {false, true}) {
+    SonarAgent agent(ask ? asks : SonarAgentConfig{},
+                     std::make_unique<HallucinatingDetector>(1000000), quietVlm(),
+                     test::committedTpm());
+    const PhaseLog log = runLogged(agent, room, start, "toilet", 300);
+    if (!ask) {
+      EXPECT_EQ(log.info["stop_reason"], "target_reached") << log.info.dump();
+      continue;
+    }
+    EXPECT_GE(log.info["lock_rejections"].value("the VLM does not see it", 0), 1)
+        << log.info.dump();
+    EXPECT_NE(log.info["stop_reason"], "target_reached");
+    EXPECT_NE(log.info["stop_reason"], "closest_reachable_point");
+    expectPhaseStepsMatch(log);
+  }
+  // A real toilet: the VLM sees it and the agent stops there.
+  SonarAgent agent(
+      asks, std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("default")),
+      quietVlm(), test::committedTpm());
+  start.position_m = {1.0, 2.0};
+  const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 200);
+  EXPECT_EQ(log.info["stop_reason"], "target_reached");
+  EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+  EXPECT_EQ(log.info["lock_rejections"].value("the VLM does not see it", 0), 0);
 }
 
 SonarAgentConfig fbeConfig() {

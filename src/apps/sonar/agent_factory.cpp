@@ -30,11 +30,14 @@ std::unique_ptr<perception::Detector> makeDetector(
   return std::make_unique<perception::SimulatedDetector>(simulated);
 }
 
+/// The VLM an agent uses: the HTTP client when a VLM URL is set, else simulated, with the
+/// errors it shares with the simulated detector's preset (perception::vlmFor).
 std::unique_ptr<perception::VlmScorer> makeVlm(const perception::RelatednessTable& relatedness,
+                                               const perception::SimulatedDetectorConfig& detector,
                                                const std::optional<PerceptionConfig>& http) {
   if (http && !http->vlm.service.url.empty())
     return std::make_unique<perception::HttpVlm>(http->vlm);
-  return std::make_unique<perception::SimulatedVlm>(relatedness);
+  return std::make_unique<perception::SimulatedVlm>(relatedness, perception::vlmFor(detector));
 }
 
 std::string detectorName(const AgentOptions& o) {
@@ -196,7 +199,7 @@ AgentSetup makeAgent(const AgentOptions& o) {
     std::shared_ptr<const prediction::TargetPredictor> tpm;
     if (needs_tpm) tpm = std::make_shared<prediction::TargetPredictor>(checkpoint, 1);
     return std::make_unique<policy::SonarAgent>(config, makeDetector(detector, http),
-                                                makeVlm(*relatedness, http), tpm);
+                                                makeVlm(*relatedness, detector, http), tpm);
   };
   setup.run_config = runConfigJson(o, config, http);
   return setup;

@@ -262,9 +262,10 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
       const std::string preset = by_preset             ? o->preset
                                  : o->detector.empty() ? "default"
                                                        : o->detector;
-      perception::SimulatedDetector detector(
-          perception::detectorPreset(preset, by_preset ? "--preset" : "--detector"));
-      perception::SimulatedVlm vlm(table);
+      const perception::SimulatedDetectorConfig detector_config =
+          perception::detectorPreset(preset, by_preset ? "--preset" : "--detector");
+      perception::SimulatedDetector detector(detector_config);
+      perception::SimulatedVlm vlm(table, perception::vlmFor(detector_config));
       detector.reset(o->seed);
       vlm.reset(o->seed);
       sim::RendererConfig rconfig;
@@ -305,7 +306,7 @@ void addPerceiveCommands(CLI::App& app, Action& action) {
       const auto split = eval::splitSpec(o->split);
       // The VLM knows the commonsense of the split's houses (the mp3d priors on hard splits).
       const auto split_table = relatednessForProfile(split.profile);
-      perception::SimulatedVlm split_vlm(split_table);
+      perception::SimulatedVlm split_vlm(split_table, perception::vlmFor(detector_config));
       split_vlm.reset(o->seed);
       const int houses = static_cast<int>(split.house_seeds.size());
       Stats st;

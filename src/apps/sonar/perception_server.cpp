@@ -106,13 +106,14 @@ Reply segment(const std::string& body, const perception::SimulatedDetectorConfig
   return {200, perception::segmentResponseJson(masks)};
 }
 
-Reply chat(const std::string& body, const perception::RelatednessTable& table) {
+Reply chat(const std::string& body, const perception::RelatednessTable& table,
+           const perception::SimulatedVlmConfig& config) {
   auto req = perception::parseChatRequest(body);
   if (!req.ok()) return error(400, req.error);
   auto& sim = req.value->sim;
   if (!sim || sim->object_label.empty() || sim->room_type.empty() || sim->target_label < 0)
     return error(422, kNeedsSimulation);
-  perception::SimulatedVlm vlm(table);
+  perception::SimulatedVlm vlm(table, config);
   vlm.reset(sim->seed);
   const int target = sim->target_label;
   const core::Observation obs = frameOf(std::move(*sim));
@@ -152,7 +153,9 @@ int serve(const ServeOptions& o) {
   server.new_task_queue = [] { return new httplib::ThreadPool(32); };
   route(server, "/detect", [preset](const std::string& b) { return detect(b, preset); });
   route(server, "/segment", [preset](const std::string& b) { return segment(b, preset); });
-  route(server, "/v1/chat/completions", [table](const std::string& b) { return chat(b, *table); });
+  const perception::SimulatedVlmConfig vlm = perception::vlmFor(preset);
+  route(server, "/v1/chat/completions",
+        [table, vlm](const std::string& b) { return chat(b, *table, vlm); });
   server.Get("/health", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(R"({"status":"ok"})", "application/json");
   });

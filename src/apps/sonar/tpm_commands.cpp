@@ -39,7 +39,6 @@ namespace sonar::apps {
 
 namespace fs = std::filesystem;
 
-
 namespace {
 
 struct DataOptions {
@@ -70,8 +69,11 @@ std::vector<prediction::TpmSample> collectHouse(const eval::SplitSpec& split, st
     return grid.geometry.position(cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)]);
   };
   // The split's perception: the hard splits' maps come from the realistic detector.
-  perception::SimulatedDetector detector(perception::detectorPreset(split.detector));
-  perception::SimulatedVlm vlm(relatednessForProfile(split.profile));
+  const perception::SimulatedDetectorConfig detector_config =
+      perception::detectorPreset(split.detector);
+  perception::SimulatedDetector detector(detector_config);
+  perception::SimulatedVlm vlm(relatednessForProfile(split.profile),
+                               perception::vlmFor(detector_config));
   detector.reset(rng.nextU64());
   vlm.reset(rng.nextU64());
   const std::vector<int> prompts = core::allLabelIds();

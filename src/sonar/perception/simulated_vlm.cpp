@@ -6,6 +6,7 @@
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/rng.hpp"
+#include "sonar/perception/simulated_detector.hpp"
 
 namespace sonar::perception {
 
@@ -34,6 +35,26 @@ int RelatednessTable::typicalRoom(int label) const {
     if (label_given_room[r][label] > label_given_room[best][label]) best = static_cast<int>(r);
   }
   return best;
+}
+
+SimulatedVlmConfig vlmFor(const SimulatedDetectorConfig& detector) {
+  SimulatedVlmConfig c;
+  if (!detector.realistic) return c;
+  const auto n = core::objectLabels().size();
+  c.lookalike_weight = 0.6;
+  c.lookalikes.assign(n, {});
+  c.target_scale.assign(n, 1.0);
+  for (const auto& [name, seen_as] : detector.confusions) {
+    const auto object = core::labelId(name);
+    if (!object) continue;
+    for (const std::string& t : seen_as) {
+      if (const auto target = core::labelId(t)) c.lookalikes[*target].push_back(*object);
+    }
+  }
+  for (const auto& [name, d] : detector.realistic_model.difficulty) {
+    if (const auto label = core::labelId(name)) c.target_scale[*label] = d.recall_scale;
+  }
+  return c;
 }
 
 SimulatedVlm::SimulatedVlm(const RelatednessTable& table, const SimulatedVlmConfig& config)
@@ -79,10 +100,18 @@ double SimulatedVlm::evidenceLogit(const core::Observation& obs, int target) con
   auto visibility = [&](int pixels, double total, double scale) {
     return pixels <= 0 ? 0.0 : 1.0 - std::exp(-(pixels / total) / scale);
   };
-  const double target_v =
-      label_pixels[target] >= config_.min_object_pixels
-          ? visibility(label_pixels[target], image, config_.object_visibility_fraction)
-          : 0.0;
+  auto seen = [&](int label) {
+    return label_pixels[label] >= config_.min_object_pixels
+               ? visibility(label_pixels[label], image, config_.object_visibility_fraction)
+               : 0.0;
+  };
+  double target_v = seen(target);
+  if (static_cast<std::size_t>(target) < config_.lookalikes.size()) {
+    for (const int l : config_.lookalikes[target])
+      target_v = std::max(target_v, config_.lookalike_weight * seen(l));
+  }
+  if (static_cast<std::size_t>(target) < config_.target_scale.size())
+    target_v *= config_.target_scale[target];
   double related = 0.0;
   for (std::size_t l = 0; l < n_labels; ++l) {
     if (static_cast<int>(l) == target || label_pixels[l] < config_.min_object_pixels) continue;

@@ -29,7 +29,22 @@ struct SimulatedVlmConfig {
   double room_visibility_fraction = 0.08;     ///< Same for a room type's share of surface pixels.
   int min_object_pixels = 30;                 ///< Smaller instances are not evidence.
   double logit_noise_sd = 1.6;                ///< Seeded Gaussian noise on the logit.
+  /// What a VLM shares with a detector (the `realistic` preset; vlmFor()). Empty or 0: the
+  /// target term is the target's own visibility, as above.
+  /// - lookalikes[t]: labels whose objects look like label t (a detector reports them as t);
+  ///   the target term is max(v(t), lookalike_weight · v(l)) over those l.
+  /// - target_scale[t]: multiplies label t's target term (small or rare objects are hard for
+  ///   the VLM as for the detector).
+  std::vector<std::vector<int>> lookalikes;
+  double lookalike_weight = 0.0;
+  std::vector<double> target_scale;
 };
+
+struct SimulatedDetectorConfig;
+/// The VLM that goes with a detector preset: for `realistic`, look-alikes from the detector's
+/// `confusions` (weight 0.6) and the target term scaled by the category's recall_scale; for the
+/// other presets the plain SimulatedVlmConfig{}.
+SimulatedVlmConfig vlmFor(const SimulatedDetectorConfig& detector);
 
 /// SIMULATED SmolVLM scorer. It sees only the frame's ground-truth label and room-type images:
 /// which labels are visible and how much, and which room types the floor and walls show. It

@@ -41,8 +41,11 @@ std::optional<core::Action> SonarAgent::approachLock(const StepContext& ctx) {
   // Stop in range only while the target is in this very frame: then it is visible from here,
   // which is what makes a position a view point (close to a low or high object it is not).
   // (The FBE baseline stops in range without looking.)
-  if (distance <= config_.stop_distance_m && (lock_.seen_now || firstDetectionTargeting()))
-    return stop(Phase::kApproach, "target_reached");
+  if (distance <= config_.stop_distance_m && (lock_.seen_now || firstDetectionTargeting())) {
+    if (!vlmDoubtsLock(1)) return stop(Phase::kApproach, "target_reached");
+    rejectLock("the VLM does not see it");
+    return std::nullopt;
+  }
   const auto goal = lockGoal(ctx.reach);
   if (!goal) {
     // The map is rebuilt next step.

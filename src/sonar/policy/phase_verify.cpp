@@ -32,7 +32,14 @@ void SonarAgent::rejectLock(const char* why) {
   lock_.narrow = false;
   lock_.confirmed = false;
   lock_.misses = 0;
+  lock_.vlm_sum = 0.0;
+  lock_.vlm_frames = 0;
   explore_.goal.reset();
+}
+
+bool SonarAgent::vlmDoubtsLock(int frames) const {
+  return config_.vlm_verify_min_score >= 0.0 && lock_.vlm_frames >= std::max(1, frames) &&
+         lock_.vlm_sum < config_.vlm_verify_min_score * lock_.vlm_frames;
 }
 
 void SonarAgent::adoptLock(TargetLock found) {
@@ -49,6 +56,8 @@ void SonarAgent::adoptLock(TargetLock found) {
     lock_.misses = 0;
     lock_.best_cost = std::numeric_limits<float>::infinity();
     lock_.best_step = step_;
+    lock_.vlm_sum = 0.0;
+    lock_.vlm_frames = 0;
   }
   lock_.target = std::move(found);
 }
@@ -109,21 +118,35 @@ void SonarAgent::trackLock(const StepContext& ctx) {
   // Near the lock, the target must show up in the frame where the lock is.
   const core::Pose2& pose = ctx.pose;
   const double distance = (lock_.target->centre_m - pose.position_m).norm();
-  if (distance > config_.verify_distance_m) return;
   const auto k = core::CameraIntrinsics::fromConfig(config_.map.camera);
   const double bearing = bearingTo(pose, lock_.target->centre_m);
   const double tolerance = core::degToRad(config_.verify_bearing_deg);
+  bool shows = false;
   for (const core::Detection& d : ctx.det.detections) {
     if (d.label != target_ || d.confidence < config_.verify_confidence) continue;
     // Bearings of the box edges (left of the image centre is positive).
     const double left = std::atan((k.cx - d.box.x0) / k.fx);
     const double right = std::atan((k.cx - d.box.x1) / k.fx);
     if (bearing <= left + tolerance && bearing >= right - tolerance) {
-      lock_.confirmed = true;
-      lock_.seen_now = true;
-      lock_.misses = 0;
+      shows = true;
+      break;
+    }
+  }
+  // The VLM's word on the frames that show it, from farther than the detector's check.
+  if (shows && vlm_score_ && distance <= config_.vlm_verify_distance_m) {
+    lock_.vlm_sum += *vlm_score_;
+    ++lock_.vlm_frames;
+    if (vlmDoubtsLock(config_.vlm_verify_frames)) {
+      rejectLock("the VLM does not see it");
       return;
     }
+  }
+  if (distance > config_.verify_distance_m) return;
+  if (shows) {
+    lock_.confirmed = true;
+    lock_.seen_now = true;
+    lock_.misses = 0;
+    return;
   }
   if (lock_.confirmed || distance < config_.verify_min_distance_m) return;
   const double half_fov = 0.5 * core::degToRad(config_.map.camera.hfov_deg) - tolerance / 2;
@@ -152,7 +175,13 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
     rejectLock("no navigable point near enough");
     return std::nullopt;
   }
-  if (lock_.seen_now) return stop(Phase::kVerify, "closest_reachable_point");
+  if (lock_.seen_now) {
+    if (vlmDoubtsLock(1)) {
+      rejectLock("the VLM does not see it");
+      return std::nullopt;
+    }
+    return stop(Phase::kVerify, "closest_reachable_point");
+  }
   if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) &&
       ++lock_.misses >= config_.false_lock_misses) {
     // Facing it from here and not seeing it: no view point here, or no object.

@@ -114,8 +114,8 @@ nlohmann::json SonarAgent::episodeInfo() const {
   const int change_floor = static_cast<int>(Phase::kChangeFloor);
   int exits_seen = 0;  // on the start floor (others' include the flight walked)
   if (!floors_.empty()) exits_seen = static_cast<int>(floors_[0].stairs.exits().size());
-  const bool floors = floors_.size() > 1 || exits_seen > 0 || failed_exits_ > 0 ||
-                      phase_steps_[change_floor] > 0;
+  const bool floors =
+      floors_.size() > 1 || exits_seen > 0 || failed_exits_ > 0 || phase_steps_[change_floor] > 0;
   nlohmann::json phases = nlohmann::json::object();
   for (int p = 0; p < kNumPhases; ++p) {
     if (p != change_floor || floors) phases[phaseName(static_cast<Phase>(p))] = phase_steps_[p];
@@ -160,10 +160,12 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   // leaves V unchanged (Eq. V-update with S = 0).
   double score = 0.0;
   bool vlm_failed = false;
+  vlm_score_.reset();
   if (config_.components.vm && config_.exploration == Exploration::kDar) {
     const perception::VlmResult r = vlm_->score(obs, target_);
     if (r.status == core::PerceptionStatus::kOk) {
       score = r.score;
+      vlm_score_ = r.score;
     } else {
       ++perception_failures_;
       vlm_failed = true;

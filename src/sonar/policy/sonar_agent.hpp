@@ -119,6 +119,14 @@ struct SonarAgentConfig {
   double verify_min_distance_m = 1.0;  ///< (frames nearer than this, where a low object can
                                        ///< be under the view, do not count).
   double reject_radius_m = 0.75;       ///< Cells this close to a rejected lock never lock again.
+  /// The VLM's word on a lock (value-map agents only: the VM component calls the VLM every
+  /// frame). Over the frames in which the detector shows the target at the lock (a detection
+  /// at verify_confidence whose box spans its bearing) from within vlm_verify_distance_m, the
+  /// mean VLM score must reach this, or the lock is rejected: after vlm_verify_frames such
+  /// frames, or at the STOP. Negative: the VLM is not asked.
+  double vlm_verify_min_score = -1.0;
+  int vlm_verify_frames = 2;
+  double vlm_verify_distance_m = 2.0;
 };
 
 /// The phases of an episode (docs/agent.md, "Phases"). Each step one of them chooses the action,
@@ -230,7 +238,9 @@ class SonarAgent : public Agent {
     float best_cost = 0.0f;  ///< Smallest path cost to the lock's goal so far ...
     int best_step = 0;       ///< ... and when.
     int acquired_step = 0;
-    bool narrow = false;  ///< Approached on the narrow-passage map.
+    bool narrow = false;   ///< Approached on the narrow-passage map.
+    double vlm_sum = 0.0;  ///< VLM scores of the frames that showed it (seen_now) ...
+    int vlm_frames = 0;    ///< ... and their number.
   };
   /// Exploration's goal and the goals given up (explore).
   struct ExploreState {
@@ -253,6 +263,9 @@ class SonarAgent : public Agent {
   void trackLock(const StepContext& ctx);
   /// Takes `found` as the lock (a new one, or the current one moved or refined).
   void adoptLock(TargetLock found);
+  /// Whether the VLM doubts the lock: after at least `frames` frames that showed it, their
+  /// mean VLM score is below vlm_verify_min_score.
+  bool vlmDoubtsLock(int frames) const;
   void rejectLock(const char* why);
   /// kFirstDetection: the most confident detection of the target in this frame at or above the
   /// threshold, placed by its mask's depth (pixels near the median depth), outside rejected cells.
@@ -324,6 +337,7 @@ class SonarAgent : public Agent {
   StepTrace trace_;
   FrontierChoice last_choice_;
   perception::DetectionResult last_detection_;
+  std::optional<double> vlm_score_;  ///< This frame's VLM score, when the VLM was asked.
   NavigationMap nav_;
   // The cost field of nav_ from the agent's cell. Pure (the same map and start give the same
   // field), so it needs no reset between episodes.
