@@ -155,7 +155,9 @@ TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
   sim::Scene room = sim::test::boxRoom(8.0, 5.0);
   room.rooms[0].type = sim::RoomType::kBathroom;
   room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
-  auto agent = makeAgent({}, std::make_unique<HallucinatingDetector>(12));
+  SonarAgentConfig config;
+  config.vlm_verify_min_score = -1.0;  // the detector's checks alone (the VLM's: below)
+  auto agent = makeAgent(config, std::make_unique<HallucinatingDetector>(12));
   core::Pose2 start;
   start.position_m = {1.0, 2.5};
   const PhaseLog log = runLogged(*agent, room, start, "toilet", 400);
@@ -193,12 +195,13 @@ TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
   core::Pose2 start;
   start.position_m = {1.0, 2.5};
-  SonarAgentConfig asks;
-  asks.vlm_verify_min_score = 0.5;
+  const SonarAgentConfig asks;  // the default asks the VLM
+  ASSERT_GE(asks.vlm_verify_min_score, 0.0);
+  SonarAgentConfig without = asks;
+  without.vlm_verify_min_score = -1.0;
   for (const bool ask : {false, true}) {
-    SonarAgent agent(ask ? asks : SonarAgentConfig{},
-                     std::make_unique<HallucinatingDetector>(1000000), quietVlm(),
-                     test::committedTpm());
+    SonarAgent agent(ask ? asks : without, std::make_unique<HallucinatingDetector>(1000000),
+                     quietVlm(), test::committedTpm());
     const PhaseLog log = runLogged(agent, room, start, "toilet", 300);
     if (!ask) {
       EXPECT_EQ(log.info["stop_reason"], "target_reached") << log.info.dump();

@@ -124,9 +124,9 @@ struct SonarAgentConfig {
   /// at verify_confidence whose box spans its bearing) from within vlm_verify_distance_m, the
   /// mean VLM score must reach this, or the lock is rejected: after vlm_verify_frames such
   /// frames, or at the STOP. Negative: the VLM is not asked.
-  double vlm_verify_min_score = -1.0;
+  double vlm_verify_min_score = 0.5;
   int vlm_verify_frames = 2;
-  double vlm_verify_distance_m = 2.0;
+  double vlm_verify_distance_m = 5.0;
 };
 
 /// The phases of an episode (docs/agent.md, "Phases"). Each step one of them chooses the action,
