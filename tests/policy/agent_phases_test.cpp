@@ -150,11 +150,17 @@ class HallucinatingDetector : public perception::Detector {
   int frames_ = 0, frame_ = 0;
 };
 
-TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
-  // A cabinet at the far wall is seen as a toilet during the look-around only.
+/// A bathroom with no toilet, a cabinet at its far wall (the test detectors see it as one).
+sim::Scene bathroomWithACabinet() {
   sim::Scene room = sim::test::boxRoom(8.0, 5.0);
   room.rooms[0].type = sim::RoomType::kBathroom;
   room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  return room;
+}
+
+TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
+  // A cabinet at the far wall is seen as a toilet during the look-around only.
+  const sim::Scene room = bathroomWithACabinet();
   SonarAgentConfig config;
   config.vlm_verify_min_score = -1.0;  // the detector's checks alone (the VLM's: below)
   auto agent = makeAgent(config, std::make_unique<HallucinatingDetector>(12));
@@ -190,9 +196,7 @@ std::unique_ptr<perception::VlmScorer> quietVlm() {
 TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   // A cabinet seen as a toilet in every frame, confidently: the detector's verification cannot
   // reject it, the VLM (which sees a cabinet in a bathroom) can.
-  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  const sim::Scene room = bathroomWithACabinet();
   core::Pose2 start;
   start.position_m = {1.0, 2.5};
   const SonarAgentConfig asks;  // the default asks the VLM
@@ -250,9 +254,7 @@ TEST(FbeBaseline, GoesToTheFirstDetectionAndStopsThereWithGeometryMapsOnly) {
 TEST(FbeBaseline, StopsAtAHallucinationThatFrontierRejects) {
   // The cabinet seen as a toilet during the look-around (VerifyRejectsALockTheFrameNoLongerShows):
   // fbe does not look again and stops at it; frontier, with SONAR's verification, does not.
-  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  const sim::Scene room = bathroomWithACabinet();
   core::Pose2 start;
   start.position_m = {1.0, 2.5};
   auto fbe = makeAgent(fbeConfig(), std::make_unique<HallucinatingDetector>(12));
