@@ -639,11 +639,12 @@ TEST(Cli, MpiRanksGiveWhatOneWorkerGives) {
   ASSERT_EQ(run(args + " --jobs 1 --out " + dir + "/single").status, 0);
   const std::string mpirun =
       "mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string(SONAR_BINARY) + " " + args +
-      " --mpi --mpi-block 3 --out " + dir + "/mpi > " + dir + "/mpi.log 2>&1";
+      " --mpi --mpi-block 3 --out " + dir + "/mpi > " + dir + "/mpi.out 2> " + dir + "/mpi.log";
   ASSERT_EQ(std::system(mpirun.c_str()), 0) << fileText(dir + "/mpi.log");
   for (const char* f : {"episodes.jsonl", "summary.json", "run.json"})
     EXPECT_EQ(fileText(dir + "/mpi/" + f), fileText(dir + "/single/" + f)) << f;
-  // Rank 1 ran some of them and said how long its MPI calls took.
+  // Rank 1 ran some of them and said how long its MPI calls took (on stderr, apart from rank
+  // 0's summary on stdout, which mpirun may interleave with it).
   EXPECT_NE(fileText(dir + "/mpi.log").find("mpi rank 1: "), std::string::npos)
       << fileText(dir + "/mpi.log");
 }

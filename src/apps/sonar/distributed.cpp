@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -153,9 +154,12 @@ std::optional<eval::RunOutcome> runDistributed(const eval::EpisodeDataset& datas
                      MPI_COMM_WORLD);
           });
         });
-    std::cerr << "mpi rank " << session.rank << ": " << episodes << " episodes, "
-              << (episodes > 0 ? 1000.0 * mpi_seconds / episodes : 0.0)
-              << " ms per episode in MPI calls\n";
+    // One write: mpirun joins the ranks' streams, and piece by piece they interleave.
+    std::ostringstream said;
+    said << "mpi rank " << session.rank << ": " << episodes << " episodes, "
+         << (episodes > 0 ? 1000.0 * mpi_seconds / episodes : 0.0)
+         << " ms per episode in MPI calls\n";
+    std::cerr << said.str() << std::flush;
     return std::nullopt;
   } catch (const std::exception& e) {
     if (session.size > 1) {
