@@ -48,6 +48,35 @@ program:
   door_height_m: 2.05
   floor_area_m2: [150, 1100]
 
+# Houses of 2 or 3 storeys (`--floors`; the floors splits). Each storey is laid out as a house of
+# its own, from the programme above with these keys replaced. What a building's rooms are is
+# shared among its floors, as in MP3D's houses: the public rooms, the kitchen and a toilet on the
+# ground floor, the bedrooms and bathrooms upstairs, so that many a category is on one floor only
+# and a goal can be on another floor than the start with none on the start's. Rooms per floor
+# are about half a single-floor house's, so that a 2-storey house has about as many rooms (23)
+# and as much navigable area (about 336 m2) over all its floors as an MP3D building.
+storeys:
+  ground:
+    room_count: [8, 15]
+    floor_area_m2: [90, 700]
+    always: [entryway, living_room, kitchen, dining_room, toilet_room]
+    extra_weights: {family_room: 1.0, office: 1.0, laundry: 1.0, utility_room: 0.8, garage: 0.7,
+                    porch: 0.8, rec_room: 0.6, library: 0.5, toilet_room: 0.5, gym: 0.5,
+                    bedroom: 0.6, bathroom: 0.4, closet: 0.6}
+    extra_caps: {family_room: 1, office: 1, laundry: 1, utility_room: 2, garage: 1, porch: 2,
+                 rec_room: 1, library: 1, toilet_room: 2, gym: 1, bedroom: 1, bathroom: 1,
+                 closet: 1}
+  upper:
+    room_count: [6, 12]
+    floor_area_m2: [70, 600]
+    always: [family_room, bedroom, bedroom, bathroom]
+    public_rooms: [family_room, library]
+    entry_rooms: [hallway, family_room]
+    extra_weights: {bedroom: 3.0, bathroom: 2.0, closet: 2.0, office: 0.8, laundry: 0.5,
+                    toilet_room: 0.5, gym: 0.3, library: 0.3, utility_room: 0.3}
+    extra_caps: {bedroom: 5, bathroom: 4, closet: 5, office: 1, laundry: 1, toilet_room: 1,
+                 gym: 1, library: 1, utility_room: 1}
+
 room_types:
   living_room:  {area_m2: [37, 64], min_side_m: 3.8}
   family_room:  {area_m2: [25, 46], min_side_m: 3.4}

@@ -126,6 +126,13 @@ TEST_F(SmallSplit, TruncatedOrMalformedFilesAreRejected) {
   std::ofstream(bad, std::ios::binary) << core::gzipCompress(j.dump());
   EXPECT_EQ(test::errorOf([&] { loadDataset(bad); }),
             bad + ": episodes[0].object_category: not a goal category");
+  j = nlohmann::json::parse(core::gzipDecompress(bytes, "x"));
+  j["episodes"][2]["info"]["start_floor"] = 0;
+  j["episodes"][2]["info"]["goal_floor"] = 0;
+  j["episodes"][2]["info"]["goal_on_start_floor"] = "yes";
+  std::ofstream(bad, std::ios::binary) << core::gzipCompress(j.dump());
+  EXPECT_EQ(test::errorOf([&] { loadDataset(bad); }),
+            bad + ": episodes[2].info.goal_on_start_floor: expected true or false");
 }
 
 TEST(Splits, FixedSplitsAndSizes) {

@@ -161,6 +161,9 @@ TEST(Runner, CrossFloorEpisodesAreMadeSavedAndSolvedByTheOracle) {
     EXPECT_EQ(e.start_height_m, house.elevation(e.floors->start_floor)) << e.episode_id;
     const bool bed = e.object_category == "bed";
     EXPECT_EQ(e.floors->goal_floor, bed ? 1 : 0) << e.episode_id;
+    // Each category is on one floor only: a goal on another floor is the only goal.
+    ASSERT_TRUE(e.floors->goal_on_start_floor.has_value()) << e.episode_id;
+    EXPECT_EQ(*e.floors->goal_on_start_floor, e.floors->sameFloor()) << e.episode_id;
     if (!e.floors->sameFloor()) {
       ++cross;
       EXPECT_GT(e.geodesic_distance_m, 5.0) << e.episode_id;  // up or down the 5 m flight
@@ -175,6 +178,8 @@ TEST(Runner, CrossFloorEpisodesAreMadeSavedAndSolvedByTheOracle) {
     EXPECT_EQ(ds.episodes[i].start_height_m, made.episodes[i].start_height_m);
     EXPECT_EQ(ds.episodes[i].floors->start_floor, made.episodes[i].floors->start_floor);
     EXPECT_EQ(ds.episodes[i].floors->goal_floor, made.episodes[i].floors->goal_floor);
+    EXPECT_EQ(ds.episodes[i].floors->goal_on_start_floor,
+              made.episodes[i].floors->goal_on_start_floor);
   }
   RunnerConfig c = config("floor_oracle", 2);
   c.agent_name = "oracle";
@@ -184,6 +189,7 @@ TEST(Runner, CrossFloorEpisodesAreMadeSavedAndSolvedByTheOracle) {
   EXPECT_EQ(oracle.summary["by_floor"]["cross_floor"]["episodes"].get<int>(), cross);
   EXPECT_EQ(oracle.summary["by_floor"]["cross_floor"]["success"].get<double>(), 1.0);
   EXPECT_EQ(oracle.summary["by_floor"]["same_floor"]["success"].get<double>(), 1.0);
+  EXPECT_EQ(oracle.summary["by_floor"]["other_floor_only"]["episodes"].get<int>(), cross);
 }
 
 TEST(Runner, ResumeNamesABadLineOfEpisodesJsonl) {

@@ -229,6 +229,36 @@ TEST(HouseGeneratorMp3d, SeedsOneToTwentyHaveMp3dScaleAreaRoomsDoorsAndClutter) 
   }
 }
 
+TEST(HouseGeneratorMp3d, StoreysShareTheRoomsOutKitchenDownstairsBedroomsUpstairs) {
+  const HousePriors& priors = housePriorsForProfile("mp3d");
+  const StoreyPrograms& storeys = *priors.storeys;
+  for (std::uint64_t seed : {5002u, 5003u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Scene house = generateMultiFloorHouse(seed, 2, houseConfigForPriors(priors), priors);
+    ASSERT_EQ(house.floorCount(), 2);
+    const auto check = checkScene(house);
+    EXPECT_TRUE(check.valid) << (check.problems.empty() ? "" : check.problems.front());
+    std::map<int, std::map<RoomType, int>> types;  // floor -> room type -> count
+    std::map<int, int> rooms;
+    for (const auto& room : house.rooms) {
+      ++types[room.floor][room.type];
+      ++rooms[room.floor];
+    }
+    EXPECT_GE(rooms[0], storeys.ground.room_count.lo);
+    EXPECT_LE(rooms[0], storeys.ground.room_count.hi);
+    EXPECT_GE(rooms[1], storeys.upper.room_count.lo);
+    EXPECT_LE(rooms[1], std::min(static_cast<double>(rooms[0]), storeys.upper.room_count.hi));
+    for (RoomType t : {RoomType::kKitchen, RoomType::kLivingRoom, RoomType::kEntryway,
+                       RoomType::kToilet})
+      EXPECT_GE(types[0][t], 1) << roomTypeName(t);
+    EXPECT_EQ(types[1][RoomType::kKitchen], 0);
+    EXPECT_EQ(types[1][RoomType::kLivingRoom], 0);
+    EXPECT_GE(types[1][RoomType::kBedroom], 2);
+    EXPECT_GE(types[1][RoomType::kFamilyRoom], 1);
+    EXPECT_LE(types[0][RoomType::kBedroom], 1);  // a guest room at most
+  }
+}
+
 TEST(HouseGeneratorMp3d, SameSeedGivesByteIdenticalJsonAndDiffersFromTheDefaultProfile) {
   const HousePriors& priors = housePriorsForProfile("mp3d");
   const HouseGeneratorConfig config = houseConfigForPriors(priors);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <set>
 
@@ -53,6 +54,29 @@ TEST(HousePriors, Mp3dProfileHasEveryRoomTypeFurnishedAndTheDefaultKinds) {
             "--profile: expected default or mp3d, got 'hm3d'");
 }
 
+TEST(HousePriors, Mp3dStoreysShareTheRoomsOutAmongTheFloors) {
+  const HousePriors& mp3d = housePriorsForProfile("mp3d");
+  ASSERT_TRUE(mp3d.storeys);
+  EXPECT_FALSE(defaultHousePriors().storeys);  // every storey drawn from the one programme
+  const auto has = [](const std::vector<RoomType>& v, RoomType t) {
+    return std::find(v.begin(), v.end(), t) != v.end();
+  };
+  const ProgramPrior& ground = mp3d.storeys->ground;
+  const ProgramPrior& upper = mp3d.storeys->upper;
+  EXPECT_TRUE(has(ground.always, RoomType::kKitchen));
+  EXPECT_FALSE(has(upper.always, RoomType::kKitchen));
+  EXPECT_FALSE(upper.extra_weights.count(RoomType::kKitchen));
+  EXPECT_TRUE(has(upper.always, RoomType::kBedroom));
+  EXPECT_FALSE(has(ground.always, RoomType::kBedroom));
+  // Keys a storey does not give are the programme's.
+  EXPECT_EQ(upper.corridor_width_m.lo, mp3d.program.corridor_width_m.lo);
+  EXPECT_EQ(upper.rooms_per_corridor, mp3d.program.rooms_per_corridor);
+  EXPECT_EQ(upper.windowless_rooms, mp3d.program.windowless_rooms);
+  // About half a one-floor house's rooms per floor.
+  EXPECT_LT(ground.room_count.hi, mp3d.program.room_count.hi);
+  EXPECT_LT(upper.room_count.hi, mp3d.program.room_count.hi);
+}
+
 TEST(HousePriors, BadFieldsAreNamed) {
   std::string text = defaultHousePriorsText();
   auto replaced = [&](const std::string& from, const std::string& to) {
@@ -89,6 +113,22 @@ TEST(HousePriors, BadFieldsAreNamed) {
                   replaced("  closet:\n    clothes_rack", "  garage:\n    clothes_rack"), "p.yaml");
             }),
             "p.yaml: rooms.garage: room type without an entry in room_types");
+  // A storey programme must say its rooms; its room types need sizes like the programme's.
+  const std::string storeys =
+      "\nstoreys:\n  ground: {room_count: [4, 8], always: [kitchen]}\n"
+      "  upper: {always: [bedroom]}\n";
+  EXPECT_EQ(errorOf([&] {
+              parseHousePriors(replaced("format_version: 1", "format_version: 1" + storeys),
+                               "p.yaml");
+            }),
+            "p.yaml: storeys.upper.room_count: missing field");
+  EXPECT_EQ(errorOf([&] {
+              parseHousePriors(replaced("format_version: 1",
+                                        "format_version: 1\nstoreys:\n  ground: {room_count: "
+                                        "[4, 8], always: [attic]}\n  upper: {}\n"),
+                               "p.yaml");
+            }),
+            "p.yaml: storeys.ground.always: unknown room type 'attic'");
   EXPECT_EQ(errorOf([&] {
               parseHousePriors("format_version: 1\nprogram: [", "p.yaml");
             }).rfind("p.yaml: invalid YAML", 0),

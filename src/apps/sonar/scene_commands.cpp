@@ -121,6 +121,9 @@ void addSceneCommands(CLI::App& app, Action& action) {
       requireParentDir(gen->out, "--out");
       const auto priors = gen->house.priors();
       const sim::HouseGeneratorConfig config = gen->house.config(*priors);
+      if (gen->floors > 1 && priors->storeys && (gen->house.min_rooms || gen->house.max_rooms))
+        throw core::InputError(gen->house.min_rooms ? "--min-rooms" : "--max-rooms", "",
+                               "the profile's storeys set the rooms of each floor");
       const auto t0 = std::chrono::steady_clock::now();
       const sim::Scene house =
           sim::generateMultiFloorHouse(gen->seed, gen->floors, config, *priors);

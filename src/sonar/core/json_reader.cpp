@@ -75,6 +75,11 @@ int JsonReader::integer() const {
   return value_->get<int>();
 }
 
+bool JsonReader::boolean() const {
+  if (!value_->is_boolean()) fail("expected true or false");
+  return value_->get<bool>();
+}
+
 std::string JsonReader::string() const {
   if (!value_->is_string()) fail("expected a string");
   return value_->get<std::string>();

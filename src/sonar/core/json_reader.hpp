@@ -34,6 +34,7 @@ class JsonReader {
   double positiveNumber() const;
   double nonNegativeNumber() const;
   int integer() const;
+  bool boolean() const;
   std::string string() const;
   Eigen::Vector2d vec2() const;
   /// One coordinate of a point of the world: a number within kMaxCoordinateM of 0.

@@ -65,6 +65,8 @@ json datasetToJson(const EpisodeDataset& dataset) {
       info["start_floor"] = e.floors->start_floor;
       info["goal_floor"] = e.floors->goal_floor;
       info["same_floor"] = e.floors->sameFloor();
+      if (e.floors->goal_on_start_floor)
+        info["goal_on_start_floor"] = *e.floors->goal_on_start_floor;
     }
   }
   json goals = json::object();
@@ -159,6 +161,8 @@ EpisodeDataset datasetFromJson(const json& j, const std::string& source) {
       floors.goal_floor = info.field("goal_floor").integer();
       if (floors.start_floor < 0 || floors.goal_floor < 0)
         info.fail("expected floor indices of at least 0");
+      if (const auto on_start = info.optionalField("goal_on_start_floor"))
+        floors.goal_on_start_floor = on_start->boolean();
       ep.floors = floors;
     }
     if (!ds.goals_by_category.count(goalsKey(ep.scene_id, ep.object_category))) {

@@ -25,7 +25,10 @@ struct GoalObject {
 /// same_floor.
 struct EpisodeFloors {
   int start_floor = 0;
-  int goal_floor = 0;
+  int goal_floor = 0;  ///< The floor of the goal whose view points are geodesically nearest.
+  /// Some goal of the category is on the start's floor, so the episode can be solved without
+  /// changing floor (unknown in datasets made before it was recorded).
+  std::optional<bool> goal_on_start_floor;
   bool sameFloor() const { return start_floor == goal_floor; }
 };
 

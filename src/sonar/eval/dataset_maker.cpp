@@ -52,7 +52,7 @@ int storeys(std::uint64_t seed) { return seed % 3 == 0 ? 3 : 2; }
 /// Share of a multi-floor house's episodes drawn to want their nearest goal on another floor
 /// than the start. Many categories have instances on every floor, so fewer episodes end up
 /// cross-floor: 0.4 gives about a fifth (docs/benchmark.md).
-constexpr double kCrossFloorDraw = 0.4;
+constexpr double kCrossFloorDraw = 0.3;
 
 }  // namespace
 
@@ -182,6 +182,8 @@ void makeSceneEpisodes(const sim::Scene& scene, const std::string& scene_id, int
       std::optional<EpisodeFloors> episode_floors;
       if (floors > 1) {
         episode_floors = EpisodeFloors{layer, nearest_goal_floor(category, p, layer)};
+        episode_floors->goal_on_start_floor =
+            floor_fields.at(category)[layer].at(p, layer).has_value();
         if (attempt < 3 * config.start_attempts / 4 && episode_floors->sameFloor() == want_cross)
           continue;
       }

@@ -122,7 +122,10 @@ EpisodeResult EpisodeSession::result(const nlohmann::json& agent_info) const {
   }
   r.failure_reason = failureReason(r.scores.success, stopped_, stuck, seen_);
   r.agent_info = agent_info;
-  if (episode_.floors) r.same_floor = episode_.floors->sameFloor();
+  if (episode_.floors) {
+    r.same_floor = episode_.floors->sameFloor();
+    r.goal_on_start_floor = episode_.floors->goal_on_start_floor;
+  }
   return r;
 }
 

@@ -47,6 +47,7 @@ nlohmann::json resultToJson(const EpisodeResult& r) {
       {"failure_reason", r.failure_reason},
       {"agent_info", r.agent_info}};
   if (r.same_floor) j["same_floor"] = *r.same_floor;  // multi-floor houses only
+  if (r.goal_on_start_floor) j["goal_on_start_floor"] = *r.goal_on_start_floor;
   return j;
 }
 
@@ -75,6 +76,8 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   r.failure_reason = j.at("failure_reason").get<std::string>();
   r.agent_info = j.value("agent_info", nlohmann::json::object());
   if (j.contains("same_floor")) r.same_floor = j.at("same_floor").get<bool>();
+  if (j.contains("goal_on_start_floor"))
+    r.goal_on_start_floor = j.at("goal_on_start_floor").get<bool>();
   return r;
 }
 
@@ -121,7 +124,8 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   double success = 0, spl = 0, soft = 0, dts = 0, steps = 0;
   std::vector<double> spls;
   std::map<std::string, std::array<double, 3>> per_cat;    // episodes, successes, spl sum
-  std::map<std::string, std::array<double, 3>> per_floor;  // same_floor / cross_floor
+  // same_floor / cross_floor, and other_floor_only: no goal on the start's floor at all.
+  std::map<std::string, std::array<double, 3>> per_floor;
   std::map<std::string, int> reasons;
   std::map<std::string, double> anatomy = {
       {"timeout", 0.0}, {"false_positive_stop", 0.0}, {"stop_short_of_goal", 0.0}, {"stuck", 0.0}};
@@ -136,12 +140,14 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
     c[0] += 1;
     c[1] += r.scores.success;
     c[2] += r.scores.spl;
-    if (r.same_floor) {
-      auto& f = per_floor[*r.same_floor ? "same_floor" : "cross_floor"];
+    const auto count_in = [&](const char* group) {
+      auto& f = per_floor[group];
       f[0] += 1;
       f[1] += r.scores.success;
       f[2] += r.scores.spl;
-    }
+    };
+    if (r.same_floor) count_in(*r.same_floor ? "same_floor" : "cross_floor");
+    if (r.goal_on_start_floor && !*r.goal_on_start_floor) count_in("other_floor_only");
     ++reasons[r.failure_reason];
     if (r.scores.success) continue;
     if (!r.stop_called) {
@@ -172,9 +178,11 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   }
   j["per_category"] = cats;
   if (!per_floor.empty()) {
-    // Multi-floor datasets: both groups, an empty one with zeros.
+    // Multi-floor datasets: both groups, an empty one with zeros; other_floor_only when the
+    // dataset records goal_on_start_floor.
     nlohmann::json floors = nlohmann::json::object();
-    for (const char* group : {"same_floor", "cross_floor"}) {
+    for (const char* group : {"same_floor", "cross_floor", "other_floor_only"}) {
+      if (!per_floor.count(group) && std::string(group) == "other_floor_only") continue;
       const auto& c = per_floor[group];
       const double k = std::max(1.0, c[0]);
       floors[group] = {

@@ -50,8 +50,10 @@ struct EpisodeResult {
   bool target_in_view_at_end = false;
   std::string failure_reason;
   nlohmann::json agent_info = nlohmann::json::object();  ///< Agent::episodeInfo().
-  /// Multi-floor houses: whether the nearest goal is on the start's floor (episode info).
+  /// Multi-floor houses: whether the nearest goal is on the start's floor, and whether any goal
+  /// is (episode info).
   std::optional<bool> same_floor;
+  std::optional<bool> goal_on_start_floor;
 };
 
 /// The published failure anatomies' "false-positive stop": STOP called with no goal object of

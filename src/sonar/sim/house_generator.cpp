@@ -419,8 +419,18 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
   if (floors == 1) return generateHouse(seed, config, priors);
   const core::Rng base(core::mixSeed(seed, 0x5354414952ULL));  // "STAIR"
   constexpr int kGroundAttempts = 16, kUpperAttempts = 24;
+  // Storey programmes, when the priors have them, give each floor its own room mix and count.
+  HousePriors ground_priors = priors, upper_priors = priors;
+  HouseGeneratorConfig ground_config = config;
+  if (priors.storeys) {
+    ground_priors.program = priors.storeys->ground;
+    upper_priors.program = priors.storeys->upper;
+    ground_config.min_rooms = static_cast<int>(priors.storeys->ground.room_count.lo);
+    ground_config.max_rooms = static_cast<int>(priors.storeys->ground.room_count.hi);
+  }
   for (int ground = 0; ground < kGroundAttempts; ++ground) {
-    auto ground_house = tryHouse(ground == 0 ? seed : core::mixSeed(seed, ground), config, priors);
+    auto ground_house = tryHouse(ground == 0 ? seed : core::mixSeed(seed, ground), ground_config,
+                                 ground_priors);
     if (!ground_house || !flightFits(*ground_house, base.fork(ground))) continue;
     Scene house = std::move(*ground_house);
     const auto [lo0, hi0] = house.bounds();
@@ -429,14 +439,19 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
     house.generator.name += "-" + std::to_string(floors) + "floors";
     house.floors = {{0.0}};
     HouseGeneratorConfig upper_config = config;
-    upper_config.max_rooms = std::max(
-        config.min_rooms, std::min(config.max_rooms, static_cast<int>(house.rooms.size())));
+    if (priors.storeys) {
+      upper_config.min_rooms = static_cast<int>(priors.storeys->upper.room_count.lo);
+      upper_config.max_rooms = static_cast<int>(priors.storeys->upper.room_count.hi);
+    }
+    upper_config.max_rooms =
+        std::max(upper_config.min_rooms,
+                 std::min(upper_config.max_rooms, static_cast<int>(house.rooms.size())));
     bool complete = true;
     for (int f = 1; f < floors && complete; ++f) {
       complete = false;
       for (int attempt = 0; attempt < kUpperAttempts && !complete; ++attempt) {
         const std::uint64_t stream = 1000 * (ground * 10 + f) + attempt;
-        auto upper = tryHouse(core::mixSeed(seed, stream), upper_config, priors);
+        auto upper = tryHouse(core::mixSeed(seed, stream), upper_config, upper_priors);
         if (!upper) continue;
         dropExteriorDoors(*upper);
         core::Rng rng = base.fork(stream);

@@ -49,7 +49,9 @@ inline constexpr double kGeneratedStairRunM = 3.52, kGeneratedStairWidthM = 1.1;
 /// or midway, turned by 90° or not; its front door dropped), joined to the floor below by a
 /// straight flight along a wall of a room on each floor, with the furniture in the flight's way
 /// removed. Deterministic; the result passes checkScene() (all floors reachable through the
-/// stairs). Throws as generateHouse does.
+/// stairs). With storey programmes in the priors (HousePriors::storeys) the ground floor is
+/// drawn from the ground programme and every floor above from the upper one, each with its own
+/// room count (config's room range is then not used). Throws as generateHouse does.
 Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGeneratorConfig& config,
                               const HousePriors& priors = defaultHousePriors());
 

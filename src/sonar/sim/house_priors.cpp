@@ -64,6 +64,54 @@ struct Reader {
   }
 };
 
+/// The room mix of a programme: the rooms every house has, the extra rooms' weights and caps,
+/// the room count, the floor area and the layout's room groups. In `program` every key but room_count,
+/// kitchen_public_p and the groups is required; a storey's mix (`storeys.ground|upper`) must
+/// give its room_count and always, and keeps the programme's value of any other key it omits.
+void parseRoomMix(const Reader& rd, const YAML::Node& node, const std::string& path, bool storey,
+                  ProgramPrior& pg) {
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  const YAML::Node always = rd.need(node, "always", path);
+  pg.always.clear();
+  for (std::size_t i = 0; i < always.size(); ++i) {
+    pg.always.push_back(rd.roomType(always[i].as<std::string>(), sub("always")));
+  }
+  if (!storey || node["extra_weights"]) {
+    pg.extra_weights.clear();
+    for (const auto& item : rd.need(node, "extra_weights", path)) {
+      const std::string name = item.first.as<std::string>();
+      pg.extra_weights[rd.roomType(name, sub("extra_weights.") + name)] =
+          rd.number(item.second, sub("extra_weights.") + name);
+    }
+  }
+  if (!storey || node["extra_caps"]) {
+    pg.extra_caps.clear();
+    for (const auto& item : rd.need(node, "extra_caps", path)) {
+      const std::string name = item.first.as<std::string>();
+      pg.extra_caps[rd.roomType(name, sub("extra_caps.") + name)] =
+          rd.integer(item.second, sub("extra_caps.") + name);
+    }
+  }
+  if (!storey || node["floor_area_m2"])
+    pg.floor_area_m2 = rd.range(rd.need(node, "floor_area_m2", path), sub("floor_area_m2"), 1.0);
+  // Optional in `program`: the defaults are the default profile's behaviour.
+  if (storey || node["room_count"]) {
+    const YAML::Node count = storey ? rd.need(node, "room_count", path) : node["room_count"];
+    pg.room_count = rd.range(count, sub("room_count"), 1.0);
+    if (pg.room_count.hi > 30 || pg.room_count.lo != std::floor(pg.room_count.lo) ||
+        pg.room_count.hi != std::floor(pg.room_count.hi))
+      rd.fail(sub("room_count"), "expected whole numbers in [1, 30]");
+  }
+  if (node["kitchen_public_p"]) {
+    pg.kitchen_public_p = rd.number(node["kitchen_public_p"], sub("kitchen_public_p"));
+    if (pg.kitchen_public_p < 0.0 || pg.kitchen_public_p > 1.0)
+      rd.fail(sub("kitchen_public_p"), "expected a probability in [0, 1]");
+  }
+  rd.roomTypes(node, "public_rooms", path, pg.public_rooms);
+  rd.roomTypes(node, "leaf_rooms", path, pg.leaf_rooms);
+  rd.roomTypes(node, "entry_rooms", path, pg.entry_rooms);
+}
+
 PlaceMode parsePlace(const Reader& rd, const std::string& text, const std::string& path) {
   static const std::map<std::string, PlaceMode> kModes = {
       {"wall", PlaceMode::kWall},   {"corner", PlaceMode::kCorner}, {"free", PlaceMode::kFree},
@@ -90,22 +138,9 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
   HousePriors priors;
   const YAML::Node program = rd.need(root, "program", "");
   auto& pg = priors.program;
-  const YAML::Node always = rd.need(program, "always", "program");
-  for (std::size_t i = 0; i < always.size(); ++i) {
-    pg.always.push_back(rd.roomType(always[i].as<std::string>(), "program.always"));
-  }
+  parseRoomMix(rd, program, "program", /*storey=*/false, pg);
   pg.hallway_from_rooms =
       rd.integer(rd.need(program, "hallway_from_rooms", "program"), "program.hallway_from_rooms");
-  for (const auto& item : rd.need(program, "extra_weights", "program")) {
-    const std::string name = item.first.as<std::string>();
-    pg.extra_weights[rd.roomType(name, "program.extra_weights." + name)] =
-        rd.number(item.second, "program.extra_weights." + name);
-  }
-  for (const auto& item : rd.need(program, "extra_caps", "program")) {
-    const std::string name = item.first.as<std::string>();
-    pg.extra_caps[rd.roomType(name, "program.extra_caps." + name)] =
-        rd.integer(item.second, "program.extra_caps." + name);
-  }
   pg.corridor_width_m =
       rd.range(rd.need(program, "corridor_width_m", "program"), "program.corridor_width_m", 0.9);
   pg.band_depth_m =
@@ -120,15 +155,6 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
       rd.range(rd.need(program, "door_width_m", "program"), "program.door_width_m", 0.5);
   pg.door_height_m =
       rd.number(rd.need(program, "door_height_m", "program"), "program.door_height_m");
-  pg.floor_area_m2 =
-      rd.range(rd.need(program, "floor_area_m2", "program"), "program.floor_area_m2", 1.0);
-  // Optional: the defaults are the default profile's behaviour.
-  if (program["room_count"]) {
-    pg.room_count = rd.range(program["room_count"], "program.room_count", 1.0);
-    if (pg.room_count.hi > 30 || pg.room_count.lo != std::floor(pg.room_count.lo) ||
-        pg.room_count.hi != std::floor(pg.room_count.hi))
-      rd.fail("program.room_count", "expected whole numbers in [1, 30]");
-  }
   if (program["rooms_per_corridor"]) {
     pg.rooms_per_corridor = rd.integer(program["rooms_per_corridor"], "program.rooms_per_corridor");
     if (pg.rooms_per_corridor < 0) rd.fail("program.rooms_per_corridor", "expected >= 0");
@@ -143,16 +169,15 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     if (pg.band_max_aspect != 0.0 && pg.band_max_aspect < 1.0)
       rd.fail("program.band_max_aspect", "expected 0 (off) or a ratio >= 1");
   }
-  if (program["kitchen_public_p"]) {
-    pg.kitchen_public_p = rd.number(program["kitchen_public_p"], "program.kitchen_public_p");
-    if (pg.kitchen_public_p < 0.0 || pg.kitchen_public_p > 1.0)
-      rd.fail("program.kitchen_public_p", "expected a probability in [0, 1]");
-  }
-  rd.roomTypes(program, "public_rooms", "program", pg.public_rooms);
-  rd.roomTypes(program, "leaf_rooms", "program", pg.leaf_rooms);
-  rd.roomTypes(program, "entry_rooms", "program", pg.entry_rooms);
   rd.roomTypes(program, "windowless_rooms", "program", pg.windowless_rooms);
   rd.roomTypes(program, "high_sill_rooms", "program", pg.high_sill_rooms);
+  // Houses of several storeys: a room mix for the ground floor and one for the floors above.
+  if (const YAML::Node storeys = root["storeys"]) {
+    StoreyPrograms sp{pg, pg};
+    parseRoomMix(rd, rd.need(storeys, "ground", "storeys"), "storeys.ground", true, sp.ground);
+    parseRoomMix(rd, rd.need(storeys, "upper", "storeys"), "storeys.upper", true, sp.upper);
+    priors.storeys = sp;
+  }
   if (root["profile"]) priors.profile = root["profile"].as<std::string>();
 
   for (const auto& item : rd.need(root, "room_types", "")) {
@@ -164,9 +189,13 @@ HousePriors parseHousePriors(const std::string& yaml_text, const std::string& so
     priors.room_types[rd.roomType(name, path)] = prior;
   }
   // Every room type the programme can draw needs its sizes.
-  std::vector<RoomType> drawn = pg.always;
-  drawn.push_back(RoomType::kHallway);
-  for (const auto& [type, weight] : pg.extra_weights) drawn.push_back(type);
+  std::vector<RoomType> drawn{RoomType::kHallway};
+  std::vector<const ProgramPrior*> mixes{&pg};
+  if (priors.storeys) mixes.insert(mixes.end(), {&priors.storeys->ground, &priors.storeys->upper});
+  for (const ProgramPrior* mix : mixes) {
+    drawn.insert(drawn.end(), mix->always.begin(), mix->always.end());
+    for (const auto& [type, weight] : mix->extra_weights) drawn.push_back(type);
+  }
   for (RoomType type : drawn) {
     if (!priors.room_types.count(type)) {
       rd.fail("room_types." + std::string(roomTypeName(type)), "missing room type");

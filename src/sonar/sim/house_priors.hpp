@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,10 +84,20 @@ struct ProgramPrior {
   std::vector<RoomType> high_sill_rooms{RoomType::kBathroom};
 };
 
+/// The programmes of a house of several storeys (priors' `storeys`): the ground floor's room
+/// mix and the one of every floor above, each the house programme with its room count, floor
+/// area, the rooms every such floor has, the extra rooms' weights and caps and the layout's
+/// room groups replaced. Without them every storey is drawn from `program`.
+struct StoreyPrograms {
+  ProgramPrior ground;
+  ProgramPrior upper;
+};
+
 /// Everything the house generator draws from (data/priors/room_objects.yaml).
 struct HousePriors {
   std::string profile = "default";  ///< The generator profile these priors belong to.
   ProgramPrior program;
+  std::optional<StoreyPrograms> storeys;
   std::map<RoomType, RoomTypePrior> room_types;
   std::map<std::string, FurnitureKind> kinds;
 
