@@ -198,11 +198,10 @@ TEST(SonarAgent, ClimbsTheStairsToATargetUpstairsWithAMapPerFloor) {
     EXPECT_TRUE(r.stopped) << agent->name();
     EXPECT_NEAR(r.height_m, 3.0, 0.01) << agent->name();
     EXPECT_LE(r.bed_distance_m, 1.0) << agent->name();
-    // Up at least once and upstairs at the end (sonar may go down and up again when the
-    // upper floor's frontiers run out for a while before the bed shows).
-    const int changes = agent->episodeInfo()["floor_changes"].get<int>();
-    EXPECT_GE(changes, 1) << agent->name();
-    EXPECT_EQ(changes % 2, 1) << agent->name();
+    // Up once: the stairwell seen again from upstairs (its drop edge from another place than
+    // where the body arrived) is the flight it came by, which leads back to a floor visited
+    // already and is not taken while this floor has frontiers.
+    EXPECT_EQ(agent->episodeInfo()["floor_changes"].get<int>(), 1) << agent->name();
     ASSERT_EQ(agent->floorCount(), 2);
     EXPECT_EQ(agent->currentFloor(), 1);
 

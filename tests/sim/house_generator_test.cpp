@@ -248,8 +248,8 @@ TEST(HouseGeneratorMp3d, StoreysShareTheRoomsOutKitchenDownstairsBedroomsUpstair
     EXPECT_LE(rooms[0], storeys.ground.room_count.hi);
     EXPECT_GE(rooms[1], storeys.upper.room_count.lo);
     EXPECT_LE(rooms[1], std::min(static_cast<double>(rooms[0]), storeys.upper.room_count.hi));
-    for (RoomType t : {RoomType::kKitchen, RoomType::kLivingRoom, RoomType::kEntryway,
-                       RoomType::kToilet})
+    for (RoomType t :
+         {RoomType::kKitchen, RoomType::kLivingRoom, RoomType::kEntryway, RoomType::kToilet})
       EXPECT_GE(types[0][t], 1) << roomTypeName(t);
     EXPECT_EQ(types[1][RoomType::kKitchen], 0);
     EXPECT_EQ(types[1][RoomType::kLivingRoom], 0);

@@ -20,6 +20,7 @@ floors:
   on_floor_m: 0.1
   same_floor_m: 1.0
   standoff_m: 0.4
+  walked_flight_radius_m: 1.5
 goal_failures_to_blacklist: 2
 goal_reached_m: 0.5
 initial_spin_turns: 12

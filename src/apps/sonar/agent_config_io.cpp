@@ -80,6 +80,8 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"floors.max_walk_steps", &c.floors.max_walk_steps},
       {"floors.lead_m", &c.floors.lead_m},
       {"floors.failed_exit_radius_m", &c.floors.failed_exit_radius_m},
+      {"floors.walked_flight_radius_m", &c.floors.walked_flight_radius_m},
+      {"floors.exit_against_nearest", &c.floors.exit_against_nearest},
       {"floors.standoff_m", &c.floors.exits.standoff_m},
       {"floors.min_rise_m", &c.floors.cues.min_rise_m},
   };

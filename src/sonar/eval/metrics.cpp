@@ -123,7 +123,7 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   const int n = static_cast<int>(results.size());
   double success = 0, spl = 0, soft = 0, dts = 0, steps = 0;
   std::vector<double> spls;
-  std::map<std::string, std::array<double, 3>> per_cat;    // episodes, successes, spl sum
+  std::map<std::string, std::array<double, 3>> per_cat;  // episodes, successes, spl sum
   // same_floor / cross_floor, and other_floor_only: no goal on the start's floor at all.
   std::map<std::string, std::array<double, 3>> per_floor;
   std::map<std::string, int> reasons;

@@ -42,9 +42,8 @@ std::uint64_t hashId(const std::string& id) {
 }
 
 bool inShard(const std::string& id, const Shard& shard) {
-  return !shard.sharded() ||
-         hashId(id) % static_cast<std::uint64_t>(shard.count) ==
-             static_cast<std::uint64_t>(shard.index - 1);
+  return !shard.sharded() || hashId(id) % static_cast<std::uint64_t>(shard.count) ==
+                                 static_cast<std::uint64_t>(shard.index - 1);
 }
 
 namespace {
@@ -95,15 +94,16 @@ MergeReport mergeShards(const MergeOptions& options) {
                              "not a shard of the same run as " + first.dir);
     }
     if (!by_index.emplace(r.shard.index, r.dir).second) {
-      throw core::InputError(r.dir, "shard",
-                             "shard " + r.shard.text() + " given twice (also " +
-                                 by_index[r.shard.index] + ")");
+      throw core::InputError(
+          r.dir, "shard",
+          "shard " + r.shard.text() + " given twice (also " + by_index[r.shard.index] + ")");
     }
   }
   MergeReport report;
   const int count = first.shard.count;
   for (int k = 1; k <= count; ++k) {
-    if (!by_index.count(k)) report.missing_shards.push_back(std::to_string(k) + "/" + std::to_string(count));
+    if (!by_index.count(k))
+      report.missing_shards.push_back(std::to_string(k) + "/" + std::to_string(count));
   }
 
   // Every finished episode once, from the shard that owns it.
@@ -125,9 +125,9 @@ MergeReport mergeShards(const MergeOptions& options) {
       if (line.empty()) continue;
       EpisodeResult e = resultFromLine(line, path, number);
       if (!mine.count(e.episode_id)) {
-        throw core::InputError(path, "line " + std::to_string(number),
-                               "episode '" + e.episode_id + "' is not one of shard " +
-                                   r.shard.text() + "'s");
+        throw core::InputError(
+            path, "line " + std::to_string(number),
+            "episode '" + e.episode_id + "' is not one of shard " + r.shard.text() + "'s");
       }
       const auto [it, fresh] = owner.emplace(e.episode_id, r.dir);
       if (!fresh) {
@@ -151,15 +151,16 @@ MergeReport mergeShards(const MergeOptions& options) {
       for (const auto& s : report.missing_shards) what += " " + s;
     }
     if (!report.missing_episodes.empty()) {
-      what += std::string(what.empty() ? "" : "; ") + std::to_string(report.missing_episodes.size()) +
-              " unfinished episode(s):";
+      what += std::string(what.empty() ? "" : "; ") +
+              std::to_string(report.missing_episodes.size()) + " unfinished episode(s):";
       for (std::size_t i = 0; i < report.missing_episodes.size() && i < 20; ++i)
         what += " " + report.missing_episodes[i];
       if (report.missing_episodes.size() > 20) what += " ...";
     }
     throw core::InputError(options.out_dir, "",
-                           what + " (run what is missing, --resume finishes a shard; or merge "
-                                  "with --allow-partial)");
+                           what +
+                               " (run what is missing, --resume finishes a shard; or merge "
+                               "with --allow-partial)");
   }
 
   report.episodes = static_cast<int>(results.size());

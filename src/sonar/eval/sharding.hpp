@@ -36,7 +36,7 @@ struct MergeOptions {
 
 /// What a merge found and wrote.
 struct MergeReport {
-  int episodes = 0;                     ///< Written to the merged episodes.jsonl.
+  int episodes = 0;                           ///< Written to the merged episodes.jsonl.
   std::vector<std::string> missing_shards;    ///< "K/N" of shards not given.
   std::vector<std::string> missing_episodes;  ///< Episode ids no given shard finished.
   nlohmann::json summary;                     ///< The merged summary.json (not with check_only).

@@ -50,14 +50,26 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
       }
     }
   }
-  // The agent has stood here: whatever the inflated map says, the body fits.
-  for (const Eigen::Vector2d& p : visited_m) {
+  // The agent has stood here, and walked from one such place to the next (a step apart):
+  // whatever the inflated map says, the body fits. The way between them matters where the body
+  // went where the planner would not have sent it (walking to a flight), or the cells it stood
+  // on would be islands it cannot plan out of.
+  const auto free_at = [&](const Eigen::Vector2d& p) {
     const core::CellIndex c = nav.cell(p);
     if (nav.grid.geometry.contains(c) && !occupied(c.row, c.col)) {
       float& cost = nav.grid.cost(c.row, c.col);
       if (!(cost < planning::CostGrid::kBlocked))
         cost = static_cast<float>(config.near_obstacle_cost);
     }
+  };
+  constexpr double kStepApartM = 0.5;
+  for (std::size_t i = 0; i < visited_m.size(); ++i) {
+    free_at(visited_m[i]);
+    if (i == 0) continue;
+    const Eigen::Vector2d d = visited_m[i] - visited_m[i - 1];
+    if (d.norm() > kStepApartM) continue;
+    const int n = static_cast<int>(std::ceil(d.norm() / (0.5 * res)));
+    for (int j = 1; j < n; ++j) free_at(visited_m[i - 1] + d * (static_cast<double>(j) / n));
   }
   return nav;
 }

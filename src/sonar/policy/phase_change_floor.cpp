@@ -39,6 +39,15 @@ float reachAt(const NavigationMap& nav, const std::vector<float>& reach,
   return best;
 }
 
+/// Distance from `p` to the segment [a, b].
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
 }  // namespace
 
 double SonarAgent::floorHeight() const { return floors_[floor_].elevation_m; }
@@ -56,7 +65,8 @@ std::optional<core::Action> SonarAgent::leaveFloor(const StepContext& ctx, float
     // when this one has nothing left to explore, and never when that one had nothing either.
     int leads_to = -1;
     for (const auto& link : here.links) {
-      if ((link.first - e.entry_m).norm() <= c.failed_exit_radius_m) leads_to = link.second;
+      if (segmentDistance(e.entry_m, link.from_m, link.to_m) <= c.walked_flight_radius_m)
+        leads_to = link.floor;
     }
     if (leads_to >= 0 && (floors_[leads_to].exhausted || frontier_cost < kUnreachable)) continue;
     const float d = reachAt(nav_, ctx.reach, e.entry_m);
@@ -209,14 +219,14 @@ void SonarAgent::arrive(const core::Pose2& pose) {
     look_until_ = step_ + config_.initial_spin_turns;
   }
   floors_[from].exhausted = e.exhausted;
-  floors_[from].links.emplace_back(e.exit.entry_m, to);
+  floors_[from].links.push_back({e.exit.entry_m, pose.position_m, to});
   // The flight it came by is an exit back, known without a cue.
   StairExit back;
   back.entry_m = pose.position_m;
   back.direction = -e.exit.direction;
   back.up = !e.exit.up;
   floors_[to].stairs.addWalked(back);
-  floors_[to].links.emplace_back(back.entry_m, from);
+  floors_[to].links.push_back({e.exit.entry_m, pose.position_m, from});
   ++floor_changes_;
   switchFloor(to);
 }

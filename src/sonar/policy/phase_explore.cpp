@@ -52,6 +52,7 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
     return false;
   }
   int best = 0;
+  explore_.nearest_cost = *std::min_element(cost.begin(), cost.end());
   if (config_.exploration == Exploration::kNearestFrontier) {
     best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
   } else {
@@ -136,7 +137,9 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
     if (rechoose) {
       if (!chooseFrontier(pose, ctx.reach, weights, incumbent ? &*incumbent : nullptr)) break;
       // A fresh choice: an exit to another floor may be cheaper (phase_change_floor.cpp).
-      if (const auto action = leaveFloor(ctx, goal->best_cost)) return action;
+      if (const auto action = leaveFloor(
+              ctx, config_.floors.exit_against_nearest ? explore_.nearest_cost : goal->best_cost))
+        return action;
       // An exit chosen and given up at once (no path after all) took the goal with it.
       if (!goal) continue;
     }

@@ -63,11 +63,15 @@ struct FloorChangeConfig {
   /// An exit back to a visited floor is taken only then, and never to a floor left with nothing
   /// to explore; exits that led nowhere are not taken again.
   double exit_cost_m = 8.0;
+  bool exit_against_nearest = false;
   double entry_reached_m = 0.35;      ///< At the exit's entry this close, the stairs are walked.
   int leave_steps = 24;               ///< Walking steps to leave the floor, else the exit is false.
   int max_walk_steps = 60;            ///< A flight not finished in this many steps is given up.
   double lead_m = 2.0;                ///< The walk heads for the flight's axis this far ahead.
   double failed_exit_radius_m = 1.0;  ///< Exits this close to a false one are not taken again.
+  /// An exit this close to a flight walked before (anywhere between where its walk started and
+  /// where it arrived) is that flight, seen again from elsewhere: it leads where that one did.
+  double walked_flight_radius_m = 1.5;
 };
 
 /// Everything tunable in the agent. Distances in the map frame [m], counts in steps.
@@ -246,6 +250,7 @@ class SonarAgent : public Agent {
   struct ExploreState {
     std::optional<Goal> goal;
     std::vector<Eigen::Vector2d> blacklist_m;
+    float nearest_cost = 0.0f;  ///< Path cost of the cheapest candidate of the last choice.
   };
   /// The end game (end_game).
   struct EndGameState {
@@ -359,8 +364,14 @@ class SonarAgent : public Agent {
     std::vector<std::uint8_t> rejected;
     StairMap stairs;
     std::vector<Eigen::Vector2d> failed_exits_m;
-    std::vector<std::pair<Eigen::Vector2d, int>> links;  ///< Exit entry -> the floor it led to.
-    bool exhausted = false;                              ///< Left with no frontier to explore.
+    /// Flights walked from or to this floor: from the entry the walk started at to the point it
+    /// arrived at (one 2-D frame for all floors), and the floor at its other end.
+    struct Link {
+      Eigen::Vector2d from_m, to_m;
+      int floor = 0;
+    };
+    std::vector<Link> links;
+    bool exhausted = false;  ///< Left with no frontier to explore.
   };
   /// The exit chosen, and its walk once started.
   struct ExitState {

@@ -27,7 +27,8 @@ inline double bearingTo(const core::Pose2& pose, const Eigen::Vector2d& p_m) {
   return core::wrapAngle(std::atan2(d.y(), d.x()) - pose.yaw_rad);
 }
 
-inline double nearestDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& points) {
+inline double nearestDistance(const Eigen::Vector2d& p,
+                              const std::vector<Eigen::Vector2d>& points) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& q : points) best = std::min(best, (p - q).norm());
   return best;

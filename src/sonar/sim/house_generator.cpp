@@ -253,12 +253,18 @@ bool insideOneRoom(const Scene& floor, const core::OrientedBox& region) {
   return false;
 }
 
+/// Generated flights have a landing as deep as the flight is wide at either end, inside one room
+/// of that floor, as building codes ask of homes (IRC R311.7.6: at least the stair's width,
+/// and 36 in in the direction of travel). The walkable landing of any flight (kStairLandingM,
+/// the part of the floor its layer includes) is shorter.
+constexpr double kGeneratedLandingM = kGeneratedStairWidthM;
+
 /// Candidate flights along the walls of a floor's rooms: each axis direction, flush with
 /// either side wall, starting at either end of the room; in a seeded order.
 std::vector<Stair> stairCandidates(const Scene& floor, core::Rng& rng) {
   std::vector<Stair> out;
   const double run = kGeneratedStairRunM, half = 0.5 * kGeneratedStairWidthM;
-  const double inset = 0.08 + half, landing = kStairLandingM + 0.08;
+  const double inset = 0.08 + half, landing = kGeneratedLandingM + 0.08;
   for (const auto& room : floor.rooms) {
     Eigen::Vector2d lo = room.polygon.front(), hi = lo;
     for (const auto& p : room.polygon) {
@@ -334,18 +340,19 @@ std::optional<Scene> addFloor(const Scene& house, int f, const Scene& upper, cor
     // The flight and its foot in a room of the floor below; its stairwell and the upper
     // landing in a room of the new floor.
     const double run = candidate.run();
-    if (!insideOneRoom(lower_floor, flightRegion(candidate, -kStairLandingM, run, 0.0)) ||
-        !insideOneRoom(upper, flightRegion(candidate, 0.0, run + kStairLandingM, 0.0)))
+    if (!insideOneRoom(lower_floor, flightRegion(candidate, -kGeneratedLandingM, run, 0.0)) ||
+        !insideOneRoom(upper, flightRegion(candidate, 0.0, run + kGeneratedLandingM, 0.0)))
       continue;
     // No door within 0.8 m of the flight on either floor, nor of a stairwell below it.
-    if (doorNear(house, f - 1, flightRegion(candidate, -kStairLandingM, run, 0.8)) ||
-        doorNear(upper, 0, flightRegion(candidate, 0.0, run + kStairLandingM, 0.8)))
+    if (doorNear(house, f - 1, flightRegion(candidate, -kGeneratedLandingM, run, 0.8)) ||
+        doorNear(upper, 0, flightRegion(candidate, 0.0, run + kGeneratedLandingM, 0.8)))
       continue;
     bool over_stairwell = false;
     for (const auto& below : house.stairs) {
-      over_stairwell = over_stairwell ||
-                       core::footprintsOverlap(flightRegion(below, 0.0, below.run(), 0.8),
-                                               flightRegion(candidate, -kStairLandingM, run, 0.0));
+      over_stairwell =
+          over_stairwell ||
+          core::footprintsOverlap(flightRegion(below, 0.0, below.run(), 0.8),
+                                  flightRegion(candidate, -kGeneratedLandingM, run, 0.0));
     }
     if (over_stairwell) continue;
     // The expensive checks, for a few candidates of this placement only.
@@ -378,8 +385,8 @@ std::optional<Scene> addFloor(const Scene& house, int f, const Scene& upper, cor
     stair.floor = f - 1;
     merged.stairs.push_back(stair);
     // Room for the body at the foot and at the head (0.4 m beyond the landings).
-    if (!clearRegion(merged, f - 1, flightRegion(stair, -kStairLandingM - 0.4, run, 0.1)) ||
-        !clearRegion(merged, f, flightRegion(stair, 0.0, run + kStairLandingM + 0.4, 0.1)))
+    if (!clearRegion(merged, f - 1, flightRegion(stair, -kGeneratedLandingM - 0.4, run, 0.1)) ||
+        !clearRegion(merged, f, flightRegion(stair, 0.0, run + kGeneratedLandingM + 0.4, 0.1)))
       continue;
     // Every room and the flight reachable (cheap), then the whole check (view points).
     const LayeredNav nav = buildLayeredNav(merged, config.navigability);
@@ -405,7 +412,7 @@ std::optional<Scene> tryHouse(std::uint64_t seed, const HouseGeneratorConfig& co
 /// Does a flight with its foot fit in some room of the house?
 bool flightFits(const Scene& house, core::Rng rng) {
   for (const Stair& candidate : stairCandidates(house, rng)) {
-    if (insideOneRoom(house, flightRegion(candidate, -kStairLandingM, candidate.run(), 0.0)))
+    if (insideOneRoom(house, flightRegion(candidate, -kGeneratedLandingM, candidate.run(), 0.0)))
       return true;
   }
   return false;
@@ -418,7 +425,7 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
   if (floors < 1 || floors > 3) throw core::InputError("--floors", "", "expected 1, 2 or 3");
   if (floors == 1) return generateHouse(seed, config, priors);
   const core::Rng base(core::mixSeed(seed, 0x5354414952ULL));  // "STAIR"
-  constexpr int kGroundAttempts = 16, kUpperAttempts = 24;
+  constexpr int kGroundAttempts = 16, kUpperAttempts = 48;
   // Storey programmes, when the priors have them, give each floor its own room mix and count.
   HousePriors ground_priors = priors, upper_priors = priors;
   HouseGeneratorConfig ground_config = config;
@@ -429,8 +436,8 @@ Scene generateMultiFloorHouse(std::uint64_t seed, int floors, const HouseGenerat
     ground_config.max_rooms = static_cast<int>(priors.storeys->ground.room_count.hi);
   }
   for (int ground = 0; ground < kGroundAttempts; ++ground) {
-    auto ground_house = tryHouse(ground == 0 ? seed : core::mixSeed(seed, ground), ground_config,
-                                 ground_priors);
+    auto ground_house =
+        tryHouse(ground == 0 ? seed : core::mixSeed(seed, ground), ground_config, ground_priors);
     if (!ground_house || !flightFits(*ground_house, base.fork(ground))) continue;
     Scene house = std::move(*ground_house);
     const auto [lo0, hi0] = house.bounds();

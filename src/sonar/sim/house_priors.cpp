@@ -65,9 +65,9 @@ struct Reader {
 };
 
 /// The room mix of a programme: the rooms every house has, the extra rooms' weights and caps,
-/// the room count, the floor area and the layout's room groups. In `program` every key but room_count,
-/// kitchen_public_p and the groups is required; a storey's mix (`storeys.ground|upper`) must
-/// give its room_count and always, and keeps the programme's value of any other key it omits.
+/// the room count, the floor area and the layout's room groups. In `program` every key but
+/// room_count, kitchen_public_p and the groups is required; a storey's mix (`storeys.ground|upper`)
+/// must give its room_count and always, and keeps the programme's value of any other key it omits.
 void parseRoomMix(const Reader& rd, const YAML::Node& node, const std::string& path, bool storey,
                   ProgramPrior& pg) {
   const auto sub = [&](const char* key) { return path + "." + key; };
