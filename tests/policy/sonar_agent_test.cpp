@@ -354,16 +354,18 @@ TEST(NavigationMap, ObstaclesAreInflatedByTheBodyAndVisitedCellsStayFree) {
   EXPECT_FALSE(blocked_at(1.0 - 0.45));
   const NavigationMap visited = buildNavigationMap(b, {Eigen::Vector2d(0.85, 0.0)}, {});
   EXPECT_FALSE(visited.grid.blocked(visited.cell(Eigen::Vector2d(0.85, 0.0))));
-  // A body that walked along the wall inside its inflation (as on the way to a flight) can plan
-  // back out the way it came: the cells between places a step apart are free too, while places
-  // farther apart (another floor's flight in between) are not joined.
+  // A body that walked along the wall inside its inflation by heading (on the way to a flight)
+  // can plan back out the way it came: the cells between places a step apart are free too,
+  // while places farther apart are not joined, nor places only visited.
   std::vector<Eigen::Vector2d> walk;
   for (int i = 0; i <= 4; ++i) walk.emplace_back(0.85, -0.25 * i);
-  const NavigationMap walked = buildNavigationMap(b, walk, {});
+  const NavigationMap walked = buildNavigationMap(b, walk, {}, walk);
   for (double y = 0.0; y >= -1.0; y -= 0.02)
     EXPECT_FALSE(walked.grid.blocked(walked.cell(Eigen::Vector2d(0.85, y)))) << y;
-  const NavigationMap jumped =
-      buildNavigationMap(b, {Eigen::Vector2d(0.85, 0.0), Eigen::Vector2d(0.85, -1.0)}, {});
+  const NavigationMap visited_only = buildNavigationMap(b, walk, {});
+  EXPECT_TRUE(visited_only.grid.blocked(visited_only.cell(Eigen::Vector2d(0.85, -0.1))));
+  const std::vector<Eigen::Vector2d> jump{Eigen::Vector2d(0.85, 0.0), Eigen::Vector2d(0.85, -1.0)};
+  const NavigationMap jumped = buildNavigationMap(b, jump, {}, jump);
   EXPECT_TRUE(jumped.grid.blocked(jumped.cell(Eigen::Vector2d(0.85, -0.5))));
 }
 

@@ -7,7 +7,8 @@ namespace sonar::policy {
 
 NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
                                  const std::vector<Eigen::Vector2d>& visited_m,
-                                 const NavigationMapConfig& config) {
+                                 const NavigationMapConfig& config,
+                                 const std::vector<Eigen::Vector2d>& walked_m) {
   const mapping::FusionMaps& maps = builder.maps();
   const core::GridGeometry& g = maps.geometry;
   const int k = std::max(1, config.cells_per_planning_cell);
@@ -50,10 +51,9 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
       }
     }
   }
-  // The agent has stood here, and walked from one such place to the next (a step apart):
-  // whatever the inflated map says, the body fits. The way between them matters where the body
-  // went where the planner would not have sent it (walking to a flight), or the cells it stood
-  // on would be islands it cannot plan out of.
+  // The agent has stood here: whatever the inflated map says, the body fits. Where it walked
+  // by heading (to a flight), where the planner would not have sent it, the way between places
+  // a step apart is freed too, or the cells it stood on would be islands it cannot plan out of.
   const auto free_at = [&](const Eigen::Vector2d& p) {
     const core::CellIndex c = nav.cell(p);
     if (nav.grid.geometry.contains(c) && !occupied(c.row, c.col)) {
@@ -62,14 +62,13 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
         cost = static_cast<float>(config.near_obstacle_cost);
     }
   };
+  for (const Eigen::Vector2d& p : visited_m) free_at(p);
   constexpr double kStepApartM = 0.5;
-  for (std::size_t i = 0; i < visited_m.size(); ++i) {
-    free_at(visited_m[i]);
-    if (i == 0) continue;
-    const Eigen::Vector2d d = visited_m[i] - visited_m[i - 1];
+  for (std::size_t i = 1; i < walked_m.size(); ++i) {
+    const Eigen::Vector2d d = walked_m[i] - walked_m[i - 1];
     if (d.norm() > kStepApartM) continue;
     const int n = static_cast<int>(std::ceil(d.norm() / (0.5 * res)));
-    for (int j = 1; j < n; ++j) free_at(visited_m[i - 1] + d * (static_cast<double>(j) / n));
+    for (int j = 0; j <= n; ++j) free_at(walked_m[i - 1] + d * (static_cast<double>(j) / n));
   }
   return nav;
 }

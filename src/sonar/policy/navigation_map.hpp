@@ -31,9 +31,12 @@ struct NavigationMap {
   Eigen::Vector2d position(const core::CellIndex& c) const { return grid.geometry.position(c); }
 };
 
-/// Builds the planning grid. `visited_m` are positions the agent has occupied (map frame).
+/// Builds the planning grid. `visited_m` are positions the agent has occupied (map frame);
+/// `walked_m` positions it walked through in order by heading rather than by the planner (to a
+/// flight), whose cells between places a step apart are freed as well.
 NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
                                  const std::vector<Eigen::Vector2d>& visited_m,
-                                 const NavigationMapConfig& config);
+                                 const NavigationMapConfig& config,
+                                 const std::vector<Eigen::Vector2d>& walked_m = {});
 
 }  // namespace sonar::policy

@@ -235,6 +235,7 @@ void SonarAgent::switchFloor(int k) {
   FloorMemory& here = floors_[floor_];
   here.maps.emplace(std::move(builder_));
   here.visited_m = std::move(visited_m_);
+  here.walked_m = std::move(walked_m_);
   here.rejected = std::move(rejected_);
   here.blacklist_m = std::move(explore_.blacklist_m);
   FloorMemory& there = floors_[k];
@@ -242,12 +243,14 @@ void SonarAgent::switchFloor(int k) {
     builder_ = std::move(*there.maps);
     there.maps.reset();
     visited_m_ = std::move(there.visited_m);
+    walked_m_ = std::move(there.walked_m);
     rejected_ = std::move(there.rejected);
     explore_.blacklist_m = std::move(there.blacklist_m);
   } else {
     builder_ = mapping::FusionMapBuilder(config_.map);
     builder_.reset(target_);
     visited_m_.clear();
+    walked_m_.clear();
     rejected_.assign(static_cast<std::size_t>(builder_.maps().geometry.size()), 0);
     explore_.blacklist_m.clear();
   }

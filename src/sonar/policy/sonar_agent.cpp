@@ -86,6 +86,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   last_detection_ = {};
   nav_ = {};
   visited_m_.clear();
+  walked_m_.clear();
   lock_ = {};
   rejected_.assign(static_cast<std::size_t>(builder_.maps().geometry.size()), 0);
   explore_ = {};
@@ -150,7 +151,10 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   // the maps wait for the next floor.
   trace_.on_stairs =
       floorsOn() && std::abs(obs.gps_height_m - floorHeight()) > config_.floors.on_floor_m;
-  if (!trace_.on_stairs) visited_m_.push_back(pose.position_m);
+  if (!trace_.on_stairs) {
+    visited_m_.push_back(pose.position_m);
+    if (exit_) walked_m_.push_back(pose.position_m);
+  }
 
   auto t0 = Clock::now();
   last_detection_ = detector_->detect(obs, core::allLabelIds());
@@ -219,7 +223,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
     if (const auto action = walkStairs(ctx)) return *action;
   }
   const auto t0 = Clock::now();
-  nav_ = buildNavigationMap(builder_, visited_m_, navigationConfig());
+  nav_ = buildNavigationMap(builder_, visited_m_, navigationConfig(), walked_m_);
   ctx.reach = reach_cache_.field(nav_.grid, nav_.cell(ctx.pose.position_m));
   trace_.planning_ms += msSince(t0);
   // Cannot happen (the agent's own cell is always free); turning is harmless if it does.

@@ -348,6 +348,7 @@ class SonarAgent : public Agent {
   // field), so it needs no reset between episodes.
   planning::CostFieldCache reach_cache_;
   std::vector<Eigen::Vector2d> visited_m_;
+  std::vector<Eigen::Vector2d> walked_m_;  // visited on the way to a flight and along it
   LockState lock_;
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   ExploreState explore_;
@@ -360,7 +361,7 @@ class SonarAgent : public Agent {
   struct FloorMemory {
     double elevation_m = 0.0;  ///< Height above the start.
     std::optional<mapping::FusionMapBuilder> maps;
-    std::vector<Eigen::Vector2d> visited_m, blacklist_m;
+    std::vector<Eigen::Vector2d> visited_m, walked_m, blacklist_m;
     std::vector<std::uint8_t> rejected;
     StairMap stairs;
     std::vector<Eigen::Vector2d> failed_exits_m;
