@@ -12,6 +12,7 @@ floors:
   arrival_rise_m: 1.0
   entry_reached_m: 0.35
   exit_cost_m: 8.0
+  exit_against_nearest: false
   failed_exit_radius_m: 1.0
   lead_m: 2.0
   leave_steps: 24

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sonar/core/geometry.hpp"
 #include "sonar/policy/sonar_agent.hpp"
 #include "sonar/policy/sonar_agent_detail.hpp"
 
@@ -39,15 +40,6 @@ float reachAt(const NavigationMap& nav, const std::vector<float>& reach,
   return best;
 }
 
-/// Distance from `p` to the segment [a, b].
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                       const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
 }  // namespace
 
 double SonarAgent::floorHeight() const { return floors_[floor_].elevation_m; }
@@ -65,7 +57,7 @@ std::optional<core::Action> SonarAgent::leaveFloor(const StepContext& ctx, float
     // when this one has nothing left to explore, and never when that one had nothing either.
     int leads_to = -1;
     for (const auto& link : here.links) {
-      if (segmentDistance(e.entry_m, link.from_m, link.to_m) <= c.walked_flight_radius_m)
+      if (core::pointSegmentDistance(e.entry_m, link.from_m, link.to_m) <= c.walked_flight_radius_m)
         leads_to = link.floor;
     }
     if (leads_to >= 0 && (floors_[leads_to].exhausted || frontier_cost < kUnreachable)) continue;
