@@ -359,6 +359,7 @@ TEST(NavigationMap, ObstaclesAreInflatedByTheBodyAndVisitedCellsStayFree) {
   // while places farther apart are not joined, nor places only visited.
   std::vector<Eigen::Vector2d> walk;
   for (int i = 0; i <= 4; ++i) walk.emplace_back(0.85, -0.25 * i);
+  walk.push_back(walk.back());  // a turn in place: the same place twice
   const NavigationMap walked = buildNavigationMap(b, walk, {}, walk);
   for (double y = 0.0; y >= -1.0; y -= 0.02)
     EXPECT_FALSE(walked.grid.blocked(walked.cell(Eigen::Vector2d(0.85, y)))) << y;

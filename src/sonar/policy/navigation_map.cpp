@@ -67,7 +67,7 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
   for (std::size_t i = 1; i < walked_m.size(); ++i) {
     const Eigen::Vector2d d = walked_m[i] - walked_m[i - 1];
     if (d.norm() > kStepApartM) continue;
-    const int n = static_cast<int>(std::ceil(d.norm() / (0.5 * res)));
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / (0.5 * res))));
     for (int j = 0; j <= n; ++j) free_at(walked_m[i - 1] + d * (static_cast<double>(j) / n));
   }
   return nav;
