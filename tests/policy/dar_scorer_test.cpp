@@ -1,5 +1,7 @@
 #include "sonar/policy/dar_scorer.hpp"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "sonar/policy/target_locker.hpp"
@@ -85,6 +87,52 @@ TEST(Dar, TravelCostIsChargedPerMetreOfPath) {
   EXPECT_THROW(
       DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, {1.0f}),
       std::invalid_argument);
+}
+
+TEST(Dar, GivenPathDistancesReplaceTheStraightLine) {
+  const TwoFrontiers w;
+  const DarWeights weights{0.95, 0.05};  // sparse: the prediction picks A (0.2 m away) ...
+  const DarScorer dar;
+  const auto straight = dar.score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights);
+  EXPECT_EQ(straight[DarScorer::best(straight)].cell, w.a);
+  // ... unless a wall puts it 9 m away by path, and B 4 m.
+  const PredictedDistances along{{9.0f, 4.0f}, 10.0};
+  const auto s = dar.score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, {}, &along);
+  EXPECT_EQ(s[DarScorer::best(s)].cell, w.b);
+  EXPECT_NEAR(s[0].d_norm, 0.9, 1e-9);
+  EXPECT_NEAR(s[1].d_norm, 0.4, 1e-9);
+  EXPECT_NEAR(s[1].dar, 0.95 / (0.4 + 0.5) + 0.05 * 1.0, 1e-6);
+  // Not connected to the prediction: the farthest, D = 1.
+  const PredictedDistances cut{{std::numeric_limits<float>::infinity(), 4.0f}, 10.0};
+  EXPECT_DOUBLE_EQ(
+      dar.score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, {}, &cut)[0].d_norm,
+      1.0);
+  const PredictedDistances one{{1.0f}, 10.0};
+  EXPECT_THROW(dar.score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, {}, &one),
+               std::invalid_argument);
+}
+
+TEST(Dar, TheValueCanBeScaledByTheCandidatesBest) {
+  TwoFrontiers w;
+  w.value(w.a.row, w.a.col) = 0.05f;  // the map's best cell (1.0) is elsewhere
+  w.value(w.b.row, w.b.col) = 0.2f;
+  w.value(0, 0) = 1.0f;
+  const DarWeights weights{0.3, 0.7};
+  const auto map_scaled =
+      DarScorer().score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights);
+  EXPECT_EQ(map_scaled[DarScorer::best(map_scaled)].cell, w.a);  // B's lead in V is too small
+  DarConfig config;
+  config.value_over_candidates = true;
+  const auto s =
+      DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights);
+  EXPECT_NEAR(s[0].value, 0.25, 1e-6);
+  EXPECT_NEAR(s[1].value, 1.0, 1e-6);
+  EXPECT_EQ(s[DarScorer::best(s)].cell, w.b);
+  // No value anywhere among the candidates: the term is 0, not a division by zero.
+  w.value(w.a.row, w.a.col) = w.value(w.b.row, w.b.col) = 0.0f;
+  for (const auto& f :
+       DarScorer(config).score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights))
+    EXPECT_EQ(f.value, 0.0);
 }
 
 TEST(Dar, WeightsFollowSciAndTheSwitches) {

@@ -370,5 +370,44 @@ TEST(NavigationMap, ObstaclesAreInflatedByTheBodyAndVisitedCellsStayFree) {
   EXPECT_TRUE(jumped.grid.blocked(jumped.cell(Eigen::Vector2d(0.85, -0.5))));
 }
 
+TEST(NavigationMap, PathDistancesFromAPredictedPointGoRoundWalls) {
+  mapping::FusionMapBuilder b;
+  b.reset(0);
+  auto& m = const_cast<mapping::FusionMaps&>(b.maps());
+  const core::CellIndex wall = m.geometry.index(Eigen::Vector2d(1.0, 0.0));
+  for (int r = wall.row - 20; r <= wall.row + 20; ++r) m.obstacle(r, wall.col) = 1;  // y ±1 m
+  m.explored.block(wall.row - 20, wall.col - 40, 41, 60).setOnes();
+  b.touchRegion({wall.row - 20, wall.col - 40}, {wall.row + 20, wall.col + 20});
+  const NavigationMap nav = buildNavigationMap(b, {}, {});
+  // A lies 1 m from the point through the wall, B 2 m away in the open.
+  const std::vector<Eigen::Vector2d> cells{Eigen::Vector2d(1.5, 0.0), Eigen::Vector2d(-1.5, 0.0)};
+  const auto d = pathDistancesFrom(nav, Eigen::Vector2d(0.5, 0.0), cells);
+  ASSERT_TRUE(d.has_value());
+  ASSERT_EQ(d->to_candidate_m.size(), 2u);
+  EXPECT_GT(d->to_candidate_m[0], 2.6f);  // round the wall's end (y = 1.18 m with the body)
+  EXPECT_LT(d->to_candidate_m[0], 4.0f);  // octile steps and the cost of passing near the wall
+  EXPECT_NEAR(d->to_candidate_m[1], 2.0f, 0.15f);
+  EXPECT_GE(d->max_m, d->to_candidate_m[0]);
+  // A point in the wall starts from a free cell beside it, the step to it included.
+  const auto in_wall = pathDistancesFrom(nav, Eigen::Vector2d(1.0, 0.0), cells);
+  ASSERT_TRUE(in_wall.has_value());
+  EXPECT_LT(std::min(in_wall->to_candidate_m[0], in_wall->to_candidate_m[1]), 2.7f);
+  // A point beyond the grid starts from its edge (x = 3.5 m: the touched box and 1.5 m).
+  const auto beyond = pathDistancesFrom(nav, Eigen::Vector2d(40.0, 0.0), cells);
+  ASSERT_TRUE(beyond.has_value());
+  EXPECT_NEAR(beyond->to_candidate_m[0], 38.5f, 0.3f);
+  EXPECT_GT(beyond->to_candidate_m[1], beyond->to_candidate_m[0] + 3.0f);
+  // Inside a solid 5 m block no free cell lies within 2 m: nothing.
+  mapping::FusionMapBuilder solid;
+  solid.reset(0);
+  auto& sm = const_cast<mapping::FusionMaps&>(solid.maps());
+  const core::CellIndex c = sm.geometry.index(Eigen::Vector2d::Zero());
+  sm.obstacle.block(c.row - 50, c.col - 50, 101, 101).setOnes();
+  sm.explored.block(c.row - 50, c.col - 50, 101, 101).setOnes();
+  solid.touchRegion({c.row - 50, c.col - 50}, {c.row + 50, c.col + 50});
+  EXPECT_FALSE(pathDistancesFrom(buildNavigationMap(solid, {}, {}), Eigen::Vector2d::Zero(), cells)
+                   .has_value());
+}
+
 }  // namespace
 }  // namespace sonar::policy

@@ -13,6 +13,8 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
   return {
       {"dar.epsilon", &c.dar.epsilon},
       {"dar.travel_cost_per_m", &c.dar.travel_cost_per_m},
+      {"dar.geodesic_distance", &c.dar.geodesic_distance},
+      {"dar.value_over_candidates", &c.dar.value_over_candidates},
       {"lock.lock_confidence", &c.lock.lock_confidence},
       {"lock.neighbourhood_radius_m", &c.lock.neighbourhood_radius_m},
       {"lock.trigger_radius_m", &c.lock.trigger_radius_m},

@@ -60,10 +60,12 @@ std::vector<FrontierScore> DarScorer::score(const core::GridGeometry& g,
                                             const std::vector<Eigen::Vector2d>& predicted,
                                             const mapping::FusionMaps::FloatLayer& value,
                                             const core::CellIndex& lo, const core::CellIndex& hi,
-                                            const DarWeights& w,
-                                            const std::vector<float>& path_m) const {
+                                            const DarWeights& w, const std::vector<float>& path_m,
+                                            const PredictedDistances* distances) const {
   if (!path_m.empty() && path_m.size() != candidates.size())
     throw std::invalid_argument("DarScorer::score: one path cost per candidate");
+  if (distances != nullptr && distances->to_candidate_m.size() != candidates.size())
+    throw std::invalid_argument("DarScorer::score: one predicted distance per candidate");
   auto nearest = [&](const Eigen::Vector2d& p) {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& q : predicted) best = std::min(best, (p - q).norm());
@@ -75,14 +77,23 @@ std::vector<FrontierScore> DarScorer::score(const core::GridGeometry& g,
                              core::CellIndex{hi.row, lo.col}, core::CellIndex{hi.row, hi.col}}) {
     d_max = std::max(d_max, nearest(g.position(corner)));
   }
+  float value_scale = 1.0f;
+  if (config_.value_over_candidates) {
+    float best = 0.0f;
+    for (const core::CellIndex& c : candidates) best = std::max(best, value(c.row, c.col));
+    value_scale = best > 0.0f ? 1.0f / best : 0.0f;
+  }
   std::vector<FrontierScore> out;
   out.reserve(candidates.size());
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const core::CellIndex& c = candidates[i];
     FrontierScore s;
     s.cell = c;
-    s.value = value(c.row, c.col);
-    if (!predicted.empty() && d_max > 0.0) {
+    s.value = value(c.row, c.col) * value_scale;
+    if (distances != nullptr && distances->max_m > 0.0) {
+      s.distance_m = distances->to_candidate_m[i];
+      s.d_norm = std::min(1.0, s.distance_m / distances->max_m);  // +inf: not connected, 1
+    } else if (!predicted.empty() && d_max > 0.0) {
       s.distance_m = nearest(g.position(c));
       s.d_norm = std::min(1.0, s.distance_m / d_max);
     } else {

@@ -43,14 +43,30 @@ struct DarConfig {
   /// may send the agent across a big house for a small gain in score and back at the next
   /// choice.
   double travel_cost_per_m = 0.0;
+  /// Not in the paper's text, which leaves D's metric open: D is the path distance from the
+  /// predicted point over the agent's planning map (unknown cells free, walls not), rather than
+  /// the straight line, which ranks a frontier behind a wall as near the prediction.
+  bool geodesic_distance = false;
+  /// Not in the paper: V over its largest value among the candidates rather than over the map,
+  /// so that the value term spans [0, w_vlm] over the frontiers it chooses among. The map's
+  /// normaliser is its single best cell (often where the target, or a look-alike, was seen),
+  /// which leaves the frontiers' values a small band beside the TPM term.
+  bool value_over_candidates = false;
+};
+
+/// Distances from the predicted point to each candidate [m], and the largest such distance
+/// over the map (D's normaliser), when D is not the straight line (DarConfig::geodesic_distance).
+struct PredictedDistances {
+  std::vector<float> to_candidate_m;  ///< One per candidate; +inf where not connected.
+  double max_m = 0.0;
 };
 
 /// One candidate frontier cell and its score terms.
 struct FrontierScore {
   core::CellIndex cell;     ///< Fusion-map cell.
-  double distance_m = 0.0;  ///< Euclidean distance to the nearest predicted target point.
-  double d_norm = 0.0;      ///< D(x, y): distance_m over the largest distance in the map box.
-  double value = 0.0;       ///< V_smoothed(x, y).
+  double distance_m = 0.0;  ///< Distance to the nearest predicted target point [m].
+  double d_norm = 0.0;      ///< D(x, y): distance_m over the largest distance in the map.
+  double value = 0.0;       ///< V_smoothed(x, y) (over the candidates' best, if so configured).
   double path_m = 0.0;      ///< Path cost from the agent (0 when none was given).
   double dar = 0.0;
 };
@@ -60,7 +76,9 @@ struct FrontierScore {
 /// D is the Euclidean distance to the nearest predicted point, normalised to [0, 1] by its
 /// largest value over the box [lo, hi] of mapped cells (the domain V is normalised over).
 /// With DarConfig::travel_cost_per_m > 0 the candidates' path costs `path_m` (one per candidate,
-/// or empty for none) are charged against the score.
+/// or empty for none) are charged against the score. Given `distances` (one per candidate), D is
+/// those over their `max_m` instead of the Euclidean distance; a candidate not connected to the
+/// prediction has D = 1.
 class DarScorer {
  public:
   explicit DarScorer(const DarConfig& config = {}) : config_(config) {}
@@ -70,8 +88,8 @@ class DarScorer {
                                    const std::vector<Eigen::Vector2d>& predicted_m,
                                    const mapping::FusionMaps::FloatLayer& smoothed_value,
                                    const core::CellIndex& lo, const core::CellIndex& hi,
-                                   const DarWeights& weights,
-                                   const std::vector<float>& path_m = {}) const;
+                                   const DarWeights& weights, const std::vector<float>& path_m = {},
+                                   const PredictedDistances* distances = nullptr) const;
   /// Index of the highest DAR (the first on ties), or -1 for no candidates. Eq. (arg max).
   static int best(const std::vector<FrontierScore>& scores);
 

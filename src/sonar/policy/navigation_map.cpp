@@ -2,8 +2,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 namespace sonar::policy {
+namespace {
+
+/// The free planning cell nearest to `p_m` (the grid's edge first when p_m lies beyond it),
+/// searched in rings up to `max_rings`; nullopt when none.
+std::optional<core::CellIndex> nearestFreeCell(const NavigationMap& nav, const Eigen::Vector2d& p_m,
+                                               int max_rings) {
+  const core::GridGeometry& g = nav.grid.geometry;
+  core::CellIndex c = nav.cell(p_m);
+  c.row = std::clamp(c.row, 0, g.rows() - 1);
+  c.col = std::clamp(c.col, 0, g.cols() - 1);
+  for (int ring = 0; ring <= max_rings; ++ring) {
+    std::optional<core::CellIndex> best;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int r = c.row - ring; r <= c.row + ring; ++r) {
+      for (int col = c.col - ring; col <= c.col + ring; ++col) {
+        if (std::max(std::abs(r - c.row), std::abs(col - c.col)) != ring) continue;
+        const core::CellIndex n{r, col};
+        if (nav.grid.blocked(n)) continue;
+        const double d = (g.position(n) - p_m).norm();
+        if (d < best_d) {
+          best_d = d;
+          best = n;
+        }
+      }
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
                                  const std::vector<Eigen::Vector2d>& visited_m,
@@ -71,6 +104,32 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
     for (int j = 0; j <= n; ++j) free_at(walked_m[i - 1] + d * (static_cast<double>(j) / n));
   }
   return nav;
+}
+
+std::optional<PredictedDistances> pathDistancesFrom(const NavigationMap& nav,
+                                                    const Eigen::Vector2d& predicted_m,
+                                                    const std::vector<Eigen::Vector2d>& cells_m) {
+  const core::GridGeometry& g = nav.grid.geometry;
+  const int max_rings = static_cast<int>(std::ceil(2.0 / g.resolution()));
+  const std::optional<core::CellIndex> start = nearestFreeCell(nav, predicted_m, max_rings);
+  if (!start) return std::nullopt;
+  const std::vector<float> field = planning::costField(nav.grid, *start);
+  if (field.empty()) return std::nullopt;
+  const double offset_m = (g.position(*start) - predicted_m).norm();
+  PredictedDistances out;
+  for (const float f : field) {
+    if (f < std::numeric_limits<float>::infinity())
+      out.max_m = std::max(out.max_m, offset_m + f * g.resolution());
+  }
+  out.to_candidate_m.reserve(cells_m.size());
+  for (const Eigen::Vector2d& p : cells_m) {
+    const core::CellIndex n = nav.cell(p);
+    const float f = g.contains(n) ? field[g.linear(n)] : std::numeric_limits<float>::infinity();
+    out.to_candidate_m.push_back(f < std::numeric_limits<float>::infinity()
+                                     ? static_cast<float>(offset_m + f * g.resolution())
+                                     : std::numeric_limits<float>::infinity());
+  }
+  return out;
 }
 
 }  // namespace sonar::policy

@@ -1,12 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "sonar/mapping/fusion_map_builder.hpp"
 #include "sonar/planning/grid_planner.hpp"
+#include "sonar/policy/dar_scorer.hpp"
 
 namespace sonar::policy {
 
@@ -38,5 +40,14 @@ NavigationMap buildNavigationMap(const mapping::FusionMapBuilder& builder,
                                  const std::vector<Eigen::Vector2d>& visited_m,
                                  const NavigationMapConfig& config,
                                  const std::vector<Eigen::Vector2d>& walked_m = {});
+
+/// Path distances [m] from `predicted_m` to each of `cells_m` over the planning map (unknown cells
+/// free, obstacles not): from the free cell nearest the point, plus the straight step to that
+/// cell; +inf for a cell not connected to it. A point beyond the grid starts from the grid's
+/// edge. `max_m` is the largest distance to any connected cell. nullopt when no free cell lies
+/// within 2 m of the point (or of its edge cell).
+std::optional<PredictedDistances> pathDistancesFrom(const NavigationMap& nav,
+                                                    const Eigen::Vector2d& predicted_m,
+                                                    const std::vector<Eigen::Vector2d>& cells_m);
 
 }  // namespace sonar::policy

@@ -67,7 +67,9 @@ std::optional<core::Action> SonarAgent::leaveFloor(const StepContext& ctx, float
       best = e;
     }
   }
-  if (!best || !(best_cost + c.exit_cost_m < frontier_cost)) return std::nullopt;
+  // Path costs are in planning cells; exit_cost_m is in metres.
+  const float exit_cost = static_cast<float>(c.exit_cost_m / nav_.grid.geometry.resolution());
+  if (!best || !(best_cost + exit_cost < frontier_cost)) return std::nullopt;
   ExitState s;
   s.exit = *best;
   s.exhausted = !(frontier_cost < kUnreachable);
@@ -253,6 +255,9 @@ void SonarAgent::switchFloor(int k) {
   last_choice_ = {};
   local_.reset();
   narrow_local_.reset();
+  // The narrow-passage mode answers one floor's map running out of frontiers; another floor's
+  // map starts on the usual grid and switches again if it runs out too.
+  narrow_step_ = -1;
 }
 
 }  // namespace sonar::policy

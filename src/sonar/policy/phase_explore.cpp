@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "sonar/policy/sonar_agent.hpp"
 #include "sonar/policy/sonar_agent_detail.hpp"
@@ -66,11 +67,23 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
     const mapping::FusionMaps::FloatLayer value =
         config_.components.vm ? builder_.smoothedValue()
                               : mapping::FusionMaps::FloatLayer::Zero(g.rows(), g.cols());
+    // The path costs in metres (the planner's are in planning cells).
+    std::vector<float> cost_m(cost.size());
+    for (std::size_t i = 0; i < cost.size(); ++i)
+      cost_m[i] = cost[i] * static_cast<float>(nav_.grid.geometry.resolution());
+    std::optional<PredictedDistances> along_paths;
+    if (config_.dar.geodesic_distance && !predicted.empty()) {
+      std::vector<Eigen::Vector2d> cells_m;
+      cells_m.reserve(candidates.size());
+      for (const core::CellIndex& c : candidates) cells_m.push_back(g.position(c));
+      along_paths = pathDistancesFrom(nav_, predicted.front(), cells_m);
+    }
     last_choice_ = {};
     last_choice_.step = step_;
     last_choice_.weights = weights;
     last_choice_.sci = trace_.map.sci;
-    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights, cost);
+    last_choice_.scores = dar_.score(g, candidates, predicted, value, lo, hi, weights, cost_m,
+                                     along_paths ? &*along_paths : nullptr);
     // Eq. (arg max); among equal scores (a flat value map early on) the cheaper path. The
     // current goal's cells carry the re-choice margin.
     const auto score = [&](int i) {

@@ -13,6 +13,7 @@ std::optional<core::Action> SonarAgent::recoverOnNarrowMap() {
   // Plan on the narrow-passage map from the next step; meanwhile turn in place, which the agent
   // would do anyway.
   narrow_step_ = step_;
+  if (first_narrow_step_ < 0) first_narrow_step_ = step_;
   end_.no_frontier_steps = 0;
   return in(Phase::kRecover, core::Action::kTurnLeft);
 }

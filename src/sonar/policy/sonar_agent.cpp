@@ -90,7 +90,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   lock_ = {};
   rejected_.assign(static_cast<std::size_t>(builder_.maps().geometry.size()), 0);
   explore_ = {};
-  narrow_step_ = -1;
+  narrow_step_ = first_narrow_step_ = -1;
   end_ = {};
   look_until_ = config_.initial_spin_turns;
   floors_.clear();
@@ -128,7 +128,7 @@ nlohmann::json SonarAgent::episodeInfo() const {
                          {"frontier_choices", frontier_choices_},
                          {"plan_failures", plan_failures_},
                          {"blacklisted_goals", blacklisted_},
-                         {"narrow_passage_step", narrow_step_},
+                         {"narrow_passage_step", first_narrow_step_},
                          {"narrow_lock_approaches", narrow_lock_approaches_},
                          {"sci_mean", step_ > 0 ? sci_sum_ / step_ : 0.0},
                          {"perception_failures", perception_failures_},

@@ -352,7 +352,8 @@ class SonarAgent : public Agent {
   LockState lock_;
   std::vector<std::uint8_t> rejected_;  // per map cell: part of a lock found false
   ExploreState explore_;
-  int narrow_step_ = -1;  // when the narrow-passage mode was switched on; -1: not (yet)
+  int narrow_step_ = -1;        // when the narrow-passage mode was switched on; -1: not (yet)
+  int first_narrow_step_ = -1;  // the episode's first switch (narrow_step_ is per floor)
   EndGameState end_;
   int look_until_ = 0;  // turn in place until this step (the start, a new floor)
 
