@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -10,6 +11,7 @@
 
 #include "sim/test_worlds.hpp"
 #include "sonar/eval/dataset_maker.hpp"
+#include "sonar/eval/episode_session.hpp"
 #include "sonar/eval/oracle_agent.hpp"
 #include "sonar/policy/random_agent.hpp"
 #include "sonar/sim/scene_io.hpp"
@@ -276,6 +278,51 @@ TEST(Runner, RecordsWhereTheAgentEndedAndWhetherItSawTheTarget) {
       EXPECT_TRUE(r.target_seen) << ep.episode_id;
     }
   }
+}
+
+TEST(LockAnatomy, LogsAreCheckedAgainstTheGoalObjectsOnTheLocksFloor) {
+  sim::Scene house = sim::test::emptyScene("anatomy");
+  house.floors = {{0.0}, {3.0}};
+  house.objects.push_back(sim::test::boxObject(1, "bed", {3.0, 0.0, 0.25}, {2.0, 1.4, 0.5}));
+  house.objects.push_back(sim::test::boxObject(2, "chair", {6.0, 0.0, 0.4}, {0.5, 0.5, 0.8}));
+  house.objects.push_back(sim::test::boxObject(3, "bed", {10.0, 0.0, 3.25}, {2.0, 1.4, 0.5}));
+  Episode ep;
+  ep.object_category = "bed";
+  ep.start_position = {1.0, 0.0};
+  ep.start_yaw_rad = M_PI / 2;  // map (x, y) is world (1 - y, x)
+  const auto entry = [](double x, double y, double floor_m, const char* outcome) {
+    return nlohmann::json{
+        {"x_m", x}, {"y_m", y}, {"floor_height_m", floor_m}, {"outcome", outcome}};
+  };
+  const nlohmann::json log = {
+      entry(1.2, -2.0, 0.0, "stop: target_reached"),      // world (3, 1.2): 0.5 m off the bed
+      entry(0.0, -5.0, 0.0, "not seen when approached"),  // the chair
+      entry(0.0, -9.0, 0.0, "not seen when approached"),  // under the upstairs bed
+      entry(0.0, -9.0, 3.0, "the VLM does not see it"),   // at the upstairs bed
+      {{"x_m", "one"}, {"y_m", 0.0}, {"outcome", "x"}},   // not a lock entry: skipped
+  };
+  const nlohmann::json a = lockAnatomy(log, house, ep);
+  EXPECT_EQ(a["stop: target_reached"]["at_goal"], 1);
+  EXPECT_EQ(a["stop: target_reached"]["elsewhere"], 0);
+  EXPECT_EQ(a["not seen when approached"]["at_goal"], 0);
+  EXPECT_EQ(a["not seen when approached"]["elsewhere"], 2);
+  EXPECT_EQ(a["the VLM does not see it"]["at_goal"], 1);
+  EXPECT_EQ(a.size(), 3u);
+  EXPECT_TRUE(lockAnatomy(nlohmann::json::object(), house, ep).empty());
+
+  // Kept in the result line and summed in the summary.
+  EpisodeResult r;
+  r.episode_id = "e";
+  r.scene_id = "s";
+  r.object_category = "bed";
+  r.failure_reason = "success";
+  r.lock_anatomy = a;
+  EXPECT_EQ(resultFromJson(resultToJson(r)).lock_anatomy, a);
+  EpisodeResult r2 = r;
+  r2.episode_id = "f";
+  const nlohmann::json s = summarize({r, r2}, "sonar", {});
+  EXPECT_EQ(s["lock_anatomy"]["not seen when approached"]["elsewhere"], 4);
+  EXPECT_EQ(s["lock_anatomy"]["the VLM does not see it"]["at_goal"], 2);
 }
 
 TEST(Runner, EpisodeSeedsDependOnlyOnRunSeedAndId) {

@@ -1,6 +1,7 @@
 #include "sonar/eval/episode_session.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sonar/core/categories.hpp"
 #include "sonar/core/geometry.hpp"
@@ -16,6 +17,40 @@ int floorAt(const sim::Scene& scene, double height_m) {
       best = f;
   }
   return best;
+}
+
+nlohmann::json lockAnatomy(const nlohmann::json& lock_log, const sim::Scene& scene,
+                           const Episode& episode) {
+  nlohmann::json out = nlohmann::json::object();
+  if (!lock_log.is_array()) return out;
+  const double c = std::cos(episode.start_yaw_rad), s = std::sin(episode.start_yaw_rad);
+  for (const auto& entry : lock_log) {
+    if (!entry.is_object() || !entry.contains("x_m") || !entry.contains("y_m") ||
+        !entry.contains("outcome") || !entry["x_m"].is_number() || !entry["y_m"].is_number() ||
+        !entry["outcome"].is_string())
+      continue;
+    // The map frame is the start pose's: world = start + R(start yaw) m.
+    const double mx = entry["x_m"].get<double>(), my = entry["y_m"].get<double>();
+    const Eigen::Vector2d p =
+        episode.start_position + Eigen::Vector2d(c * mx - s * my, s * mx + c * my);
+    const double height = episode.start_height_m + entry.value("floor_height_m", 0.0);
+    const int floor = floorAt(scene, height);
+    bool at_goal = false;
+    for (const sim::SceneObject& o : scene.objects) {
+      if (o.category != episode.object_category) continue;
+      const core::OrientedBox box = o.envelope();
+      if (floorAt(scene, box.zMin()) != floor) continue;
+      if (box.footprintDistance(p) <= kLockAtGoalM) {
+        at_goal = true;
+        break;
+      }
+    }
+    nlohmann::json& where = out[entry["outcome"].get<std::string>()];
+    if (where.is_null()) where = {{"at_goal", 0}, {"elsewhere", 0}};
+    where[at_goal ? "at_goal" : "elsewhere"] =
+        where[at_goal ? "at_goal" : "elsewhere"].get<int>() + 1;
+  }
+  return out;
 }
 
 SceneAssets& SceneCache::get(const Episode& episode) {
@@ -122,6 +157,8 @@ EpisodeResult EpisodeSession::result(const nlohmann::json& agent_info) const {
   }
   r.failure_reason = failureReason(r.scores.success, stopped_, stuck, seen_);
   r.agent_info = agent_info;
+  if (agent_info.contains("lock_log"))
+    r.lock_anatomy = lockAnatomy(agent_info["lock_log"], *assets_.scene, episode_);
   if (episode_.floors) {
     r.same_floor = episode_.floors->sameFloor();
     r.goal_on_start_floor = episode_.floors->goal_on_start_floor;

@@ -33,6 +33,19 @@ struct SceneAssets {
 /// The floor of a house at a height (the nearest floor's index).
 int floorAt(const sim::Scene& scene, double height_m);
 
+/// A logged lock within this of a goal object's footprint (x-y, on the lock's floor) was at
+/// the goal; a view point stands within ObjectNav's 1 m success radius of the object.
+constexpr double kLockAtGoalM = 1.0;
+
+/// Checks an agent's logged locks against the house: each entry of `lock_log` (episode info of
+/// agents that log their locks: "x_m", "y_m" in the agent's map frame, which is the start pose's,
+/// "floor_height_m" over the start's floor, and "outcome") is at the goal when within
+/// kLockAtGoalM of an object of the episode's category on that floor. Counts by outcome:
+/// {"<outcome>": {"at_goal": n, "elsewhere": n}}. Entries without those fields are skipped.
+/// Evaluation only: it reads the house's objects, which no agent sees.
+nlohmann::json lockAnatomy(const nlohmann::json& lock_log, const sim::Scene& scene,
+                           const Episode& episode);
+
 /// The scenes of a dataset, each loaded once (thread-safe). Throws core::InputError for a
 /// scene that cannot be read.
 class SceneCache {

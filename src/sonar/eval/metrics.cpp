@@ -48,6 +48,7 @@ nlohmann::json resultToJson(const EpisodeResult& r) {
       {"agent_info", r.agent_info}};
   if (r.same_floor) j["same_floor"] = *r.same_floor;  // multi-floor houses only
   if (r.goal_on_start_floor) j["goal_on_start_floor"] = *r.goal_on_start_floor;
+  if (!r.lock_anatomy.empty()) j["lock_anatomy"] = r.lock_anatomy;
   return j;
 }
 
@@ -78,6 +79,7 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   if (j.contains("same_floor")) r.same_floor = j.at("same_floor").get<bool>();
   if (j.contains("goal_on_start_floor"))
     r.goal_on_start_floor = j.at("goal_on_start_floor").get<bool>();
+  r.lock_anatomy = j.value("lock_anatomy", nlohmann::json::object());
   return r;
 }
 
@@ -127,6 +129,7 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
   // same_floor / cross_floor, and other_floor_only: no goal on the start's floor at all.
   std::map<std::string, std::array<double, 3>> per_floor;
   std::map<std::string, int> reasons;
+  std::map<std::string, std::map<std::string, int>> locks;  // outcome -> at_goal / elsewhere
   std::map<std::string, double> anatomy = {
       {"timeout", 0.0}, {"false_positive_stop", 0.0}, {"stop_short_of_goal", 0.0}, {"stuck", 0.0}};
   for (const auto& r : results) {
@@ -149,6 +152,10 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
     if (r.same_floor) count_in(*r.same_floor ? "same_floor" : "cross_floor");
     if (r.goal_on_start_floor && !*r.goal_on_start_floor) count_in("other_floor_only");
     ++reasons[r.failure_reason];
+    for (const auto& outcome : r.lock_anatomy.items()) {
+      for (const auto& place : outcome.value().items())
+        locks[outcome.key()][place.key()] += place.value().get<int>();
+    }
     if (r.scores.success) continue;
     if (!r.stop_called) {
       anatomy[r.failure_reason == "stuck" ? "stuck" : "timeout"] += 1;
@@ -191,6 +198,7 @@ nlohmann::json summarize(std::vector<EpisodeResult> results, const std::string& 
     j["by_floor"] = floors;
   }
   j["failure_reasons"] = reasons;
+  if (!locks.empty()) j["lock_anatomy"] = locks;
   for (auto& [name, count] : anatomy) count /= denom;
   j["failure_anatomy"] = anatomy;
   return j;

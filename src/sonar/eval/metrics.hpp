@@ -54,6 +54,9 @@ struct EpisodeResult {
   /// is (episode info).
   std::optional<bool> same_floor;
   std::optional<bool> goal_on_start_floor;
+  /// Agents that log their locks (episode info "lock_log"): how each lock ended, counted as
+  /// at a goal object or elsewhere (lockAnatomy, episode_session.hpp). Empty: none logged.
+  nlohmann::json lock_anatomy = nlohmann::json::object();
 };
 
 /// The published failure anatomies' "false-positive stop": STOP called with no goal object of

@@ -15,8 +15,18 @@ namespace sonar::policy {
 
 using detail::bearingTo;
 
+void SonarAgent::logLock(const std::string& outcome) {
+  const Eigen::Vector2d& c = lock_.target->centre_m;
+  lock_log_.push_back({{"step", step_},
+                       {"x_m", c.x()},
+                       {"y_m", c.y()},
+                       {"floor_height_m", floors_.empty() ? 0.0 : floorHeight()},
+                       {"outcome", outcome}});
+}
+
 void SonarAgent::rejectLock(const char* why) {
   ++reject_reasons_[why];
+  logLock(why);
   const core::GridGeometry& g = builder_.maps().geometry;
   const int radius = static_cast<int>(std::ceil(config_.reject_radius_m / g.resolution()));
   const core::CellIndex c = g.index(lock_.target->centre_m);
@@ -40,6 +50,11 @@ void SonarAgent::rejectLock(const char* why) {
 bool SonarAgent::vlmDoubtsLock(int frames) const {
   return config_.vlm_verify_min_score >= 0.0 && lock_.vlm_frames >= std::max(1, frames) &&
          lock_.vlm_sum < config_.vlm_verify_min_score * lock_.vlm_frames;
+}
+
+bool SonarAgent::vlmKeepsLock() const {
+  return config_.vlm_keep_min_score >= 0.0 && vlm_score_ &&
+         *vlm_score_ >= config_.vlm_keep_min_score;
 }
 
 void SonarAgent::adoptLock(TargetLock found) {
@@ -160,6 +175,7 @@ void SonarAgent::trackLock(const StepContext& ctx) {
   for (int row = 0; row < obs.depth.height; row += 4)
     reach = std::max(reach, obs.depth.at(row, col));
   if (reach + 0.3 < distance * std::cos(bearing)) return;
+  if (vlmKeepsLock()) return;
   if (++lock_.misses >= config_.false_lock_misses) rejectLock("not seen when approached");
 }
 
@@ -182,7 +198,7 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
     }
     return stop(Phase::kVerify, "closest_reachable_point");
   }
-  if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) &&
+  if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) && !vlmKeepsLock() &&
       ++lock_.misses >= config_.false_lock_misses) {
     // Facing it from here and not seeing it: no view point here, or no object.
     rejectLock("not visible from the closest point");

@@ -107,6 +107,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   sci_sum_ = 0.0;
   phase_steps_.fill(0);
   reject_reasons_.clear();
+  lock_log_ = nlohmann::json::array();
   stop_reason_.clear();
 }
 
@@ -133,6 +134,7 @@ nlohmann::json SonarAgent::episodeInfo() const {
                          {"sci_mean", step_ > 0 ? sci_sum_ / step_ : 0.0},
                          {"perception_failures", perception_failures_},
                          {"lock_rejections", reject_reasons_},
+                         {"lock_log", lock_log_},
                          {"phase_steps", phases},
                          {"stop_reason", stop_reason_}};
   if (floors) {
@@ -212,6 +214,7 @@ core::Action SonarAgent::in(Phase phase, core::Action action) {
 
 core::Action SonarAgent::stop(Phase phase, const std::string& reason) {
   stop_reason_ = reason;
+  if (lock_.target) logLock("stop: " + reason);
   return in(phase, core::Action::kStop);
 }
 

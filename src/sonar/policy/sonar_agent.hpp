@@ -131,6 +131,11 @@ struct SonarAgentConfig {
   double vlm_verify_min_score = 0.5;
   int vlm_verify_frames = 2;
   double vlm_verify_distance_m = 5.0;
+  /// The VLM's word for a lock: a frame that counts as a miss (the lock in view, its line of
+  /// sight open, no detection of the target at it) does not count while the VLM scores that
+  /// frame at least this. The detector misses real objects (recall, a box beside the lock's
+  /// bearing); the VLM sees the target in the frame. Negative: every miss counts.
+  double vlm_keep_min_score = -1.0;
 };
 
 /// The phases of an episode (docs/agent.md, "Phases"). Each step one of them chooses the action,
@@ -271,6 +276,8 @@ class SonarAgent : public Agent {
   /// Whether the VLM doubts the lock: after at least `frames` frames that showed it, their
   /// mean VLM score is below vlm_verify_min_score.
   bool vlmDoubtsLock(int frames) const;
+  /// This frame's VLM score reaches vlm_keep_min_score: a miss of the lock does not count.
+  bool vlmKeepsLock() const;
   void rejectLock(const char* why);
   /// kFirstDetection: the most confident detection of the target in this frame at or above the
   /// threshold, placed by its mask's depth (pixels near the median depth), outside rejected cells.
@@ -406,6 +413,11 @@ class SonarAgent : public Agent {
   std::array<int, kNumPhases> phase_steps_{};
   int floor_changes_ = 0, failed_exits_ = 0;
   std::map<std::string, int> reject_reasons_;
+  /// How each lock ended (rejected, or the STOP at it): step, centre (map frame), the floor's
+  /// height over the start's [m], and the reason. Episode info "lock_log"; the evaluation
+  /// checks each against the house (eval::lockAnatomy).
+  nlohmann::json lock_log_ = nlohmann::json::array();
+  void logLock(const std::string& outcome);
   std::string stop_reason_;
 };
 
