@@ -96,6 +96,33 @@ PhaseLog toiletEpisode(const SonarAgentConfig& config) {
   return runLogged(*agent, test::bathroomWithToilet(), start, "toilet", 200);
 }
 
+/// A picture on the far wall of a living room, 1.4 to 1.9 m up: from 0.8 m the frame
+/// (0.88 m up, ±31° vertically) shows none of it.
+PhaseLog pictureEpisode(const SonarAgentConfig& config) {
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.objects.push_back(sim::test::boxObject(1, "picture", {7.93, 2.5, 1.65}, {0.04, 0.8, 0.5}));
+  auto agent = makeAgent(
+      config, std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("clean")));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.5};
+  return runLogged(*agent, room, start, "picture", 200);
+}
+
+TEST(AgentPhases, AHighObjectIsApproachedToWhereTheFrameShowsItNotUnderIt) {
+  const PhaseLog off = pictureEpisode({});
+  // Without the check: in the stop range and at the closest point the frame shows none of it,
+  // and the lock is given up.
+  EXPECT_GE(off.info["lock_rejections"].value("not visible from the closest point", 0), 1);
+  EXPECT_GT(off.outcome.view_point_distance_m, 0.1);
+  SonarAgentConfig config;
+  config.vertical_view_check = true;
+  const PhaseLog on = pictureEpisode(config);
+  ASSERT_TRUE(on.outcome.stopped);
+  EXPECT_EQ(on.info["lock_rejections"].value("not visible from the closest point", 0), 0);
+  EXPECT_LE(on.outcome.view_point_distance_m, 0.1);
+  expectPhaseStepsMatch(on);
+}
+
 TEST(AgentPhases, ApproachStopsInRangeWithTheTargetInTheFrame) {
   const PhaseLog log = toiletEpisode({});
   ASSERT_TRUE(log.outcome.stopped);
@@ -226,6 +253,51 @@ TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   EXPECT_EQ(log.info["stop_reason"], "target_reached");
   EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
   EXPECT_EQ(log.info["lock_rejections"].value("the VLM does not see it", 0), 0);
+}
+
+/// Simulated for this test: the clean detector, blind to the toilet from 1 to 2 m (judged by the
+/// depth at its box's centre), as a real detector loses an object it saw from farther.
+class BlindBandDetector : public perception::Detector {
+ public:
+  BlindBandDetector() : inner_(perception::detectorPreset("clean")) {}
+  void reset(std::uint64_t seed) override { inner_.reset(seed); }
+  perception::DetectionResult detect(const core::Observation& obs,
+                                     const std::vector<int>& prompts) override {
+    perception::DetectionResult r = inner_.detect(obs, prompts);
+    std::vector<core::Detection> kept;
+    for (core::Detection& d : r.detections) {
+      const float z = obs.depth.at((d.box.y0 + d.box.y1) / 2, (d.box.x0 + d.box.x1) / 2);
+      if (d.label == *core::labelId("toilet") && z > 1.0f && z < 2.0f) continue;
+      kept.push_back(std::move(d));
+    }
+    r.detections = std::move(kept);
+    return r;
+  }
+  std::string name() const override { return "blind band"; }
+
+ private:
+  perception::SimulatedDetector inner_;
+};
+
+TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  SonarAgentConfig keeps;
+  keeps.vlm_keep_min_score = 0.5;
+  for (const bool keep : {false, true}) {
+    SonarAgent agent(keep ? keeps : SonarAgentConfig{}, std::make_unique<BlindBandDetector>(),
+                     quietVlm(), test::committedTpm());
+    const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
+    const int lost = log.info["lock_rejections"].value("not seen when approached", 0);
+    if (!keep) {
+      EXPECT_GE(lost, 1) << log.info.dump();  // three misses from 1 to 2 m
+      continue;
+    }
+    EXPECT_EQ(lost, 0) << log.info.dump();
+    EXPECT_EQ(log.info["stop_reason"], "target_reached");
+    EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+    expectPhaseStepsMatch(log);
+  }
 }
 
 SonarAgentConfig fbeConfig() {

@@ -38,6 +38,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"false_lock_misses", &c.false_lock_misses},
       {"verify_min_distance_m", &c.verify_min_distance_m},
       {"reject_radius_m", &c.reject_radius_m},
+      {"vertical_view_check", &c.vertical_view_check},
       {"vlm_keep_min_score", &c.vlm_keep_min_score},
       {"vlm_verify_min_score", &c.vlm_verify_min_score},
       {"vlm_verify_frames", &c.vlm_verify_frames},

@@ -2,6 +2,7 @@
 // STOP in range while the target is in the frame; the lock is given up when it cannot be
 // reached, makes no progress or takes too long.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -14,12 +15,16 @@ using detail::Clock;
 using detail::msSince;
 
 std::optional<Eigen::Vector2d> SonarAgent::lockGoal(const std::vector<float>& reach) const {
-  // Paper §3.4.6: the nearest navigable point of the explored area to the lock centre.
+  // Paper §3.4.6: the nearest navigable point of the explored area to the lock centre; with
+  // the vertical view check, the nearest from which the lock's heights are in the frame, if one
+  // lies within the closest point's range (else the nearest, as without).
   const auto& g = nav_.grid.geometry;
   const core::CellIndex c = nav_.cell(lock_.target->centre_m);
   const int radius = static_cast<int>(std::ceil(3.0 / g.resolution()));
+  const double view_m = lockViewDistance();
   double best = std::numeric_limits<double>::infinity();
-  std::optional<Eigen::Vector2d> goal;
+  double best_in_view = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector2d> goal, goal_in_view;
   for (int r = c.row - radius; r <= c.row + radius; ++r) {
     for (int col = c.col - radius; col <= c.col + radius; ++col) {
       const core::CellIndex n{r, col};
@@ -30,8 +35,14 @@ std::optional<Eigen::Vector2d> SonarAgent::lockGoal(const std::vector<float>& re
         best = d;
         goal = g.position(n);
       }
+      if (d >= view_m && d < best_in_view) {
+        best_in_view = d;
+        goal_in_view = g.position(n);
+      }
     }
   }
+  if (view_m > 0.0 && goal_in_view && best_in_view <= config_.closest_point_max_distance_m)
+    return goal_in_view;
   return goal;
 }
 
@@ -41,7 +52,12 @@ std::optional<core::Action> SonarAgent::approachLock(const StepContext& ctx) {
   // Stop in range only while the target is in this very frame: then it is visible from here,
   // which is what makes a position a view point (close to a low or high object it is not).
   // (The FBE baseline stops in range without looking.)
-  if (distance <= config_.stop_distance_m && (lock_.seen_now || firstDetectionTargeting())) {
+  // A lock whose heights are in the frame only from farther than the stop range (a picture
+  // high on a wall) is stopped at from as near as the frame shows it, within the view point
+  // range.
+  const double stop_m = std::max(
+      config_.stop_distance_m, std::min(lockViewDistance(), config_.closest_point_max_distance_m));
+  if (distance <= stop_m && (lock_.seen_now || firstDetectionTargeting())) {
     if (!vlmDoubtsLock(1)) return stop(Phase::kApproach, "target_reached");
     rejectLock("the VLM does not see it");
     return std::nullopt;

@@ -44,12 +44,29 @@ void SonarAgent::rejectLock(const char* why) {
   lock_.misses = 0;
   lock_.vlm_sum = 0.0;
   lock_.vlm_frames = 0;
+  lock_.band_lo_m = std::numeric_limits<double>::infinity();
+  lock_.band_hi_m = -std::numeric_limits<double>::infinity();
   explore_.goal.reset();
 }
 
 bool SonarAgent::vlmDoubtsLock(int frames) const {
   return config_.vlm_verify_min_score >= 0.0 && lock_.vlm_frames >= std::max(1, frames) &&
          lock_.vlm_sum < config_.vlm_verify_min_score * lock_.vlm_frames;
+}
+
+double SonarAgent::lockViewDistance() const {
+  if (!config_.vertical_view_check || !(lock_.band_lo_m <= lock_.band_hi_m)) return 0.0;
+  const auto k = core::CameraIntrinsics::fromConfig(config_.map.camera);
+  const double t = 0.97 * k.cy / k.fy;  // tan of half the vertical FOV, less a margin
+  const double h = config_.map.camera.height_m;
+  // Some of the band inside the frame: kViewBandM of it, or half where it is less tall.
+  constexpr double kViewBandM = 0.05;
+  const double inside = std::min(kViewBandM, 0.5 * (lock_.band_hi_m - lock_.band_lo_m));
+  return std::max({0.0, (lock_.band_lo_m + inside - h) / t, (h - lock_.band_hi_m + inside) / t});
+}
+
+bool SonarAgent::lockOutOfVerticalView(double distance_m) const {
+  return distance_m < lockViewDistance();
 }
 
 bool SonarAgent::vlmKeepsLock() const {
@@ -73,6 +90,8 @@ void SonarAgent::adoptLock(TargetLock found) {
     lock_.best_step = step_;
     lock_.vlm_sum = 0.0;
     lock_.vlm_frames = 0;
+    lock_.band_lo_m = std::numeric_limits<double>::infinity();
+    lock_.band_hi_m = -std::numeric_limits<double>::infinity();
   }
   lock_.target = std::move(found);
 }
@@ -144,6 +163,10 @@ void SonarAgent::trackLock(const StepContext& ctx) {
     const double right = std::atan((k.cx - d.box.x1) / k.fx);
     if (bearing <= left + tolerance && bearing >= right - tolerance) {
       shows = true;
+      // The heights its box spans at the lock's distance (rows grow downwards).
+      const double h = config_.map.camera.height_m;
+      lock_.band_hi_m = std::max(lock_.band_hi_m, h + distance * (k.cy - d.box.y0) / k.fy);
+      lock_.band_lo_m = std::min(lock_.band_lo_m, h + distance * (k.cy - d.box.y1) / k.fy);
       break;
     }
   }
@@ -175,7 +198,7 @@ void SonarAgent::trackLock(const StepContext& ctx) {
   for (int row = 0; row < obs.depth.height; row += 4)
     reach = std::max(reach, obs.depth.at(row, col));
   if (reach + 0.3 < distance * std::cos(bearing)) return;
-  if (vlmKeepsLock()) return;
+  if (vlmKeepsLock() || lockOutOfVerticalView(distance)) return;
   if (++lock_.misses >= config_.false_lock_misses) rejectLock("not seen when approached");
 }
 

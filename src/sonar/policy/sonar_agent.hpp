@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -136,6 +137,13 @@ struct SonarAgentConfig {
   /// frame at least this. The detector misses real objects (recall, a box beside the lock's
   /// bearing); the VLM sees the target in the frame. Negative: every miss counts.
   double vlm_keep_min_score = -1.0;
+  /// The frame cannot show what lies above or below it (a picture or a wall cabinet from under
+  /// it, a cushion from beside it), and a view point is where it can. The heights at which the
+  /// target showed at the lock (its boxes' top and bottom rows at the lock's distance) are kept:
+  /// the approach heads for the nearest reachable point from which that band is in the frame
+  /// (not nearer than that), and on the way a frame without the target, from where the band
+  /// lies wholly above or below the frame, is no miss.
+  bool vertical_view_check = false;
 };
 
 /// The phases of an episode (docs/agent.md, "Phases"). Each step one of them chooses the action,
@@ -250,6 +258,9 @@ class SonarAgent : public Agent {
     bool narrow = false;   ///< Approached on the narrow-passage map.
     double vlm_sum = 0.0;  ///< VLM scores of the frames that showed it (seen_now) ...
     int vlm_frames = 0;    ///< ... and their number.
+    /// The heights [m] at which it showed (its boxes at the lock's distance); lo > hi: never.
+    double band_lo_m = std::numeric_limits<double>::infinity();
+    double band_hi_m = -std::numeric_limits<double>::infinity();
   };
   /// Exploration's goal and the goals given up (explore).
   struct ExploreState {
@@ -278,6 +289,11 @@ class SonarAgent : public Agent {
   bool vlmDoubtsLock(int frames) const;
   /// This frame's VLM score reaches vlm_keep_min_score: a miss of the lock does not count.
   bool vlmKeepsLock() const;
+  /// With vertical_view_check: the least distance (horizontal, to the lock's centre) from which
+  /// the heights the lock showed at are in the frame; 0 when unknown or from anywhere.
+  double lockViewDistance() const;
+  /// From `distance_m` the lock's heights lie wholly above or below the frame.
+  bool lockOutOfVerticalView(double distance_m) const;
   void rejectLock(const char* why);
   /// kFirstDetection: the most confident detection of the target in this frame at or above the
   /// threshold, placed by its mask's depth (pixels near the median depth), outside rejected cells.
