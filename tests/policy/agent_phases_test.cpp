@@ -282,10 +282,12 @@ class BlindBandDetector : public perception::Detector {
 TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
-  SonarAgentConfig keeps;
-  keeps.vlm_keep_min_score = 0.5;
+  const SonarAgentConfig keeps;  // the default keeps
+  ASSERT_GE(keeps.vlm_keep_min_score, 0.0);
+  SonarAgentConfig counts = keeps;
+  counts.vlm_keep_min_score = -1.0;
   for (const bool keep : {false, true}) {
-    SonarAgent agent(keep ? keeps : SonarAgentConfig{}, std::make_unique<BlindBandDetector>(),
+    SonarAgent agent(keep ? keeps : counts, std::make_unique<BlindBandDetector>(),
                      quietVlm(), test::committedTpm());
     const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
     const int lost = log.info["lock_rejections"].value("not seen when approached", 0);

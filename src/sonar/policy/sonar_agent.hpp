@@ -135,8 +135,9 @@ struct SonarAgentConfig {
   /// The VLM's word for a lock: a frame that counts as a miss (the lock in view, its line of
   /// sight open, no detection of the target at it) does not count while the VLM scores that
   /// frame at least this. The detector misses real objects (recall, a box beside the lock's
-  /// bearing); the VLM sees the target in the frame. Negative: every miss counts.
-  double vlm_keep_min_score = -1.0;
+  /// bearing); the VLM sees the target in the frame. Negative: every miss counts. Chosen on
+  /// `dev_hard` in stop 32 (docs/results.md).
+  double vlm_keep_min_score = 0.5;
   /// The frame cannot show what lies above or below it (a picture or a wall cabinet from under
   /// it, a cushion from beside it), and a view point is where it can. The heights at which the
   /// target showed at the lock (its boxes' top and bottom rows at the lock's distance) are kept:
