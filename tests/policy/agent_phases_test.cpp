@@ -255,11 +255,13 @@ TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   EXPECT_EQ(log.info["lock_rejections"].value("the VLM does not see it", 0), 0);
 }
 
-/// Simulated for this test: the clean detector, blind to the toilet from 1 to 2 m (judged by the
-/// depth at its box's centre), as a real detector loses an object it saw from farther.
+/// Simulated for this test: the clean detector, blind to the toilet from `near_m` to `far_m`
+/// (judged by the depth at its box's centre), as a real detector loses an object it saw from
+/// farther.
 class BlindBandDetector : public perception::Detector {
  public:
-  BlindBandDetector() : inner_(perception::detectorPreset("clean")) {}
+  BlindBandDetector(float near_m, float far_m)
+      : inner_(perception::detectorPreset("clean")), near_m_(near_m), far_m_(far_m) {}
   void reset(std::uint64_t seed) override { inner_.reset(seed); }
   perception::DetectionResult detect(const core::Observation& obs,
                                      const std::vector<int>& prompts) override {
@@ -267,7 +269,7 @@ class BlindBandDetector : public perception::Detector {
     std::vector<core::Detection> kept;
     for (core::Detection& d : r.detections) {
       const float z = obs.depth.at((d.box.y0 + d.box.y1) / 2, (d.box.x0 + d.box.x1) / 2);
-      if (d.label == *core::labelId("toilet") && z > 1.0f && z < 2.0f) continue;
+      if (d.label == *core::labelId("toilet") && z > near_m_ && z < far_m_) continue;
       kept.push_back(std::move(d));
     }
     r.detections = std::move(kept);
@@ -277,6 +279,7 @@ class BlindBandDetector : public perception::Detector {
 
  private:
   perception::SimulatedDetector inner_;
+  float near_m_, far_m_;
 };
 
 TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
@@ -287,7 +290,7 @@ TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
   SonarAgentConfig counts = keeps;
   counts.vlm_keep_min_score = -1.0;
   for (const bool keep : {false, true}) {
-    SonarAgent agent(keep ? keeps : counts, std::make_unique<BlindBandDetector>(),
+    SonarAgent agent(keep ? keeps : counts, std::make_unique<BlindBandDetector>(1.0f, 2.0f),
                      quietVlm(), test::committedTpm());
     const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
     const int lost = log.info["lock_rejections"].value("not seen when approached", 0);
@@ -297,6 +300,29 @@ TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
     }
     EXPECT_EQ(lost, 0) << log.info.dump();
     EXPECT_EQ(log.info["stop_reason"], "target_reached");
+    EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+    expectPhaseStepsMatch(log);
+  }
+}
+
+TEST(AgentPhases, AtTheClosestPointAConfirmedLockTheVlmSeesIsStoppedAt) {
+  // The detector confirms the toilet from 1.6 to 2 m and then loses it for good.
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const SonarAgentConfig keeps;
+  SonarAgentConfig counts = keeps;
+  counts.vlm_keep_min_score = -1.0;
+  for (const bool keep : {false, true}) {
+    SonarAgent agent(keep ? keeps : counts, std::make_unique<BlindBandDetector>(0.0f, 1.6f),
+                     quietVlm(), test::committedTpm());
+    const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
+    if (!keep) {
+      EXPECT_GE(log.info["false_locks"].get<int>(), 1) << log.info.dump();
+      EXPECT_NE(log.info["stop_reason"], "closest_point_vlm_sees_it");
+      continue;
+    }
+    EXPECT_EQ(log.info["stop_reason"], "closest_point_vlm_sees_it") << log.info.dump();
+    EXPECT_EQ(log.info["false_locks"].get<int>(), 0);
     EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
     expectPhaseStepsMatch(log);
   }
