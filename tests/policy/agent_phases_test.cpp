@@ -190,6 +190,7 @@ TEST(AgentPhases, VerifyRejectsALockTheFrameNoLongerShows) {
   const sim::Scene room = bathroomWithACabinet();
   SonarAgentConfig config;
   config.vlm_verify_min_score = -1.0;  // the detector's checks alone (the VLM's: below)
+  config.vlm_keep_min_score = -1.0;
   auto agent = makeAgent(config, std::make_unique<HallucinatingDetector>(12));
   core::Pose2 start;
   start.position_m = {1.0, 2.5};

@@ -217,7 +217,8 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
   // Seen now; or confirmed before (by the detector, from within verify range) and the VLM sees
   // the target in this frame: both models have seen it, and facing it longer would not bring
   // the detector back, only wait for the no-progress rule.
-  const bool vlm_sees = lock_.confirmed && vlmKeepsLock();
+  const bool facing = std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg);
+  const bool vlm_sees = lock_.confirmed && facing && vlmKeepsLock();
   if (lock_.seen_now || vlm_sees) {
     if (vlmDoubtsLock(1)) {
       rejectLock("the VLM does not see it");
@@ -226,8 +227,7 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
     return stop(Phase::kVerify,
                 lock_.seen_now ? "closest_reachable_point" : "closest_point_vlm_sees_it");
   }
-  if (std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg) && !vlmKeepsLock() &&
-      ++lock_.misses >= config_.false_lock_misses) {
+  if (facing && !vlmKeepsLock() && ++lock_.misses >= config_.false_lock_misses) {
     // Facing it from here and not seeing it: no view point here, or no object.
     rejectLock("not visible from the closest point");
     return std::nullopt;
