@@ -310,7 +310,8 @@ TEST(AgentPhases, AtTheClosestPointAConfirmedLockTheVlmSeesIsStoppedAt) {
   // The detector confirms the toilet from 1.6 to 2 m and then loses it for good.
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
-  const SonarAgentConfig keeps;
+  SonarAgentConfig keeps;
+  keeps.vlm_stop_at_closest_point = true;
   SonarAgentConfig counts = keeps;
   counts.vlm_keep_min_score = -1.0;
   for (const bool keep : {false, true}) {

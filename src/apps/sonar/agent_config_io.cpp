@@ -40,6 +40,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"reject_radius_m", &c.reject_radius_m},
       {"vertical_view_check", &c.vertical_view_check},
       {"vlm_keep_min_score", &c.vlm_keep_min_score},
+      {"vlm_stop_at_closest_point", &c.vlm_stop_at_closest_point},
       {"vlm_verify_min_score", &c.vlm_verify_min_score},
       {"vlm_verify_frames", &c.vlm_verify_frames},
       {"vlm_verify_distance_m", &c.vlm_verify_distance_m},

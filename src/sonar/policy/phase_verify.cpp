@@ -214,11 +214,11 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
     rejectLock("no navigable point near enough");
     return std::nullopt;
   }
-  // Seen now; or confirmed before (by the detector, from within verify range) and the VLM sees
-  // the target in this frame: both models have seen it, and facing it longer would not bring
-  // the detector back, only wait for the no-progress rule.
+  // Seen now; or (vlm_stop_at_closest_point) confirmed before by the detector and the VLM sees
+  // the target in this frame.
   const bool facing = std::abs(bearing) < 0.5 * core::degToRad(config_.map.camera.hfov_deg);
-  const bool vlm_sees = lock_.confirmed && facing && vlmKeepsLock();
+  const bool vlm_sees =
+      config_.vlm_stop_at_closest_point && lock_.confirmed && facing && vlmKeepsLock();
   if (lock_.seen_now || vlm_sees) {
     if (vlmDoubtsLock(1)) {
       rejectLock("the VLM does not see it");

@@ -138,6 +138,11 @@ struct SonarAgentConfig {
   /// bearing); the VLM sees the target in the frame. Negative: every miss counts. Chosen on
   /// `dev_hard` in stop 32 (docs/results.md).
   double vlm_keep_min_score = 0.5;
+  /// At the closest reachable point, facing the lock: a lock the detector confirmed before
+  /// (from within verify range) that the VLM scores at vlm_keep_min_score in this frame is
+  /// stopped at, rather than faced until the no-progress rule gives it up. Tried on `dev_hard`
+  /// in stop 32 (docs/results.md), not kept.
+  bool vlm_stop_at_closest_point = false;
   /// The frame cannot show what lies above or below it (a picture or a wall cabinet from under
   /// it, a cushion from beside it), and a view point is where it can. The heights at which the
   /// target showed at the lock (its boxes' top and bottom rows at the lock's distance) are kept:
