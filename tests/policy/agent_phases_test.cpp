@@ -283,51 +283,52 @@ class BlindBandDetector : public perception::Detector {
   float near_m_, far_m_;
 };
 
-TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
+/// The toilet of test::bathroomWithToilet() sought from 1 m in front of it, with the detector
+/// blind to it from `near_m` to `far_m`, by an agent with `config` and by the same agent with
+/// the VLM's keep turned off (`without_keep`).
+struct BlindBandRuns {
+  PhaseLog with_keep, without_keep;
+};
+
+BlindBandRuns blindBandToiletRuns(const SonarAgentConfig& config, float near_m, float far_m) {
   core::Pose2 start;
   start.position_m = {1.0, 2.0};
+  SonarAgentConfig counts = config;
+  counts.vlm_keep_min_score = -1.0;
+  auto runWith = [&](const SonarAgentConfig& c) {
+    SonarAgent agent(c, std::make_unique<BlindBandDetector>(near_m, far_m), quietVlm(),
+                     test::committedTpm());
+    return runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
+  };
+  return {runWith(config), runWith(counts)};
+}
+
+TEST(AgentPhases, TheVlmKeepsALockTheDetectorLosesOnTheWay) {
   const SonarAgentConfig keeps;  // the default keeps
   ASSERT_GE(keeps.vlm_keep_min_score, 0.0);
-  SonarAgentConfig counts = keeps;
-  counts.vlm_keep_min_score = -1.0;
-  for (const bool keep : {false, true}) {
-    SonarAgent agent(keep ? keeps : counts, std::make_unique<BlindBandDetector>(1.0f, 2.0f),
-                     quietVlm(), test::committedTpm());
-    const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
-    const int lost = log.info["lock_rejections"].value("not seen when approached", 0);
-    if (!keep) {
-      EXPECT_GE(lost, 1) << log.info.dump();  // three misses from 1 to 2 m
-      continue;
-    }
-    EXPECT_EQ(lost, 0) << log.info.dump();
-    EXPECT_EQ(log.info["stop_reason"], "target_reached");
-    EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
-    expectPhaseStepsMatch(log);
-  }
+  const BlindBandRuns runs = blindBandToiletRuns(keeps, 1.0f, 2.0f);
+  // Without the keep, three misses from 1 to 2 m reject the lock.
+  EXPECT_GE(runs.without_keep.info["lock_rejections"].value("not seen when approached", 0), 1)
+      << runs.without_keep.info.dump();
+  const PhaseLog& log = runs.with_keep;
+  EXPECT_EQ(log.info["lock_rejections"].value("not seen when approached", 0), 0) << log.info.dump();
+  EXPECT_EQ(log.info["stop_reason"], "target_reached");
+  EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+  expectPhaseStepsMatch(log);
 }
 
 TEST(AgentPhases, AtTheClosestPointAConfirmedLockTheVlmSeesIsStoppedAt) {
   // The detector confirms the toilet from 1.6 to 2 m and then loses it for good.
-  core::Pose2 start;
-  start.position_m = {1.0, 2.0};
   SonarAgentConfig keeps;
   keeps.vlm_stop_at_closest_point = true;
-  SonarAgentConfig counts = keeps;
-  counts.vlm_keep_min_score = -1.0;
-  for (const bool keep : {false, true}) {
-    SonarAgent agent(keep ? keeps : counts, std::make_unique<BlindBandDetector>(0.0f, 1.6f),
-                     quietVlm(), test::committedTpm());
-    const PhaseLog log = runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
-    if (!keep) {
-      EXPECT_GE(log.info["false_locks"].get<int>(), 1) << log.info.dump();
-      EXPECT_NE(log.info["stop_reason"], "closest_point_vlm_sees_it");
-      continue;
-    }
-    EXPECT_EQ(log.info["stop_reason"], "closest_point_vlm_sees_it") << log.info.dump();
-    EXPECT_EQ(log.info["false_locks"].get<int>(), 0);
-    EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
-    expectPhaseStepsMatch(log);
-  }
+  const BlindBandRuns runs = blindBandToiletRuns(keeps, 0.0f, 1.6f);
+  EXPECT_GE(runs.without_keep.info["false_locks"].get<int>(), 1) << runs.without_keep.info.dump();
+  EXPECT_NE(runs.without_keep.info["stop_reason"], "closest_point_vlm_sees_it");
+  const PhaseLog& log = runs.with_keep;
+  EXPECT_EQ(log.info["stop_reason"], "closest_point_vlm_sees_it") << log.info.dump();
+  EXPECT_EQ(log.info["false_locks"].get<int>(), 0);
+  EXPECT_LE(log.outcome.view_point_distance_m, 0.1);
+  expectPhaseStepsMatch(log);
 }
 
 SonarAgentConfig fbeConfig() {
