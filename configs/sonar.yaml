@@ -73,6 +73,7 @@ rechoose_interval_steps: 20
 rechoose_keeps_weights: false
 rechoose_margin: 0.0
 reject_radius_m: 0.75
+sci_window_steps: 1
 still_frontier_m: 0.3
 stop_distance_m: 0.8
 verify_bearing_deg: 10.0

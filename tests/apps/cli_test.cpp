@@ -488,6 +488,13 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
                        "/bad.yaml --out " + dir + "/o");
   EXPECT_EQ(e.status, 2);
   EXPECT_EQ(e.err, "sonar: " + dir + "/bad.yaml: dar.epsilonn: unknown setting\n");
+  std::ofstream(dir + "/window.yaml") << "sci_window_steps: 0\n";
+  const CliRun w = run("eval --dataset " + ds + " --agent sonar --config " + dir +
+                       "/window.yaml --out " + dir + "/w");
+  EXPECT_EQ(w.status, 2);
+  EXPECT_EQ(w.err,
+            "sonar: " + dir + "/window.yaml: sci_window_steps: must be at least 1 (frames)\n");
+  EXPECT_FALSE(fs::exists(dir + "/w"));
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
   const CliRun e2 =
       run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +

@@ -1,9 +1,11 @@
 #include "sonar/policy/sonar_agent.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -213,6 +215,36 @@ TEST(SonarAgent, TheReChoiceMarginKeepsTheCurrentGoalAtTheInterval) {
   // With the margin the goal moves at an interval only where it is done at the same step
   // (reached or stale) or its cells are no longer candidates; it is kept more often.
   EXPECT_GT(kept_sticky, kept_plain);
+}
+
+TEST(SonarAgent, TheDarWeightsFollowTheMeanSciOfTheLastFrames) {
+  const sim::Scene room = bathroomWithToilet();
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  for (const int window : {1, 5}) {
+    SonarAgentConfig config;
+    config.sci_window_steps = window;
+    auto agent = makeAgent(config);
+    std::vector<double> sci;
+    int differs = 0;  // steps whose weights are not their own frame's SCI
+    run(*agent, room, start, "toilet", 40, 7, [&](int) {
+      const StepTrace& t = agent->lastStep();
+      sci.push_back(t.map.sci);
+      const std::size_t n = std::min<std::size_t>(sci.size(), window);
+      double mean = 0.0;
+      for (std::size_t i = sci.size() - n; i < sci.size(); ++i) mean += sci[i];
+      mean /= static_cast<double>(n);
+      EXPECT_NEAR(t.weights.w_vlm, mean, 1e-9) << "step " << sci.size() - 1;
+      EXPECT_NEAR(t.weights.w_pred, 1.0 - mean, 1e-9);
+      differs += std::abs(t.weights.w_vlm - t.map.sci) > 1e-6 ? 1 : 0;
+    });
+    ASSERT_GE(sci.size(), 10u);
+    if (window == 1) {
+      EXPECT_EQ(differs, 0);
+    } else {
+      EXPECT_GT(differs, 0);  // the frames' SCI changes as the agent turns
+    }
+  }
 }
 
 TEST(SonarAgent, IdenticalSeedsGiveIdenticalEpisodes) {

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "apps/sonar/yaml_settings.hpp"
+#include "sonar/core/error.hpp"
 
 namespace sonar::apps {
 
@@ -22,6 +23,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"rechoose_interval_steps", &c.rechoose_interval_steps},
       {"rechoose_keeps_weights", &c.rechoose_keeps_weights},
       {"rechoose_margin", &c.rechoose_margin},
+      {"sci_window_steps", &c.sci_window_steps},
       {"goal_reached_m", &c.goal_reached_m},
       {"still_frontier_m", &c.still_frontier_m},
       {"waypoint_distance_m", &c.waypoint_distance_m},
@@ -96,6 +98,8 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
 
 void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& config) {
   applyYamlSettings(path, params(config));
+  if (config.sci_window_steps < 1)
+    throw core::InputError(path, "sci_window_steps", "must be at least 1 (frames)");
 }
 
 nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
@@ -105,6 +109,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   out["exploration"] = config.exploration == policy::Exploration::kDar ? "dar" : "nearest_frontier";
   // Recorded only off the default, so runs from before it existed resume unchanged.
   if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
+  if (config.sci_window_steps == 1) out.erase("sci_window_steps");
   // Recorded only off the default, so runs from before the fbe baseline resume unchanged.
   if (config.targeting == policy::Targeting::kFirstDetection) {
     out["targeting"] = "first_detection";

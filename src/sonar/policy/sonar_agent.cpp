@@ -105,6 +105,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   perception_failures_ = 0;
   narrow_lock_approaches_ = 0;
   sci_sum_ = 0.0;
+  sci_recent_.clear();
   phase_steps_.fill(0);
   reject_reasons_.clear();
   lock_log_ = nlohmann::json::array();
@@ -191,7 +192,12 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   }
   trace_.mapping_ms = msSince(t0);
   sci_sum_ += trace_.map.sci;
-  trace_.weights = darWeights(trace_.map.sci, config_.components);
+  sci_recent_.push_back(trace_.map.sci);
+  while (static_cast<int>(sci_recent_.size()) > std::max(1, config_.sci_window_steps))
+    sci_recent_.pop_front();
+  double sci = 0.0;
+  for (const double s : sci_recent_) sci += s;
+  trace_.weights = darWeights(sci / static_cast<double>(sci_recent_.size()), config_.components);
   // Degraded mode: without this frame's VLM score, DAR trusts the TPM alone (when it has one).
   if (vlm_failed && config_.components.tpm) trace_.weights = {1.0, 0.0};
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <limits>
 #include <map>
 #include <memory>
@@ -102,6 +103,11 @@ struct SonarAgentConfig {
   /// it only when it scores more than this much higher: against a "shuttle" between two
   /// frontiers whose scores take turns. 0: the plain arg max. Not in the paper.
   double rechoose_margin = 0.0;
+  /// DAR's weights come from the mean SCI of the last this many frames. 1: this frame's SCI,
+  /// as in the paper; the SCI of one frame swings with where the agent looks (0.0 to 0.99 a
+  /// few steps apart), and with it the choice between a near and a far frontier. Not in the
+  /// paper.
+  int sci_window_steps = 1;
   double goal_reached_m = 0.5;          ///< An exploration goal this close is reached.
   double still_frontier_m = 0.3;        ///< A goal with no frontier cell this close is stale.
   double waypoint_distance_m = 1.0;     ///< Paper §3.5: the local target 1 m along the path.
@@ -432,6 +438,7 @@ class SonarAgent : public Agent {
       blacklisted_ = 0;
   int first_lock_step_ = -1, perception_failures_ = 0, narrow_lock_approaches_ = 0;
   double sci_sum_ = 0.0;
+  std::deque<double> sci_recent_;  ///< The last sci_window_steps frames' SCI.
   std::array<int, kNumPhases> phase_steps_{};
   int floor_changes_ = 0, failed_exits_ = 0;
   std::map<std::string, int> reject_reasons_;
