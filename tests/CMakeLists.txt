@@ -26,7 +26,7 @@ sonar_test(sim_test
 
 sonar_test(cli_test
   SOURCES apps/cli_test.cpp apps/perception_cli_test.cpp
-  LIBS sonar::sim)
+  LIBS sonar::sim sonar::prediction)
 add_dependencies(cli_test sonar)
 
 sonar_test(eval_test

@@ -18,6 +18,7 @@
 #include "apps/cli_run.hpp"
 #include "sonar/core/gzip_io.hpp"
 #include "sonar/core/json_reader.hpp"
+#include "sonar/prediction/map_encoding.hpp"
 
 namespace {
 
@@ -422,6 +423,38 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
           dir + "/hard.bin");
   ASSERT_EQ(data.status, 0) << data.err;
   EXPECT_NE(data.out.find("in 1 dev_hard houses"), std::string::npos) << data.out;
+  // The same walk with the VLM's word on each label: the geometry channels are the same, and
+  // every label cell holds CMap_multi times a mean score, so never more and somewhere less.
+  ASSERT_EQ(run("tpm make-data --split dev_hard --skip 1 --houses 1 --steps 40 --every 6 "
+                "--cell-size 0.6 --vlm-checked --out " +
+                dir + "/checked.bin")
+                .status,
+            0);
+  {
+    const auto input = sonar::prediction::readSampleInput(dir + "/hard.bin");
+    const auto plain = sonar::prediction::readSamples(dir + "/hard.bin", input);
+    const auto checked = sonar::prediction::readSamples(dir + "/checked.bin", input);
+    ASSERT_EQ(plain.size(), checked.size());
+    ASSERT_FALSE(plain.empty());
+    const std::size_t plane = static_cast<std::size_t>(input.crop_cells) * input.crop_cells;
+    std::size_t lower = 0;
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const auto& a = plain[i].input.data;
+      const auto& b = checked[i].input.data;
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        const std::size_t channel = k / plane;
+        const bool label = channel >= 2 && channel + 1 < a.size() / plane;
+        if (!label) {
+          ASSERT_EQ(a[k], b[k]) << "snapshot " << i << " channel " << channel;
+          continue;
+        }
+        ASSERT_LE(b[k], a[k]) << "snapshot " << i << " channel " << channel;
+        lower += b[k] < a[k];
+      }
+    }
+    EXPECT_GT(lower, 0u);
+  }
   const CliRun train = run("tpm train --data " + dir + "/hard.bin --val " + dir +
                            "/hard.bin --epochs 1 --out " + dir + "/model");
   ASSERT_EQ(train.status, 0) << train.err;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../sim/test_worlds.hpp"
+#include "sonar/core/categories.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/sim/renderer.hpp"
 
@@ -200,6 +201,82 @@ TEST(Sci, ShareOfViewPixelsOnConfidentLabels) {
   EXPECT_NEAR(b.computeSci(obs, b.projection(obs, pose)), 3.0 / 8.0, 1e-12);
   obs.depth = core::ImageF32(8, 4, 1, 5.0f);  // beyond range: nothing seen
   EXPECT_EQ(b.computeSci(obs, b.projection(obs, pose)), 0.0);
+}
+
+TEST(FusionMap, VlmCheckedCellsKeepTheMeanVlmScoreOfTheirLabel) {
+  FusionMapConfig config;
+  config.camera.width_px = 8;
+  config.camera.height_px = 4;
+  config.depth_stride_px = 1;
+  // Depth 2 m everywhere: a wall 2 m ahead, and one detection that covers the whole frame.
+  core::Observation obs;
+  obs.depth = core::ImageF32(8, 4, 1, 2.0f);
+  auto detection = [](int label, double confidence) {
+    core::Detection d;
+    d.label = label;
+    d.confidence = confidence;
+    d.box = {0, 0, 8, 4};
+    d.mask = core::Image<std::uint8_t>(8, 4, 1, 1);
+    return d;
+  };
+  std::vector<double> scores(core::objectLabels().size(), -1.0);
+  auto labelled = [](const FusionMaps& m, int label) {
+    std::vector<core::CellIndex> cells;
+    for (int r = 0; r < m.geometry.rows(); ++r) {
+      for (int c = 0; c < m.geometry.cols(); ++c) {
+        if (m.multi_label(r, c) == label) cells.push_back({r, c});
+      }
+    }
+    return cells;
+  };
+
+  // Off (the default): no VLM layers, and the checked confidence is CMap_multi.
+  FusionMapBuilder plain(config);
+  plain.reset(0);
+  scores[5] = 0.2;
+  plain.update(obs, {detection(5, 0.8)}, 0.0, scores);
+  EXPECT_EQ(plain.maps().multi_vlm.size(), 0);
+  const auto plain_cells = labelled(plain.maps(), 5);
+  ASSERT_FALSE(plain_cells.empty());
+  for (const auto& c : plain_cells) {
+    EXPECT_FLOAT_EQ(plain.maps().checkedMultiConfidence(c.row, c.col),
+                    plain.maps().multi_confidence(c.row, c.col));
+  }
+
+  config.vlm_checked_semantics = true;
+  FusionMapBuilder b(config);
+  b.reset(0);
+  const auto& m = b.maps();
+  b.update(obs, {detection(5, 0.8)}, 0.0, scores);  // the VLM says 0.2 of label 5 ...
+  scores[5] = 0.6;
+  b.update(obs, {detection(5, 0.7)}, 0.0, scores);  // ... then 0.6
+  scores[5] = -1.0;
+  b.update(obs, {detection(5, 0.7)}, 0.0, scores);  // not asked: no vote
+  const auto cells = labelled(m, 5);
+  ASSERT_EQ(cells.size(), plain_cells.size());
+  for (const auto& c : cells) {
+    EXPECT_EQ(m.multi_vlm_frames(c.row, c.col), 2);
+    EXPECT_NEAR(m.multi_vlm(c.row, c.col), 0.4, 1e-6);
+    EXPECT_NEAR(m.checkedMultiConfidence(c.row, c.col), m.multi_confidence(c.row, c.col) * 0.4,
+                1e-6);
+  }
+  // A more confident detection of another label takes the cells: the mean starts again.
+  scores[7] = 0.9;
+  b.update(obs, {detection(7, 0.95)}, 0.0, scores);
+  EXPECT_TRUE(labelled(m, 5).empty());
+  for (const auto& c : cells) {
+    EXPECT_EQ(m.multi_label(c.row, c.col), 7);
+    EXPECT_EQ(m.multi_vlm_frames(c.row, c.col), 1);
+    EXPECT_NEAR(m.multi_vlm(c.row, c.col), 0.9, 1e-6);
+  }
+  // A less confident detection of the first label leaves the cells and their mean alone.
+  scores[5] = 0.1;
+  b.update(obs, {detection(5, 0.5)}, 0.0, scores);
+  for (const auto& c : cells) {
+    EXPECT_EQ(m.multi_label(c.row, c.col), 7);
+    EXPECT_EQ(m.multi_vlm_frames(c.row, c.col), 1);
+    EXPECT_NEAR(m.multi_vlm(c.row, c.col), 0.9, 1e-6);
+  }
 }
 
 TEST(FusionMap, FullTurnInABoxRoomMapsTheWallsAndTheRoom) {

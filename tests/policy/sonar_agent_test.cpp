@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -325,6 +326,76 @@ TEST(SonarAgent, AFailedVlmCallLeavesDarToTheTpmForThatStep) {
   }
   EXPECT_GT(trusted_vlm, 0);  // the steps with a score do weigh the VLM
   EXPECT_EQ(agent.episodeInfo()["perception_failures"], failed);
+}
+
+/// The default simulated VLM, recording every question (step, label).
+class CountingVlm : public perception::VlmScorer {
+ public:
+  explicit CountingVlm(std::vector<std::pair<int, int>>* asked)
+      : inner_(test::defaultVlm()), asked_(asked) {}
+  void reset(std::uint64_t seed) override { inner_->reset(seed); }
+  perception::VlmResult score(const core::Observation& obs, int label) override {
+    asked_->emplace_back(obs.step, label);
+    return inner_->score(obs, label);
+  }
+  std::string name() const override { return "counting"; }
+
+ private:
+  std::unique_ptr<perception::VlmScorer> inner_;
+  std::vector<std::pair<int, int>>* asked_;
+};
+
+TEST(SonarAgent, VlmCheckedSemanticsAskTheVlmOncePerDetectedLabelAndWeighTheTpmInput) {
+  const sim::Scene room = bathroomWithToilet();
+  const int toilet = *core::labelId("toilet");
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  for (const bool checked : {false, true}) {
+    SCOPED_TRACE(checked ? "vlm_checked_semantics" : "default");
+    SonarAgentConfig config;
+    config.map.vlm_checked_semantics = checked;
+    std::vector<std::pair<int, int>> asked;
+    SonarAgent agent(
+        config,
+        std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("default")),
+        std::make_unique<CountingVlm>(&asked), test::committedTpm());
+    int other_labels = 0;
+    run(agent, room, start, "toilet", 30, 7, [&](int step) {
+      std::set<int> expected = {toilet};  // the value map's question
+      for (const core::Detection& d : agent.lastDetections().detections) {
+        if (checked) expected.insert(d.label);
+      }
+      std::vector<int> got;
+      for (const auto& [s, label] : asked) {
+        if (s == step) got.push_back(label);
+      }
+      // Each label once: the target's score is the value map's, not asked again.
+      EXPECT_EQ(got.size(), expected.size()) << "step " << step;
+      EXPECT_EQ(std::set<int>(got.begin(), got.end()), expected) << "step " << step;
+      other_labels += static_cast<int>(expected.size()) - 1;
+    });
+    const mapping::FusionMaps& m = agent.mapBuilder().maps();
+    if (!checked) {
+      EXPECT_EQ(other_labels, 0);
+      EXPECT_EQ(m.multi_vlm.size(), 0);
+      continue;
+    }
+    EXPECT_GT(other_labels, 0);  // the bathroom's other objects were detected and asked about
+    // Every labelled cell carries a mean score of the frames that labelled it, and the TPM's
+    // crop reads CMap_multi times that mean.
+    int labelled = 0;
+    for (int r = 0; r < m.geometry.rows(); ++r) {
+      for (int c = 0; c < m.geometry.cols(); ++c) {
+        if (m.multi_label(r, c) < 0) continue;
+        ++labelled;
+        EXPECT_GT(m.multi_vlm_frames(r, c), 0);
+        EXPECT_GE(m.multi_vlm(r, c), 0.0f);
+        EXPECT_LE(m.multi_vlm(r, c), 1.0f);
+        EXPECT_LT(m.checkedMultiConfidence(r, c), m.multi_confidence(r, c));
+      }
+    }
+    EXPECT_GT(labelled, 0);
+  }
 }
 
 TEST(LocalPlanner, TurnsTowardTheWaypointAndChecksTheCorridor) {

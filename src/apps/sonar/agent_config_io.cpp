@@ -75,6 +75,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"map.min_frontier_cells", &c.map.min_frontier_cells},
       {"map.value_max_range_m", &c.map.value_max_range_m},
       {"map.value_confidence_weighted", &c.map.value_confidence_weighted},
+      {"map.vlm_checked_semantics", &c.map.vlm_checked_semantics},
       {"map.sci_confidence", &c.map.sci_confidence},
       {"map.sci_dense", &c.map.sci_dense},
       {"map.sci_sparse", &c.map.sci_sparse},
@@ -110,6 +111,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   // Recorded only off the default, so runs from before it existed resume unchanged.
   if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
+  if (!config.map.vlm_checked_semantics) out.erase("map.vlm_checked_semantics");
   // Recorded only off the default, so runs from before the fbe baseline resume unchanged.
   if (config.targeting == policy::Targeting::kFirstDetection) {
     out["targeting"] = "first_detection";

@@ -23,6 +23,7 @@
 #include "sonar/eval/dataset_maker.hpp"
 #include "sonar/eval/sharding.hpp"
 #include "sonar/mapping/fusion_map_builder.hpp"
+#include "sonar/perception/label_checks.hpp"
 #include "sonar/perception/simulated_detector.hpp"
 #include "sonar/perception/simulated_vlm.hpp"
 #include "sonar/prediction/map_encoding.hpp"
@@ -46,6 +47,7 @@ struct DataOptions {
   int runs = 1, steps = 400, every = 8, jobs = 2, houses = 0, skip = 0;
   std::uint64_t seed = 11;
   std::string shard;
+  bool vlm_checked = false;
   prediction::TpmInputConfig input;
 };
 
@@ -77,7 +79,9 @@ std::vector<prediction::TpmSample> collectHouse(const eval::SplitSpec& split, st
   detector.reset(rng.nextU64());
   vlm.reset(rng.nextU64());
   const std::vector<int> prompts = core::allLabelIds();
-  mapping::FusionMapBuilder builder;
+  mapping::FusionMapConfig map_config;
+  map_config.vlm_checked_semantics = o.vlm_checked;
+  mapping::FusionMapBuilder builder(map_config);
   const int goal_label = rng.uniformInt(0, core::kNumGoalCategories - 1);
   builder.reset(goal_label);
   sim::AgentBody body(world, {});
@@ -105,7 +109,12 @@ std::vector<prediction::TpmSample> collectHouse(const eval::SplitSpec& split, st
     obs.gps_m = to_map(pose.position_m);
     obs.compass_rad = body.relativeYaw();
     const auto det = detector.detect(obs, prompts);
-    builder.update(obs, det.detections, vlm.score(obs, goal_label).score);
+    const double goal_score = vlm.score(obs, goal_label).score;
+    builder.update(obs, det.detections, goal_score,
+                   o.vlm_checked ? perception::scoreDetectedLabels(vlm, obs, det.detections,
+                                                                   core::objectLabels().size(),
+                                                                   goal_label, goal_score)
+                                 : std::vector<double>{});
 
     if (step >= 15 && step % o.every == 0) {
       prediction::TpmSample s;
@@ -233,6 +242,9 @@ void addTpmCommands(CLI::App& app, Action& action) {
   make->add_option("--jobs", d->jobs,
                    "Worker threads (default 2; output is identical for any value)");
   make->add_option("--seed", d->seed, "Walk seed (default 11)");
+  make->add_flag("--vlm-checked", d->vlm_checked,
+                 "Weigh each label's cells by the VLM's mean score for it (the agent's "
+                 "map.vlm_checked_semantics)");
   make->add_option("--out", d->out, "Sample file")->required();
   make->callback([d, &action] {
     action = [d] {

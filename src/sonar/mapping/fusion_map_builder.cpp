@@ -39,6 +39,9 @@ void FusionMapBuilder::reset(int target_label) {
   maps_.multi_confidence = FusionMaps::FloatLayer::Zero(n, m);
   maps_.value = FusionMaps::FloatLayer::Zero(n, m);
   maps_.value_confidence = FusionMaps::FloatLayer::Zero(n, m);
+  const int checked = config_.vlm_checked_semantics ? 1 : 0;
+  maps_.multi_vlm = FusionMaps::FloatLayer::Zero(n * checked, m * checked);
+  maps_.multi_vlm_frames = FusionMaps::CountLayer::Zero(n * checked, m * checked);
   stamp_.assign(static_cast<std::size_t>(n) * m, 0);
   best_weight_.assign(stamp_.size(), 0.0f);
   stamp_value_ = 0;
@@ -214,13 +217,18 @@ std::pair<float, float> FusionMapBuilder::maskDepthRange(const core::Observation
 
 void FusionMapBuilder::updateSemantics(const core::Observation& obs,
                                        const FrameProjection& projection,
-                                       const std::vector<core::Detection>& detections) {
+                                       const std::vector<core::Detection>& detections,
+                                       const std::vector<double>& label_vlm) {
   const int stride = std::max(1, config_.depth_stride_px);
   const int cols = maps_.geometry.cols();
+  const bool checked = maps_.multi_vlm.size() > 0;
   for (const auto& det : detections) {
     // Each cell is updated once per detection, whatever number of pixels land in it.
     ++stamp_value_;
     const auto c = static_cast<float>(det.confidence);
+    const double vlm = det.label >= 0 && static_cast<std::size_t>(det.label) < label_vlm.size()
+                           ? label_vlm[static_cast<std::size_t>(det.label)]
+                           : -1.0;
     const bool is_target = det.label == target_label_;
     const auto [near_m, far_m] = maskDepthRange(obs, det);
     for (int r = det.box.y0 + stride / 2; r < det.box.y1; r += stride) {
@@ -236,9 +244,11 @@ void FusionMapBuilder::updateSemantics(const core::Observation& obs,
         mark = stamp_value_;
         // Algorithm 1: the multi-object layers for every detection, the target layers too
         // when the detection is the target.
-        updateMultiCell(maps_.multi_label(cell.row, cell.col),
-                        maps_.multi_confidence(cell.row, cell.col),
+        std::int16_t& label = maps_.multi_label(cell.row, cell.col);
+        const std::int16_t before = label;
+        updateMultiCell(label, maps_.multi_confidence(cell.row, cell.col),
                         static_cast<std::int16_t>(det.label), c);
+        if (checked) updateVlmCheck(cell, before, label == det.label, vlm);
         if (is_target) {
           updateTargetCell(maps_.target_semantic(cell.row, cell.col),
                            maps_.target_confidence(cell.row, cell.col), c);
@@ -247,6 +257,20 @@ void FusionMapBuilder::updateSemantics(const core::Observation& obs,
       }
     }
   }
+}
+
+void FusionMapBuilder::updateVlmCheck(const core::CellIndex& cell, std::int16_t label_before,
+                                      bool detection_holds_cell, double vlm) {
+  float& mean = maps_.multi_vlm(cell.row, cell.col);
+  std::uint16_t& frames = maps_.multi_vlm_frames(cell.row, cell.col);
+  if (maps_.multi_label(cell.row, cell.col) != label_before) {
+    mean = 0.0f;
+    frames = 0;
+  }
+  if (!detection_holds_cell || vlm < 0.0 || frames == std::numeric_limits<std::uint16_t>::max())
+    return;
+  ++frames;
+  mean += (static_cast<float>(std::min(vlm, 1.0)) - mean) / static_cast<float>(frames);
 }
 
 int FusionMapBuilder::updateValue(const core::Pose2& pose, double score) {
@@ -370,7 +394,7 @@ void FusionMapBuilder::updateFrontiers() {
 
 MapUpdateInfo FusionMapBuilder::update(const core::Observation& obs,
                                        const std::vector<core::Detection>& detections,
-                                       double vlm_score) {
+                                       double vlm_score, const std::vector<double>& label_vlm) {
   const core::Pose2 pose = agentPose(obs);
   dirty_lo_ = {maps_.geometry.rows(), maps_.geometry.cols()};
   dirty_hi_ = {-1, -1};
@@ -381,7 +405,7 @@ MapUpdateInfo FusionMapBuilder::update(const core::Observation& obs,
   if (!obs.depth.empty()) {
     const FrameProjection frame = projection(obs, pose);
     updateObstacles(obs, pose, frame);
-    updateSemantics(obs, frame, detections);
+    updateSemantics(obs, frame, detections, label_vlm);
     updateExplored(obs, pose);
     info.value_cells = updateValue(pose, std::clamp(vlm_score, 0.0, 1.0));
     info.sci = computeSci(obs, frame, &info.fov_pixels);

@@ -40,6 +40,10 @@ struct FusionMapConfig {
   /// confidence-weighted average, V <- (c V + w S) / (c + w) and c <- (c^2 + w^2) / (c + w), so
   /// repeated views average the VLM's noise out and the weight says how much a view counts.
   bool value_confidence_weighted = false;
+  /// true: every multi-object cell also keeps the VLM's mean score for its label over the frames
+  /// whose detections put that label there (FusionMaps::multi_vlm), so a reader can weigh a
+  /// detector look-alike by what the VLM says of the same frames. Needs update()'s label scores.
+  bool vlm_checked_semantics = false;
   double sci_confidence = 0.6;  ///< SCI counts CMap_multi > this (paper).
   double sci_dense = 0.6;       ///< SCI > dense: dense; >= sparse: moderate; else sparse.
   double sci_sparse = 0.3;
@@ -63,6 +67,7 @@ struct FusionMaps {
   using ByteLayer = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   using LabelLayer = Eigen::Matrix<std::int16_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   using FloatLayer = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using CountLayer = Eigen::Matrix<std::uint16_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   core::GridGeometry geometry;
   ByteLayer obstacle;            ///< O: 1 occupied.
@@ -74,6 +79,18 @@ struct FusionMaps {
   FloatLayer multi_confidence;   ///< CMap_multi.
   FloatLayer value;              ///< V (raw, Algorithm 2).
   FloatLayer value_confidence;   ///< c of V (FusionMapConfig::value_confidence_weighted only).
+  /// FusionMapConfig::vlm_checked_semantics only (else empty): the mean VLM score for the cell's
+  /// SMap_multi label over the frames that put that label there (0 before the first), and the
+  /// number of those frames. A change of the cell's label starts the mean again.
+  FloatLayer multi_vlm;
+  CountLayer multi_vlm_frames;
+
+  /// CMap_multi times the cell's mean VLM score when the maps keep it (vlm_checked_semantics),
+  /// else CMap_multi.
+  float checkedMultiConfidence(int row, int col) const {
+    return multi_vlm.size() == 0 ? multi_confidence(row, col)
+                                 : multi_confidence(row, col) * multi_vlm(row, col);
+  }
 };
 
 /// Per-step summary of what the update saw.
@@ -152,9 +169,12 @@ class FusionMapBuilder {
   /// Clears every layer and sets the target for the single-target layers.
   void reset(int target_label);
   /// One step: obstacles from depth, explored region, semantic and confidence maps from the
-  /// detections, the value map from `vlm_score`, frontiers, and SCI.
+  /// detections, the value map from `vlm_score`, frontiers, and SCI. `label_vlm[l]`: the VLM's
+  /// score for label l on this frame, or negative when it was not asked (read only with
+  /// vlm_checked_semantics; a detection whose label has no score adds nothing to multi_vlm).
   MapUpdateInfo update(const core::Observation& observation,
-                       const std::vector<core::Detection>& detections, double vlm_score);
+                       const std::vector<core::Detection>& detections, double vlm_score,
+                       const std::vector<double>& label_vlm = {});
 
   const FusionMaps& maps() const { return maps_; }
   const FusionMapConfig& config() const { return config_; }
@@ -176,7 +196,8 @@ class FusionMapBuilder {
                        const FrameProjection& projection);
   void updateExplored(const core::Observation& observation, const core::Pose2& pose);
   void updateSemantics(const core::Observation& observation, const FrameProjection& projection,
-                       const std::vector<core::Detection>& detections);
+                       const std::vector<core::Detection>& detections,
+                       const std::vector<double>& label_vlm = {});
   int updateValue(const core::Pose2& pose, double score);
   double computeSci(const core::Observation& observation, const FrameProjection& projection,
                     int* valid_pixels = nullptr) const;
@@ -189,6 +210,11 @@ class FusionMapBuilder {
 
  private:
   void touch(const core::CellIndex& c);
+  /// vlm_checked_semantics: after a detection's update of `cell` (whose label was
+  /// `label_before`), restarts the VLM mean if the label changed and adds `vlm` (negative: not
+  /// asked) when the cell now holds the detection's label.
+  void updateVlmCheck(const core::CellIndex& cell, std::int16_t label_before,
+                      bool detection_holds_cell, double vlm);
   /// Depth range [m] of a detection's mask pixels that belong to the object (see config).
   std::pair<float, float> maskDepthRange(const core::Observation& observation,
                                          const core::Detection& detection) const;

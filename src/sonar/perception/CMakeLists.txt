@@ -3,6 +3,7 @@ add_library(sonar_perception
   detection_metrics.cpp
   http_backends.cpp
   http_transport.cpp
+  label_checks.cpp
   perception_protocol.cpp
   simulated_detector.cpp
   simulated_vlm.cpp)

@@ -7,6 +7,7 @@
 #include "sonar/core/categories.hpp"
 #include "sonar/core/rng.hpp"
 #include "sonar/mapping/stair_cues.hpp"
+#include "sonar/perception/label_checks.hpp"
 #include "sonar/policy/sonar_agent_detail.hpp"
 #include "sonar/prediction/target_prediction_module.hpp"
 
@@ -147,6 +148,13 @@ nlohmann::json SonarAgent::episodeInfo() const {
   return info;
 }
 
+std::vector<double> SonarAgent::labelVlmScores(const core::Observation& obs,
+                                               const std::vector<core::Detection>& detections) {
+  if (!builder_.config().vlm_checked_semantics || firstDetectionTargeting()) return {};
+  return perception::scoreDetectedLabels(*vlm_, obs, detections, core::objectLabels().size(),
+                                         target_, vlm_score_.value_or(-1.0), &perception_failures_);
+}
+
 core::Action SonarAgent::act(const core::Observation& obs) {
   trace_ = {};
   const core::Pose2 pose = mapping::FusionMapBuilder::agentPose(obs);
@@ -178,13 +186,15 @@ core::Action SonarAgent::act(const core::Observation& obs) {
       vlm_failed = true;
     }
   }
+  const std::vector<double> label_vlm = labelVlmScores(obs, det.detections);
   trace_.perception_ms = msSince(t0);
 
   t0 = Clock::now();
   if (!trace_.on_stairs) {
     // The FBE baseline keeps geometry maps only: no detection reaches the semantic layers.
     trace_.map = builder_.update(
-        obs, firstDetectionTargeting() ? std::vector<core::Detection>{} : det.detections, score);
+        obs, firstDetectionTargeting() ? std::vector<core::Detection>{} : det.detections, score,
+        label_vlm);
     if (floorsOn() && !obs.depth.empty()) {
       floors_[floor_].stairs.add(
           mapping::detectStairCues(obs.depth, builder_.projection(obs, pose), config_.floors.cues));

@@ -307,6 +307,10 @@ class SonarAgent : public Agent {
   /// From `distance_m` the lock's heights lie wholly above or below the frame.
   bool lockOutOfVerticalView(double distance_m) const;
   void rejectLock(const char* why);
+  /// map.vlm_checked_semantics: the VLM's score on this frame for each label some detection
+  /// reports (one question per label; -1 for the others), else empty.
+  std::vector<double> labelVlmScores(const core::Observation& observation,
+                                     const std::vector<core::Detection>& detections);
   /// kFirstDetection: the most confident detection of the target in this frame at or above the
   /// threshold, placed by its mask's depth (pixels near the median depth), outside rejected cells.
   std::optional<TargetLock> firstDetection(const StepContext& ctx) const;

@@ -57,7 +57,8 @@ EncodedMap encodeMaps(const mapping::FusionMaps& maps, const Eigen::Vector2d& ag
           occ += maps.obstacle(fr, fc);
           exp += maps.explored(fr, fc) | maps.obstacle(fr, fc);
           const int l = maps.multi_label(fr, fc);
-          if (l >= 0 && l < n_labels) best[l] = std::max(best[l], maps.multi_confidence(fr, fc));
+          if (l >= 0 && l < n_labels)
+            best[l] = std::max(best[l], maps.checkedMultiConfidence(fr, fc));
         }
       }
       if (total == 0) continue;
@@ -148,10 +149,10 @@ SampleHeader readHeader(std::ifstream& in, const std::string& path) {
   in.seekg(0, std::ios::end);
   const auto end = in.tellg();
   in.seekg(here);
-  if (here < 0 || end < here ||
-      h.count > static_cast<std::uint64_t>(end - here) / record)
-    throw core::InputError(path, "header.count",
-                           std::to_string(h.count) + " samples do not fit in the file (truncated?)");
+  if (here < 0 || end < here || h.count > static_cast<std::uint64_t>(end - here) / record)
+    throw core::InputError(
+        path, "header.count",
+        std::to_string(h.count) + " samples do not fit in the file (truncated?)");
   return h;
 }
 

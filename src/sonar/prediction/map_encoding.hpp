@@ -18,7 +18,8 @@ struct TpmInputConfig {
   int crop_cells = 64;       ///< Crop side in TPM cells.
   double cell_size_m = 0.4;  ///< 64 x 0.4 m = a 25.6 m square: most of any house.
   /// Channels: 0 obstacle share, 1 explored share, 2.. one per object label (the highest
-  /// CMap_multi among the cell's 5 cm cells with that label), last the agent's cell.
+  /// CMap_multi among the cell's 5 cm cells with that label; times the cell's mean VLM score
+  /// when the maps keep one, FusionMaps::checkedMultiConfidence), last the agent's cell.
   static int channels() { return 2 + static_cast<int>(core::objectLabels().size()) + 1; }
   double halfExtentM() const { return 0.5 * crop_cells * cell_size_m; }
 
