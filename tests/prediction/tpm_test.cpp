@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
 
 #include "sonar/core/error.hpp"
 #include "sonar/core/rng.hpp"
@@ -53,6 +55,16 @@ TEST(MapEncoding, SymmetriesMoveMapsAndLabelsTogether) {
       EXPECT_NEAR(t.target_offset_m[toilet].norm(), s.target_offset_m[toilet].norm(), 1e-5);
     }
   }
+}
+
+TEST(MapEncoding, ASampleStartsWithZeroOffsetsWhateverTheMemoryHeld) {
+  // Sample files once carried whatever the stack held for the categories a house lacks; a
+  // non-finite one made the file unreadable. Build a sample over memory full of NaN bytes.
+  alignas(TpmSample) unsigned char memory[sizeof(TpmSample)];
+  std::memset(memory, 0xFF, sizeof(memory));
+  auto* s = new (memory) TpmSample;
+  for (const Eigen::Vector2f& o : s->target_offset_m) EXPECT_EQ(o, Eigen::Vector2f::Zero());
+  s->~TpmSample();
 }
 
 TEST(MapEncoding, SampleFilesRoundTripAndRejectTruncation) {

@@ -49,10 +49,18 @@ EncodedMap encodeMaps(const mapping::FusionMaps& maps, const Eigen::Vector2d& ag
 
 /// One training or evaluation example.
 struct TpmSample {
+  using Offsets = std::array<Eigen::Vector2f, core::kNumGoalCategories>;
+  /// All zero (Eigen's vectors are not zeroed by their default constructor).
+  static Offsets zeroOffsets() {
+    Offsets o;
+    o.fill(Eigen::Vector2f::Zero());
+    return o;
+  }
+
   EncodedMap input;
   /// Per goal category: ground-truth position of its geodesically nearest instance relative
-  /// to the agent, map frame [m]; `present` is 0 where the house has none.
-  std::array<Eigen::Vector2f, core::kNumGoalCategories> target_offset_m;
+  /// to the agent, map frame [m]; `present` is 0 where the house has none (the offset is 0).
+  Offsets target_offset_m = zeroOffsets();
   std::array<std::uint8_t, core::kNumGoalCategories> present{};
   Eigen::Vector2f nearest_frontier_m = Eigen::Vector2f::Zero();   ///< Baseline (b), relative.
   Eigen::Vector2f frontier_centroid_m = Eigen::Vector2f::Zero();  ///< Baseline (c), relative.
