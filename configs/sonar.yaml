@@ -54,6 +54,7 @@ map:
   semantic_depth_min_bin_fraction: 0.01
   value_confidence_weighted: false
   value_max_range_m: 5.0
+  vlm_check_min_score: 0.0
   vlm_checked_semantics: false
 max_approach_steps: 150
 narrow:

@@ -528,6 +528,13 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(w.err,
             "sonar: " + dir + "/window.yaml: sci_window_steps: must be at least 1 (frames)\n");
   EXPECT_FALSE(fs::exists(dir + "/w"));
+  std::ofstream(dir + "/gate.yaml") << "map:\n  vlm_check_min_score: 1.5\n";
+  const CliRun gate = run("eval --dataset " + ds + " --agent sonar --config " + dir +
+                          "/gate.yaml --out " + dir + "/g");
+  EXPECT_EQ(gate.status, 2);
+  EXPECT_EQ(gate.err,
+            "sonar: " + dir + "/gate.yaml: map.vlm_check_min_score: expected a score in [0, 1)\n");
+  EXPECT_FALSE(fs::exists(dir + "/g"));
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
   const CliRun e2 =
       run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +

@@ -260,6 +260,24 @@ TEST(FusionMap, VlmCheckedCellsKeepTheMeanVlmScoreOfTheirLabel) {
     EXPECT_NEAR(m.checkedMultiConfidence(c.row, c.col), m.multi_confidence(c.row, c.col) * 0.4,
                 1e-6);
   }
+  // With a minimum score the cell reads as unlabelled below it and as CMap_multi above it.
+  auto gated = config;
+  gated.vlm_check_min_score = 0.5;
+  FusionMapBuilder g(gated);
+  g.reset(0);
+  scores[5] = 0.4;
+  g.update(obs, {detection(5, 0.8)}, 0.0, scores);
+  scores[3] = 0.6;
+  g.update(obs, {detection(3, 0.9)}, 0.0, scores);
+  for (const auto& c : cells) {
+    EXPECT_FLOAT_EQ(g.maps().checkedMultiConfidence(c.row, c.col), 0.9f);
+  }
+  scores[1] = 0.45;
+  g.update(obs, {detection(1, 0.95)}, 0.0, scores);
+  for (const auto& c : cells) {
+    EXPECT_FLOAT_EQ(g.maps().multi_confidence(c.row, c.col), 0.95f);
+    EXPECT_FLOAT_EQ(g.maps().checkedMultiConfidence(c.row, c.col), 0.0f);
+  }
   // A more confident detection of another label takes the cells: the mean starts again.
   scores[7] = 0.9;
   b.update(obs, {detection(7, 0.95)}, 0.0, scores);

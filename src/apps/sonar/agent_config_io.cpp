@@ -76,6 +76,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"map.value_max_range_m", &c.map.value_max_range_m},
       {"map.value_confidence_weighted", &c.map.value_confidence_weighted},
       {"map.vlm_checked_semantics", &c.map.vlm_checked_semantics},
+      {"map.vlm_check_min_score", &c.map.vlm_check_min_score},
       {"map.sci_confidence", &c.map.sci_confidence},
       {"map.sci_dense", &c.map.sci_dense},
       {"map.sci_sparse", &c.map.sci_sparse},
@@ -101,6 +102,8 @@ void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& con
   applyYamlSettings(path, params(config));
   if (config.sci_window_steps < 1)
     throw core::InputError(path, "sci_window_steps", "must be at least 1 (frames)");
+  if (!(config.map.vlm_check_min_score >= 0.0 && config.map.vlm_check_min_score < 1.0))
+    throw core::InputError(path, "map.vlm_check_min_score", "expected a score in [0, 1)");
 }
 
 nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
@@ -111,7 +114,10 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   // Recorded only off the default, so runs from before it existed resume unchanged.
   if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
-  if (!config.map.vlm_checked_semantics) out.erase("map.vlm_checked_semantics");
+  if (!config.map.vlm_checked_semantics) {
+    out.erase("map.vlm_checked_semantics");
+    out.erase("map.vlm_check_min_score");
+  }
   // Recorded only off the default, so runs from before the fbe baseline resume unchanged.
   if (config.targeting == policy::Targeting::kFirstDetection) {
     out["targeting"] = "first_detection";

@@ -48,6 +48,7 @@ struct DataOptions {
   std::uint64_t seed = 11;
   std::string shard;
   bool vlm_checked = false;
+  double vlm_check_min_score = 0.0;
   prediction::TpmInputConfig input;
 };
 
@@ -81,6 +82,7 @@ std::vector<prediction::TpmSample> collectHouse(const eval::SplitSpec& split, st
   const std::vector<int> prompts = core::allLabelIds();
   mapping::FusionMapConfig map_config;
   map_config.vlm_checked_semantics = o.vlm_checked;
+  map_config.vlm_check_min_score = o.vlm_check_min_score;
   mapping::FusionMapBuilder builder(map_config);
   const int goal_label = rng.uniformInt(0, core::kNumGoalCategories - 1);
   builder.reset(goal_label);
@@ -245,6 +247,9 @@ void addTpmCommands(CLI::App& app, Action& action) {
   make->add_flag("--vlm-checked", d->vlm_checked,
                  "Weigh each label's cells by the VLM's mean score for it (the agent's "
                  "map.vlm_checked_semantics)");
+  make->add_option("--vlm-check-min-score", d->vlm_check_min_score,
+                   "With --vlm-checked: cells whose mean VLM score is below this read as "
+                   "unlabelled (default 0: confidence times the mean; map.vlm_check_min_score)");
   make->add_option("--out", d->out, "Sample file")->required();
   make->callback([d, &action] {
     action = [d] {
@@ -255,6 +260,8 @@ void addTpmCommands(CLI::App& app, Action& action) {
       }
       if (!prediction::TpmInputConfig::validCrop(d->input.crop_cells))
         throw core::InputError("--crop-cells", "", prediction::TpmInputConfig::kCropRule);
+      if (!(d->vlm_check_min_score >= 0.0 && d->vlm_check_min_score < 1.0))
+        throw core::InputError("--vlm-check-min-score", "", "expected a score in [0, 1)");
       if (!(d->input.cell_size_m >= 0.05 && d->input.cell_size_m <= 2.0))
         throw core::InputError("--cell-size", "", "expected 0.05..2 m");
       const int count = static_cast<int>(split.house_seeds.size());

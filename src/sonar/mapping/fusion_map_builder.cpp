@@ -42,6 +42,7 @@ void FusionMapBuilder::reset(int target_label) {
   const int checked = config_.vlm_checked_semantics ? 1 : 0;
   maps_.multi_vlm = FusionMaps::FloatLayer::Zero(n * checked, m * checked);
   maps_.multi_vlm_frames = FusionMaps::CountLayer::Zero(n * checked, m * checked);
+  maps_.vlm_check_min_score = static_cast<float>(config_.vlm_check_min_score);
   stamp_.assign(static_cast<std::size_t>(n) * m, 0);
   best_weight_.assign(stamp_.size(), 0.0f);
   stamp_value_ = 0;

@@ -44,6 +44,10 @@ struct FusionMapConfig {
   /// whose detections put that label there (FusionMaps::multi_vlm), so a reader can weigh a
   /// detector look-alike by what the VLM says of the same frames. Needs update()'s label scores.
   bool vlm_checked_semantics = false;
+  /// With vlm_checked_semantics: > 0, a cell whose mean VLM score is below this reads as
+  /// unlabelled and one at or above it as CMap_multi; 0, every cell reads as CMap_multi times its
+  /// mean score (FusionMaps::checkedMultiConfidence).
+  double vlm_check_min_score = 0.0;
   double sci_confidence = 0.6;  ///< SCI counts CMap_multi > this (paper).
   double sci_dense = 0.6;       ///< SCI > dense: dense; >= sparse: moderate; else sparse.
   double sci_sparse = 0.3;
@@ -84,12 +88,17 @@ struct FusionMaps {
   /// number of those frames. A change of the cell's label starts the mean again.
   FloatLayer multi_vlm;
   CountLayer multi_vlm_frames;
+  float vlm_check_min_score = 0.0f;  ///< FusionMapConfig::vlm_check_min_score.
 
-  /// CMap_multi times the cell's mean VLM score when the maps keep it (vlm_checked_semantics),
-  /// else CMap_multi.
+  /// CMap_multi as the VLM's mean score for the cell's label leaves it, when the maps keep that
+  /// score (vlm_checked_semantics): 0 below vlm_check_min_score (> 0), CMap_multi at or above
+  /// it; CMap_multi times the mean score when vlm_check_min_score is 0. Else CMap_multi.
   float checkedMultiConfidence(int row, int col) const {
-    return multi_vlm.size() == 0 ? multi_confidence(row, col)
-                                 : multi_confidence(row, col) * multi_vlm(row, col);
+    if (multi_vlm.size() == 0) return multi_confidence(row, col);
+    const float mean = multi_vlm(row, col);
+    if (vlm_check_min_score > 0.0f)
+      return mean >= vlm_check_min_score ? multi_confidence(row, col) : 0.0f;
+    return multi_confidence(row, col) * mean;
   }
 };
 
