@@ -46,7 +46,7 @@ struct DataOptions {
   std::string split = "train", out;
   int runs = 1, steps = 400, every = 8, jobs = 2, houses = 0, skip = 0;
   std::uint64_t seed = 11;
-  std::string shard;
+  std::string shard, detector;
   bool vlm_checked = false;
   double vlm_check_min_score = 0.0;
   prediction::TpmInputConfig input;
@@ -73,7 +73,7 @@ std::vector<prediction::TpmSample> collectHouse(const eval::SplitSpec& split, st
   };
   // The split's perception: the hard splits' maps come from the realistic detector.
   const perception::SimulatedDetectorConfig detector_config =
-      perception::detectorPreset(split.detector);
+      perception::detectorPreset(o.detector.empty() ? split.detector : o.detector, "--detector");
   perception::SimulatedDetector detector(detector_config);
   perception::SimulatedVlm vlm(relatednessForProfile(split.profile),
                                perception::vlmFor(detector_config));
@@ -244,6 +244,9 @@ void addTpmCommands(CLI::App& app, Action& action) {
   make->add_option("--jobs", d->jobs,
                    "Worker threads (default 2; output is identical for any value)");
   make->add_option("--seed", d->seed, "Walk seed (default 11)");
+  make->add_option("--detector", d->detector,
+                   "Simulated detector preset: default, clean or realistic (default: the "
+                   "split's, realistic on the hard splits)");
   make->add_flag("--vlm-checked", d->vlm_checked,
                  "Weigh each label's cells by the VLM's mean score for it (the agent's "
                  "map.vlm_checked_semantics)");
@@ -260,6 +263,7 @@ void addTpmCommands(CLI::App& app, Action& action) {
       }
       if (!prediction::TpmInputConfig::validCrop(d->input.crop_cells))
         throw core::InputError("--crop-cells", "", prediction::TpmInputConfig::kCropRule);
+      if (!d->detector.empty()) perception::detectorPreset(d->detector, "--detector");
       if (!(d->vlm_check_min_score >= 0.0 && d->vlm_check_min_score < 1.0))
         throw core::InputError("--vlm-check-min-score", "", "expected a score in [0, 1)");
       if (!(d->input.cell_size_m >= 0.05 && d->input.cell_size_m <= 2.0))
