@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <csignal>
 #include <cstdio>
@@ -454,6 +455,22 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
       }
     }
     EXPECT_GT(lower, 0u);
+    // The same walk with the clean detector: the same geometry, other labels.
+    ASSERT_EQ(run("tpm make-data --split dev_hard --skip 1 --houses 1 --steps 40 --every 6 "
+                  "--cell-size 0.6 --detector clean --out " +
+                  dir + "/clean.bin")
+                  .status,
+              0);
+    const auto clean = sonar::prediction::readSamples(dir + "/clean.bin", input);
+    ASSERT_EQ(clean.size(), plain.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const auto& a = plain[i].input.data;
+      const auto& b = clean[i].input.data;
+      ASSERT_TRUE(std::equal(a.begin(), a.begin() + 2 * plane, b.begin()));
+      differ += !std::equal(a.begin() + 2 * plane, a.end(), b.begin() + 2 * plane);
+    }
+    EXPECT_GT(differ, 0u);
   }
   const CliRun train = run("tpm train --data " + dir + "/hard.bin --val " + dir +
                            "/hard.bin --epochs 1 --out " + dir + "/model");
@@ -485,6 +502,11 @@ TEST(Cli, TpmDataFromAHardSplitWithAnotherCropTrainsAndEvaluates) {
     sharded += std::stoul(part.out.substr(part.out.find("snapshots from ") + 15));
   }
   EXPECT_EQ(sharded, 3u);
+  const CliRun preset =
+      run("tpm make-data --split val --houses 1 --steps 20 --detector cleann --out " + dir +
+          "/none.bin");
+  EXPECT_EQ(preset.status, 2);
+  EXPECT_NE(preset.err.find("--detector"), std::string::npos) << preset.err;
   const CliRun skip = run("tpm make-data --split dev_hard --skip 11 --out " + dir + "/none.bin");
   EXPECT_EQ(skip.status, 2);
   EXPECT_NE(skip.err.find("--skip"), std::string::npos) << skip.err;
