@@ -538,25 +538,19 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   EXPECT_EQ(c.status, 2);
   EXPECT_EQ(lines(c.err), 1) << c.err;
   EXPECT_NE(c.err.find("bad.pt"), std::string::npos) << c.err;
-  std::ofstream(dir + "/bad.yaml") << "dar:\n  epsilonn: 1\n";
-  const CliRun e = run("eval --dataset " + ds + " --agent sonar --config " + dir +
-                       "/bad.yaml --out " + dir + "/o");
-  EXPECT_EQ(e.status, 2);
-  EXPECT_EQ(e.err, "sonar: " + dir + "/bad.yaml: dar.epsilonn: unknown setting\n");
-  std::ofstream(dir + "/window.yaml") << "sci_window_steps: 0\n";
-  const CliRun w = run("eval --dataset " + ds + " --agent sonar --config " + dir +
-                       "/window.yaml --out " + dir + "/w");
-  EXPECT_EQ(w.status, 2);
-  EXPECT_EQ(w.err,
-            "sonar: " + dir + "/window.yaml: sci_window_steps: must be at least 1 (frames)\n");
-  EXPECT_FALSE(fs::exists(dir + "/w"));
-  std::ofstream(dir + "/gate.yaml") << "map:\n  vlm_check_min_score: 1.5\n";
-  const CliRun gate = run("eval --dataset " + ds + " --agent sonar --config " + dir +
-                          "/gate.yaml --out " + dir + "/g");
-  EXPECT_EQ(gate.status, 2);
-  EXPECT_EQ(gate.err,
-            "sonar: " + dir + "/gate.yaml: map.vlm_check_min_score: expected a score in [0, 1)\n");
-  EXPECT_FALSE(fs::exists(dir + "/g"));
+  // A bad setting: exit 2, one line naming the file and the key, and no output folder.
+  auto rejects = [&](const std::string& name, const std::string& yaml, const std::string& error) {
+    std::ofstream(dir + "/" + name + ".yaml") << yaml;
+    const CliRun r = run("eval --dataset " + ds + " --agent sonar --config " + dir + "/" + name +
+                         ".yaml --out " + dir + "/" + name);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.err, "sonar: " + dir + "/" + name + ".yaml: " + error + "\n");
+    EXPECT_FALSE(fs::exists(dir + "/" + name));
+  };
+  rejects("bad", "dar:\n  epsilonn: 1\n", "dar.epsilonn: unknown setting");
+  rejects("window", "sci_window_steps: 0\n", "sci_window_steps: must be at least 1 (frames)");
+  rejects("gate", "map:\n  vlm_check_min_score: 1.5\n",
+          "map.vlm_check_min_score: expected a score in [0, 1)");
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
   const CliRun e2 =
       run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +
