@@ -6,7 +6,7 @@ closest_point_max_distance_m: 1.0
 dar:
   epsilon: 0.5
   geodesic_distance: false
-  travel_cost_per_m: 0.0
+  travel_cost_per_m: 0.2
   value_over_candidates: false
 endgame_min_confidence: 0.0
 false_lock_misses: 3

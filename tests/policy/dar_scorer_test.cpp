@@ -68,9 +68,15 @@ TEST(Dar, TravelCostIsChargedPerMetreOfPath) {
   const TwoFrontiers w;
   const DarWeights weights{0.05, 0.95};  // dense: the value map picks B
   const std::vector<float> path{12.0f, 3.0f};
-  const auto paper =
-      DarScorer().score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, path);
+  DarConfig paper_config;
+  paper_config.travel_cost_per_m = 0.0;  // the paper's DAR
+  const auto paper = DarScorer(paper_config)
+                         .score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, path);
   EXPECT_EQ(paper[DarScorer::best(paper)].cell, w.b);
+  // The default charges 0.2 per metre (chosen on train houses, docs/results.md stop 36).
+  const auto by_default =
+      DarScorer().score(w.g, {w.a, w.b}, w.predicted, w.value, w.lo, w.hi, weights, path);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(by_default[i].dar, paper[i].dar - 0.2 * path[i], 1e-6);
   DarConfig config;
   config.travel_cost_per_m = 0.05;
   const auto charged =

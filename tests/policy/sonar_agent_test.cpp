@@ -206,8 +206,11 @@ std::pair<int, int> intervalChoicesKept(const SonarAgentConfig& config, int step
 }
 
 TEST(SonarAgent, TheReChoiceMarginKeepsTheCurrentGoalAtTheInterval) {
-  const auto [kept_plain, plain] = intervalChoicesKept({}, 200);
-  SonarAgentConfig sticky;
+  // The paper's DAR (no travel cost, which itself favours the goal being approached).
+  SonarAgentConfig paper;
+  paper.dar.travel_cost_per_m = 0.0;
+  const auto [kept_plain, plain] = intervalChoicesKept(paper, 200);
+  SonarAgentConfig sticky = paper;
   sticky.rechoose_margin = 1e6;  // nothing outscores the current goal's cells by this
   const auto [kept_sticky, sticky_choices] = intervalChoicesKept(sticky, 200);
   ASSERT_GE(plain, 2);
@@ -216,6 +219,11 @@ TEST(SonarAgent, TheReChoiceMarginKeepsTheCurrentGoalAtTheInterval) {
   // With the margin the goal moves at an interval only where it is done at the same step
   // (reached or stale) or its cells are no longer candidates; it is kept more often.
   EXPECT_GT(kept_sticky, kept_plain);
+  // The default travel cost keeps the goal being approached more often than the paper's DAR:
+  // a far frontier must outscore it by 0.2 per metre of extra path.
+  const auto [kept_default, default_choices] = intervalChoicesKept({}, 200);
+  ASSERT_GE(default_choices, 2);
+  EXPECT_GT(kept_default, kept_plain);
 }
 
 TEST(SonarAgent, TheDarWeightsFollowTheMeanSciOfTheLastFrames) {

@@ -39,10 +39,10 @@ struct DarConfig {
   /// ε of DAR = w_pred / (D + ε) + w_vlm · V, with D the distance map normalised to [0, 1].
   double epsilon = 0.5;
   /// Not in the paper: DAR − travel_cost_per_m · (path cost to the cell [m]), the cost every
-  /// frontier explorer since Yamauchi weighs a goal's gain against. 0: the paper's DAR, which
+  /// frontier explorer since Yamauchi weighs a goal's gain against. 0 is the paper's DAR, which
   /// may send the agent across a big house for a small gain in score and back at the next
-  /// choice.
-  double travel_cost_per_m = 0.0;
+  /// choice. 0.2 chosen on 1 413 train-house episodes (docs/results.md, stop 36).
+  double travel_cost_per_m = 0.2;
   /// Not in the paper's text, which leaves D's metric open: D is the path distance from the
   /// predicted point over the agent's planning map (unknown cells free, walls not), rather than
   /// the straight line, which ranks a frontier behind a wall as near the prediction.
