@@ -76,6 +76,7 @@ rechoose_keeps_weights: false
 rechoose_margin: 0.0
 reject_radius_m: 0.75
 sci_window_steps: 1
+standoff_view_m: 0.0
 still_frontier_m: 0.3
 stop_distance_m: 0.8
 verify_bearing_deg: 10.0

@@ -143,6 +143,52 @@ TEST(Runner, OracleSucceedsAndRandomDoesNot) {
   }
 }
 
+/// The oracle logging two "locks": one as it sets out, one at its STOP (step as agents count
+/// them: the actions taken before this one).
+class LoggingOracle : public OracleAgent {
+ public:
+  using OracleAgent::OracleAgent;
+  void reset(int goal_category, std::uint64_t seed) override {
+    OracleAgent::reset(goal_category, seed);
+    steps_ = 0;
+    stop_step_ = -1;
+  }
+  core::Action act(const core::Observation& observation) override {
+    const core::Action a = OracleAgent::act(observation);
+    if (a == core::Action::kStop) stop_step_ = steps_;
+    ++steps_;
+    return a;
+  }
+  nlohmann::json episodeInfo() const override {
+    const auto entry = [](int step, const char* outcome) {
+      return nlohmann::json{{"step", step}, {"x_m", 0.0}, {"y_m", 0.0}, {"outcome", outcome}};
+    };
+    nlohmann::json log = {entry(0, "set out")};
+    if (stop_step_ >= 0) log.push_back(entry(stop_step_, "stop: oracle"));
+    return {{"lock_log", log}};
+  }
+
+ private:
+  int steps_ = 0, stop_step_ = -1;
+};
+
+TEST(Runner, LockAnatomyCountsTheLocksLoggedWhereAStopWouldSucceed) {
+  RunnerConfig c = config("logging_oracle", 2);
+  c.agent_name = "oracle";
+  c.max_steps = 500;
+  c.simulator.render = true;
+  const auto run = runEvaluation(
+      tinyDataset(), [](const Privileged& p) { return std::make_unique<LoggingOracle>(p); }, c);
+  const nlohmann::json& a = run.summary["lock_anatomy"];
+  const int episodes = run.summary["episodes"].get<int>();
+  const int successes =
+      static_cast<int>(std::lround(run.summary["success"].get<double>() * episodes));
+  ASSERT_GE(successes, 1);
+  EXPECT_EQ(a["stop: oracle"]["from_view_point"].get<int>(), successes) << a.dump();
+  EXPECT_EQ(a["set out"]["from_view_point"].get<int>(), 0) << a.dump();  // starts are ≥ 1 m off
+  EXPECT_EQ(a["set out"]["at_goal"].get<int>() + a["set out"]["elsewhere"].get<int>(), episodes);
+}
+
 // The two-floor house with a bed upstairs and a sofa downstairs: episodes across floors are
 // made, written and read with their floors, and the oracle walks the stairs to solve them.
 TEST(Runner, CrossFloorEpisodesAreMadeSavedAndSolvedByTheOracle) {
@@ -309,6 +355,17 @@ TEST(LockAnatomy, LogsAreCheckedAgainstTheGoalObjectsOnTheLocksFloor) {
   EXPECT_EQ(a["the VLM does not see it"]["at_goal"], 1);
   EXPECT_EQ(a.size(), 3u);
   EXPECT_TRUE(lockAnatomy(nlohmann::json::object(), house, ep).empty());
+  EXPECT_FALSE(a["stop: target_reached"].contains("from_view_point"));
+
+  // With where the agent stood: the entries logged at a step spent at a view point.
+  nlohmann::json stepped = log;
+  for (int i = 0; i < 4; ++i) stepped[i]["step"] = 10 * i;  // steps 0, 10, 20, 30
+  const nlohmann::json b =
+      lockAnatomy(stepped, house, ep, [](int step) { return step == 0 || step == 30; });
+  EXPECT_EQ(b["stop: target_reached"]["from_view_point"], 1);
+  EXPECT_EQ(b["not seen when approached"]["from_view_point"], 0);
+  EXPECT_EQ(b["the VLM does not see it"]["from_view_point"], 1);
+  EXPECT_EQ(b["not seen when approached"]["elsewhere"], 2);
 
   // Kept in the result line and summed in the summary.
   EpisodeResult r;

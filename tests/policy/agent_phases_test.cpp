@@ -331,6 +331,31 @@ TEST(AgentPhases, AtTheClosestPointAConfirmedLockTheVlmSeesIsStoppedAt) {
   expectPhaseStepsMatch(log);
 }
 
+TEST(AgentPhases, ALockNotVisibleFromTheClosestPointGetsASecondLookFromFarther) {
+  // The detector sees the toilet only from 0.9 m on (depth at its box; as the frame loses a
+  // picture high on a wall up close); the closest reachable point is nearer than that.
+  SonarAgentConfig plain;
+  plain.vlm_keep_min_score = -1.0;  // every miss counts
+  SonarAgentConfig second = plain;
+  second.standoff_view_m = 1.1;
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  auto runWith = [&](const SonarAgentConfig& c) {
+    SonarAgent agent(c, std::make_unique<BlindBandDetector>(0.0f, 0.9f), quietVlm(),
+                     test::committedTpm());
+    return runLogged(agent, test::bathroomWithToilet(), start, "toilet", 300);
+  };
+  const PhaseLog without = runWith(plain);
+  EXPECT_GE(without.info["lock_rejections"].value("not visible from the closest point", 0), 1)
+      << without.info.dump();
+  const PhaseLog with = runWith(second);
+  EXPECT_EQ(with.info["lock_rejections"].value("not visible from the closest point", 0), 0)
+      << with.info.dump();
+  EXPECT_TRUE(with.outcome.stopped) << with.info.dump();
+  EXPECT_LE(with.outcome.view_point_distance_m, 0.1) << with.info.dump();
+  expectPhaseStepsMatch(with);
+}
+
 SonarAgentConfig fbeConfig() {
   SonarAgentConfig config;
   config.exploration = Exploration::kNearestFrontier;

@@ -41,6 +41,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"verify_min_distance_m", &c.verify_min_distance_m},
       {"reject_radius_m", &c.reject_radius_m},
       {"vertical_view_check", &c.vertical_view_check},
+      {"standoff_view_m", &c.standoff_view_m},
       {"vlm_keep_min_score", &c.vlm_keep_min_score},
       {"vlm_stop_at_closest_point", &c.vlm_stop_at_closest_point},
       {"vlm_verify_min_score", &c.vlm_verify_min_score},
@@ -104,6 +105,8 @@ void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& con
     throw core::InputError(path, "sci_window_steps", "must be at least 1 (frames)");
   if (!(config.map.vlm_check_min_score >= 0.0 && config.map.vlm_check_min_score < 1.0))
     throw core::InputError(path, "map.vlm_check_min_score", "expected a score in [0, 1)");
+  if (!(config.standoff_view_m >= 0.0))
+    throw core::InputError(path, "standoff_view_m", "must be 0 (off) or a distance in metres");
 }
 
 nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
@@ -114,6 +117,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   // Recorded only off the default, so runs from before it existed resume unchanged.
   if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
+  if (config.standoff_view_m == 0.0) out.erase("standoff_view_m");
   if (!config.map.vlm_checked_semantics) {
     out.erase("map.vlm_checked_semantics");
     out.erase("map.vlm_check_min_score");

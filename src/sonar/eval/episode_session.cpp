@@ -20,7 +20,7 @@ int floorAt(const sim::Scene& scene, double height_m) {
 }
 
 nlohmann::json lockAnatomy(const nlohmann::json& lock_log, const sim::Scene& scene,
-                           const Episode& episode) {
+                           const Episode& episode, const std::function<bool(int)>& at_view_point) {
   nlohmann::json out = nlohmann::json::object();
   if (!lock_log.is_array()) return out;
   const double c = std::cos(episode.start_yaw_rad), s = std::sin(episode.start_yaw_rad);
@@ -49,6 +49,11 @@ nlohmann::json lockAnatomy(const nlohmann::json& lock_log, const sim::Scene& sce
     if (where.is_null()) where = {{"at_goal", 0}, {"elsewhere", 0}};
     where[at_goal ? "at_goal" : "elsewhere"] =
         where[at_goal ? "at_goal" : "elsewhere"].get<int>() + 1;
+    if (at_view_point && entry.contains("step") && entry["step"].is_number_integer()) {
+      if (!where.contains("from_view_point")) where["from_view_point"] = 0;
+      if (at_view_point(entry["step"].get<int>()))
+        where["from_view_point"] = where["from_view_point"].get<int>() + 1;
+    }
   }
   return out;
 }
@@ -96,6 +101,7 @@ EpisodeSession::EpisodeSession(const Episode& episode, SceneCache& cache, sim::S
   start_layer_ = simulator_.layer();
   seen_ = showsGoal(*observation_);
   trail_.push_back(start_.position_m);
+  trail_layers_.push_back(start_layer_);
 }
 
 std::uint64_t EpisodeSession::agentSeed() const {
@@ -124,6 +130,7 @@ void EpisodeSession::step(core::Action action) {
   observation_ = &simulator_.step(action);
   ++steps_;
   trail_.push_back(simulator_.pose().position_m);
+  trail_layers_.push_back(simulator_.layer());
   seen_ = seen_ || showsGoal(*observation_);
   stopped_ = action == core::Action::kStop;
 }
@@ -157,8 +164,15 @@ EpisodeResult EpisodeSession::result(const nlohmann::json& agent_info) const {
   }
   r.failure_reason = failureReason(r.scores.success, stopped_, stuck, seen_);
   r.agent_info = agent_info;
-  if (agent_info.contains("lock_log"))
-    r.lock_anatomy = lockAnatomy(agent_info["lock_log"], *assets_.scene, episode_);
+  if (agent_info.contains("lock_log")) {
+    // The agent decided at step k standing at trail_[k].
+    const auto at_view_point = [this](int step) {
+      if (step < 0 || step >= static_cast<int>(trail_.size())) return false;
+      const auto d = field_.at(trail_[step], trail_layers_[step]);
+      return d && *d <= kSuccessDistanceM;
+    };
+    r.lock_anatomy = lockAnatomy(agent_info["lock_log"], *assets_.scene, episode_, at_view_point);
+  }
   if (episode_.floors) {
     r.same_floor = episode_.floors->sameFloor();
     r.goal_on_start_floor = episode_.floors->goal_on_start_floor;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -42,9 +43,12 @@ constexpr double kLockAtGoalM = 1.0;
 /// "floor_height_m" over the start's floor, and "outcome") is at the goal when within
 /// kLockAtGoalM of an object of the episode's category on that floor. Counts by outcome:
 /// {"<outcome>": {"at_goal": n, "elsewhere": n}}. Entries without those fields are skipped.
+/// With `at_view_point` (step -> the agent stood where a STOP succeeds), an entry whose "step"
+/// it holds for is also counted as "from_view_point": a rejection there gave up a success.
 /// Evaluation only: it reads the house's objects, which no agent sees.
 nlohmann::json lockAnatomy(const nlohmann::json& lock_log, const sim::Scene& scene,
-                           const Episode& episode);
+                           const Episode& episode,
+                           const std::function<bool(int)>& at_view_point = {});
 
 /// The scenes of a dataset, each loaded once (thread-safe). Throws core::InputError for a
 /// scene that cannot be read.
@@ -111,6 +115,7 @@ class EpisodeSession {
   int start_layer_ = 0;
   const core::Observation* observation_ = nullptr;
   std::vector<Eigen::Vector2d> trail_;
+  std::vector<int> trail_layers_;  ///< The walking layer of each trail position.
   bool seen_ = false, stopped_ = false;
   int steps_ = 0;
 };

@@ -14,7 +14,30 @@ namespace sonar::policy {
 using detail::Clock;
 using detail::msSince;
 
+std::optional<Eigen::Vector2d> SonarAgent::standoffGoal(const std::vector<float>& reach) const {
+  // The reachable point of the explored area standoff_view_m (+- 0.1 m) from the lock centre
+  // that is cheapest to walk to.
+  const auto& g = nav_.grid.geometry;
+  const core::CellIndex c = nav_.cell(lock_.target->centre_m);
+  const double lo = config_.standoff_view_m - 0.1, hi = config_.standoff_view_m + 0.1;
+  const int radius = static_cast<int>(std::ceil(hi / g.resolution()));
+  float best = std::numeric_limits<float>::infinity();
+  std::optional<Eigen::Vector2d> goal;
+  for (int r = c.row - radius; r <= c.row + radius; ++r) {
+    for (int col = c.col - radius; col <= c.col + radius; ++col) {
+      const core::CellIndex n{r, col};
+      if (!g.contains(n) || !nav_.explored(r, col) || nav_.grid.blocked(n)) continue;
+      const double d = (g.position(n) - lock_.target->centre_m).norm();
+      if (d < lo || d > hi || !(reach[g.linear(n)] < best)) continue;
+      best = reach[g.linear(n)];
+      goal = g.position(n);
+    }
+  }
+  return goal;
+}
+
 std::optional<Eigen::Vector2d> SonarAgent::lockGoal(const std::vector<float>& reach) const {
+  if (lock_.standoff) return standoffGoal(reach);
   // Paper §3.4.6: the nearest navigable point of the explored area to the lock centre; with
   // the vertical view check, the nearest from which the lock's heights are in the frame, if one
   // lies within the closest point's range (else the nearest, as without).

@@ -46,6 +46,7 @@ void SonarAgent::rejectLock(const char* why) {
   lock_.vlm_frames = 0;
   lock_.band_lo_m = std::numeric_limits<double>::infinity();
   lock_.band_hi_m = -std::numeric_limits<double>::infinity();
+  lock_.standoff = false;
   explore_.goal.reset();
 }
 
@@ -92,6 +93,7 @@ void SonarAgent::adoptLock(TargetLock found) {
     lock_.vlm_frames = 0;
     lock_.band_lo_m = std::numeric_limits<double>::infinity();
     lock_.band_hi_m = -std::numeric_limits<double>::infinity();
+    lock_.standoff = false;
   }
   lock_.target = std::move(found);
 }
@@ -228,7 +230,15 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
                 lock_.seen_now ? "closest_reachable_point" : "closest_point_vlm_sees_it");
   }
   if (facing && !vlmKeepsLock() && ++lock_.misses >= config_.false_lock_misses) {
-    // Facing it from here and not seeing it: no view point here, or no object.
+    // Facing it from here and not seeing it: no view point here, or no object. Up close a
+    // high or low object leaves the frame: one more look from farther, if the map has a place.
+    if (!lock_.standoff && config_.standoff_view_m > 0.0 && standoffGoal(ctx.reach)) {
+      lock_.standoff = true;
+      lock_.misses = 0;
+      lock_.best_cost = std::numeric_limits<float>::infinity();
+      lock_.best_step = step_;
+      return in(Phase::kVerify, face);
+    }
     rejectLock("not visible from the closest point");
     return std::nullopt;
   }

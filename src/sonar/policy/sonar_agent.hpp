@@ -156,6 +156,10 @@ struct SonarAgentConfig {
   /// (not nearer than that), and on the way a frame without the target, from where the band
   /// lies wholly above or below the frame, is no miss.
   bool vertical_view_check = false;
+  /// A lock not visible from the closest reachable point gets a second look, from a reachable
+  /// point this far (+- 0.1 m) from its centre, before it is rejected: up close the frame shows
+  /// none of a picture high on a wall or of a low stool, from a metre it can. 0: no second look.
+  double standoff_view_m = 0.0;
 };
 
 /// The phases of an episode (docs/agent.md, "Phases"). Each step one of them chooses the action,
@@ -273,6 +277,7 @@ class SonarAgent : public Agent {
     /// The heights [m] at which it showed (its boxes at the lock's distance); lo > hi: never.
     double band_lo_m = std::numeric_limits<double>::infinity();
     double band_hi_m = -std::numeric_limits<double>::infinity();
+    bool standoff = false;  ///< Not seen from the closest point: looked at from standoff_view_m.
   };
   /// Exploration's goal and the goals given up (explore).
   struct ExploreState {
@@ -322,7 +327,12 @@ class SonarAgent : public Agent {
   // Approach (phase_approach.cpp).
   /// The action toward a locked target, or nullopt when the lock was rejected on the way.
   std::optional<core::Action> approachLock(const StepContext& ctx);
+  /// Where the approach heads: the closest reachable point to the lock, or its standoff point
+  /// once the closest point has not shown it.
   std::optional<Eigen::Vector2d> lockGoal(const std::vector<float>& reach) const;
+  /// The reachable explored point standoff_view_m (+- 0.1 m) from the lock's centre that is
+  /// cheapest to walk to; nullopt when the map has none.
+  std::optional<Eigen::Vector2d> standoffGoal(const std::vector<float>& reach) const;
 
   // Exploration (phase_explore.cpp).
   /// The action toward a frontier goal, or nullopt when no frontier can be reached.
