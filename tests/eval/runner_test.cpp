@@ -126,11 +126,17 @@ TEST(Runner, ResumeRefusesAFolderFromAnotherRun) {
   EXPECT_TRUE(fs::exists(run_json));
 }
 
-TEST(Runner, OracleSucceedsAndRandomDoesNot) {
-  RunnerConfig c = config("oracle", 2);
+/// The oracle's run: the whole step limit, and the frames it reads rendered.
+RunnerConfig oracleConfig(const std::string& name) {
+  RunnerConfig c = config(name, 2);
   c.agent_name = "oracle";
   c.max_steps = 500;
   c.simulator.render = true;
+  return c;
+}
+
+TEST(Runner, OracleSucceedsAndRandomDoesNot) {
+  const RunnerConfig c = oracleConfig("oracle");
   const auto oracle = runEvaluation(
       tinyDataset(), [](const Privileged& p) { return std::make_unique<OracleAgent>(p); }, c);
   EXPECT_GE(oracle.summary["success"].get<double>(), 0.9);
@@ -173,10 +179,7 @@ class LoggingOracle : public OracleAgent {
 };
 
 TEST(Runner, LockAnatomyCountsTheLocksLoggedWhereAStopWouldSucceed) {
-  RunnerConfig c = config("logging_oracle", 2);
-  c.agent_name = "oracle";
-  c.max_steps = 500;
-  c.simulator.render = true;
+  const RunnerConfig c = oracleConfig("logging_oracle");
   const auto run = runEvaluation(
       tinyDataset(), [](const Privileged& p) { return std::make_unique<LoggingOracle>(p); }, c);
   const nlohmann::json& a = run.summary["lock_anatomy"];
