@@ -551,6 +551,8 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
   rejects("window", "sci_window_steps: 0\n", "sci_window_steps: must be at least 1 (frames)");
   rejects("gate", "map:\n  vlm_check_min_score: 1.5\n",
           "map.vlm_check_min_score: expected a score in [0, 1)");
+  rejects("standoff", "standoff_view_m: -1\n",
+          "standoff_view_m: must be 0 (off) or a distance in metres");
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
   const CliRun e2 =
       run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +
