@@ -49,11 +49,9 @@ nlohmann::json lockAnatomy(const nlohmann::json& lock_log, const sim::Scene& sce
     if (where.is_null()) where = {{"at_goal", 0}, {"elsewhere", 0}};
     where[at_goal ? "at_goal" : "elsewhere"] =
         where[at_goal ? "at_goal" : "elsewhere"].get<int>() + 1;
-    if (at_view_point && entry.contains("step") && entry["step"].is_number_integer()) {
-      if (!where.contains("from_view_point")) where["from_view_point"] = 0;
-      if (at_view_point(entry["step"].get<int>()))
-        where["from_view_point"] = where["from_view_point"].get<int>() + 1;
-    }
+    if (at_view_point && entry.contains("step") && entry["step"].is_number_integer())
+      where["from_view_point"] =
+          where.value("from_view_point", 0) + (at_view_point(entry["step"].get<int>()) ? 1 : 0);
   }
   return out;
 }
