@@ -169,9 +169,13 @@ class LoggingOracle : public OracleAgent {
     const auto entry = [](int step, const char* outcome) {
       return nlohmann::json{{"step", step}, {"x_m", 0.0}, {"y_m", 0.0}, {"outcome", outcome}};
     };
-    nlohmann::json log = {entry(0, "set out")};
+    // Built by push_back: a braced list of one object is that object, not an array of it.
+    nlohmann::json log = nlohmann::json::array();
+    log.push_back(entry(0, "set out"));
     if (stop_step_ >= 0) log.push_back(entry(stop_step_, "stop: oracle"));
-    return {{"lock_log", log}};
+    nlohmann::json info = nlohmann::json::object();
+    info["lock_log"] = std::move(log);
+    return info;
   }
 
  private:
