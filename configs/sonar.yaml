@@ -85,6 +85,7 @@ verify_distance_m: 2.0
 verify_min_distance_m: 1.0
 vertical_view_check: false
 vlm_keep_min_score: 0.5
+vlm_reject_radius_m: 0.0
 vlm_stop_at_closest_point: false
 vlm_verify_distance_m: 5.0
 vlm_verify_frames: 2

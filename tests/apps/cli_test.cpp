@@ -553,6 +553,8 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
           "map.vlm_check_min_score: expected a score in [0, 1)");
   rejects("standoff", "standoff_view_m: -1\n",
           "standoff_view_m: must be 0 (off) or a distance in metres");
+  rejects("vlm_reject", "vlm_reject_radius_m: -0.5\n",
+          "vlm_reject_radius_m: must be 0 (reject_radius_m) or a distance in metres");
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
   const CliRun e2 =
       run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +

@@ -256,6 +256,40 @@ TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   EXPECT_EQ(log.info["lock_rejections"].value("the VLM does not see it", 0), 0);
 }
 
+TEST(AgentPhases, AVlmRejectionCoversTheLookAlikeOverItsOwnRadius) {
+  // A 2.4 m cabinet along the far wall, seen as a toilet in every frame: the VLM rejects the
+  // part the agent locked, and with the usual 0.75 m the rest of it locks again; with
+  // vlm_reject_radius_m covering the cabinet, one rejection is the end of it (until the end
+  // game gives every rejected lock its second chance).
+  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
+  room.rooms[0].type = sim::RoomType::kBathroom;
+  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 2.4, 0.9}));
+  core::Pose2 start;
+  start.position_m = {1.0, 2.5};
+  auto vlmRejectionsBeforeTheEndGame = [&](const SonarAgentConfig& config) {
+    SonarAgent agent(config, std::make_unique<HallucinatingDetector>(1000000), quietVlm(),
+                     test::committedTpm());
+    const PhaseLog log = runLogged(agent, room, start, "toilet", 300);
+    EXPECT_NE(log.info["stop_reason"], "target_reached") << log.info.dump();
+    expectPhaseStepsMatch(log);
+    const auto end_game = std::find(log.phases.begin(), log.phases.end(), Phase::kEndGame);
+    EXPECT_NE(end_game, log.phases.end());
+    const int end_step = static_cast<int>(end_game - log.phases.begin());
+    int n = 0;
+    for (const auto& entry : log.info["lock_log"]) {
+      if (entry["step"].get<int>() < end_step && entry["outcome"] == "the VLM does not see it") ++n;
+    }
+    return n;
+  };
+  const SonarAgentConfig usual;
+  ASSERT_EQ(usual.vlm_reject_radius_m, 0.0);  // reject_radius_m, as every other rejection
+  SonarAgentConfig wide = usual;
+  wide.vlm_reject_radius_m = 2.5;
+  const int again = vlmRejectionsBeforeTheEndGame(usual);
+  EXPECT_GE(again, 3);
+  EXPECT_EQ(vlmRejectionsBeforeTheEndGame(wide), 1) << "against " << again;
+}
+
 /// Simulated for this test: the clean detector, blind to the toilet from `near_m` to `far_m`
 /// (judged by the depth at its box's centre), as a real detector loses an object it saw from
 /// farther.

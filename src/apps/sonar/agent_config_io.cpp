@@ -40,6 +40,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"false_lock_misses", &c.false_lock_misses},
       {"verify_min_distance_m", &c.verify_min_distance_m},
       {"reject_radius_m", &c.reject_radius_m},
+      {"vlm_reject_radius_m", &c.vlm_reject_radius_m},
       {"vertical_view_check", &c.vertical_view_check},
       {"standoff_view_m", &c.standoff_view_m},
       {"vlm_keep_min_score", &c.vlm_keep_min_score},
@@ -107,6 +108,9 @@ void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& con
     throw core::InputError(path, "map.vlm_check_min_score", "expected a score in [0, 1)");
   if (!(config.standoff_view_m >= 0.0))
     throw core::InputError(path, "standoff_view_m", "must be 0 (off) or a distance in metres");
+  if (!(config.vlm_reject_radius_m >= 0.0))
+    throw core::InputError(path, "vlm_reject_radius_m",
+                           "must be 0 (reject_radius_m) or a distance in metres");
 }
 
 nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
@@ -118,6 +122,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
   if (config.standoff_view_m == 0.0) out.erase("standoff_view_m");
+  if (config.vlm_reject_radius_m == 0.0) out.erase("vlm_reject_radius_m");
   if (!config.map.vlm_checked_semantics) {
     out.erase("map.vlm_checked_semantics");
     out.erase("map.vlm_check_min_score");

@@ -14,25 +14,42 @@ namespace sonar::policy {
 using detail::Clock;
 using detail::msSince;
 
-std::optional<Eigen::Vector2d> SonarAgent::standoffGoal(const std::vector<float>& reach) const {
-  // The reachable point of the explored area standoff_view_m (+- 0.1 m) from the lock centre
-  // that is cheapest to walk to.
-  const auto& g = nav_.grid.geometry;
-  const core::CellIndex c = nav_.cell(lock_.target->centre_m);
-  const double lo = config_.standoff_view_m - 0.1, hi = config_.standoff_view_m + 0.1;
-  const int radius = static_cast<int>(std::ceil(hi / g.resolution()));
-  float best = std::numeric_limits<float>::infinity();
-  std::optional<Eigen::Vector2d> goal;
+namespace {
+
+/// Calls visit(position, distance to `centre_m`, path cost) for every explored, unblocked cell of
+/// the planning map within `radius_m` of `centre_m` (a square around it) that the agent can reach.
+template <typename Visit>
+void forReachableCellsNear(const NavigationMap& nav, const std::vector<float>& reach,
+                           const Eigen::Vector2d& centre_m, double radius_m, Visit&& visit) {
+  const auto& g = nav.grid.geometry;
+  const core::CellIndex c = nav.cell(centre_m);
+  const int radius = static_cast<int>(std::ceil(radius_m / g.resolution()));
   for (int r = c.row - radius; r <= c.row + radius; ++r) {
     for (int col = c.col - radius; col <= c.col + radius; ++col) {
       const core::CellIndex n{r, col};
-      if (!g.contains(n) || !nav_.explored(r, col) || nav_.grid.blocked(n)) continue;
-      const double d = (g.position(n) - lock_.target->centre_m).norm();
-      if (d < lo || d > hi || !(reach[g.linear(n)] < best)) continue;
-      best = reach[g.linear(n)];
-      goal = g.position(n);
+      if (!g.contains(n) || !nav.explored(r, col) || nav.grid.blocked(n)) continue;
+      const float cost = reach[g.linear(n)];
+      if (!(cost < std::numeric_limits<float>::infinity())) continue;
+      const Eigen::Vector2d p = g.position(n);
+      visit(p, (p - centre_m).norm(), cost);
     }
   }
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector2d> SonarAgent::standoffGoal(const std::vector<float>& reach) const {
+  // The reachable point of the explored area standoff_view_m (+- 0.1 m) from the lock centre
+  // that is cheapest to walk to.
+  const double lo = config_.standoff_view_m - 0.1, hi = config_.standoff_view_m + 0.1;
+  float best = std::numeric_limits<float>::infinity();
+  std::optional<Eigen::Vector2d> goal;
+  forReachableCellsNear(nav_, reach, lock_.target->centre_m, hi,
+                        [&](const Eigen::Vector2d& p, double d, float cost) {
+                          if (d < lo || d > hi || !(cost < best)) return;
+                          best = cost;
+                          goal = p;
+                        });
   return goal;
 }
 
@@ -41,29 +58,21 @@ std::optional<Eigen::Vector2d> SonarAgent::lockGoal(const std::vector<float>& re
   // Paper §3.4.6: the nearest navigable point of the explored area to the lock centre; with
   // the vertical view check, the nearest from which the lock's heights are in the frame, if one
   // lies within the closest point's range (else the nearest, as without).
-  const auto& g = nav_.grid.geometry;
-  const core::CellIndex c = nav_.cell(lock_.target->centre_m);
-  const int radius = static_cast<int>(std::ceil(3.0 / g.resolution()));
   const double view_m = lockViewDistance();
   double best = std::numeric_limits<double>::infinity();
   double best_in_view = std::numeric_limits<double>::infinity();
   std::optional<Eigen::Vector2d> goal, goal_in_view;
-  for (int r = c.row - radius; r <= c.row + radius; ++r) {
-    for (int col = c.col - radius; col <= c.col + radius; ++col) {
-      const core::CellIndex n{r, col};
-      if (!g.contains(n) || !nav_.explored(r, col) || nav_.grid.blocked(n)) continue;
-      if (!(reach[g.linear(n)] < std::numeric_limits<float>::infinity())) continue;
-      const double d = (g.position(n) - lock_.target->centre_m).norm();
-      if (d < best) {
-        best = d;
-        goal = g.position(n);
-      }
-      if (d >= view_m && d < best_in_view) {
-        best_in_view = d;
-        goal_in_view = g.position(n);
-      }
-    }
-  }
+  forReachableCellsNear(nav_, reach, lock_.target->centre_m, 3.0,
+                        [&](const Eigen::Vector2d& p, double d, float) {
+                          if (d < best) {
+                            best = d;
+                            goal = p;
+                          }
+                          if (d >= view_m && d < best_in_view) {
+                            best_in_view = d;
+                            goal_in_view = p;
+                          }
+                        });
   if (view_m > 0.0 && goal_in_view && best_in_view <= config_.closest_point_max_distance_m)
     return goal_in_view;
   return goal;
@@ -82,7 +91,7 @@ std::optional<core::Action> SonarAgent::approachLock(const StepContext& ctx) {
       config_.stop_distance_m, std::min(lockViewDistance(), config_.closest_point_max_distance_m));
   if (distance <= stop_m && (lock_.seen_now || firstDetectionTargeting())) {
     if (!vlmDoubtsLock(1)) return stop(Phase::kApproach, "target_reached");
-    rejectLock("the VLM does not see it");
+    rejectLockByVlm();
     return std::nullopt;
   }
   const auto goal = lockGoal(ctx.reach);

@@ -24,16 +24,17 @@ void SonarAgent::logLock(const std::string& outcome) {
                        {"outcome", outcome}});
 }
 
-void SonarAgent::rejectLock(const char* why) {
+void SonarAgent::rejectLock(const char* why, double radius_m) {
   ++reject_reasons_[why];
   logLock(why);
+  if (radius_m < 0.0) radius_m = config_.reject_radius_m;
   const core::GridGeometry& g = builder_.maps().geometry;
-  const int radius = static_cast<int>(std::ceil(config_.reject_radius_m / g.resolution()));
+  const int radius = static_cast<int>(std::ceil(radius_m / g.resolution()));
   const core::CellIndex c = g.index(lock_.target->centre_m);
   for (int r = c.row - radius; r <= c.row + radius; ++r) {
     for (int col = c.col - radius; col <= c.col + radius; ++col) {
       if (!g.contains({r, col})) continue;
-      if ((g.position({r, col}) - lock_.target->centre_m).norm() <= config_.reject_radius_m)
+      if ((g.position({r, col}) - lock_.target->centre_m).norm() <= radius_m)
         rejected_[g.linear({r, col})] = 1;
     }
   }
@@ -48,6 +49,11 @@ void SonarAgent::rejectLock(const char* why) {
   lock_.band_hi_m = -std::numeric_limits<double>::infinity();
   lock_.standoff = false;
   explore_.goal.reset();
+}
+
+void SonarAgent::rejectLockByVlm() {
+  rejectLock("the VLM does not see it",
+             config_.vlm_reject_radius_m > 0.0 ? config_.vlm_reject_radius_m : -1.0);
 }
 
 bool SonarAgent::vlmDoubtsLock(int frames) const {
@@ -177,7 +183,7 @@ void SonarAgent::trackLock(const StepContext& ctx) {
     lock_.vlm_sum += *vlm_score_;
     ++lock_.vlm_frames;
     if (vlmDoubtsLock(config_.vlm_verify_frames)) {
-      rejectLock("the VLM does not see it");
+      rejectLockByVlm();
       return;
     }
   }
@@ -223,7 +229,7 @@ std::optional<core::Action> SonarAgent::verifyFromClosestPoint(const StepContext
       config_.vlm_stop_at_closest_point && lock_.confirmed && facing && vlmKeepsLock();
   if (lock_.seen_now || vlm_sees) {
     if (vlmDoubtsLock(1)) {
-      rejectLock("the VLM does not see it");
+      rejectLockByVlm();
       return std::nullopt;
     }
     return stop(Phase::kVerify,

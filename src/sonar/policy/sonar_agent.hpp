@@ -130,6 +130,9 @@ struct SonarAgentConfig {
   double verify_min_distance_m = 1.0;  ///< (frames nearer than this, where a low object can
                                        ///< be under the view, do not count).
   double reject_radius_m = 0.75;       ///< Cells this close to a rejected lock never lock again.
+  /// The same for a lock the VLM rejects (it looked at the object and said no: the rest of a
+  /// long look-alike, a sofa seen as a bed, is no better); 0: reject_radius_m.
+  double vlm_reject_radius_m = 0.0;
   /// The VLM's word on a lock (value-map agents only: the VM component calls the VLM every
   /// frame). Over the frames in which the detector shows the target at the lock (a detection
   /// at verify_confidence whose box spans its bearing) from within vlm_verify_distance_m, the
@@ -311,7 +314,11 @@ class SonarAgent : public Agent {
   double lockViewDistance() const;
   /// From `distance_m` the lock's heights lie wholly above or below the frame.
   bool lockOutOfVerticalView(double distance_m) const;
-  void rejectLock(const char* why);
+  /// Gives the lock up: logged with `why`, and cells within `radius_m` of it (reject_radius_m
+  /// when negative) never lock again.
+  void rejectLock(const char* why, double radius_m = -1.0);
+  /// The VLM's rejection: "the VLM does not see it", over vlm_reject_radius_m.
+  void rejectLockByVlm();
   /// map.vlm_checked_semantics: the VLM's score on this frame for each label some detection
   /// reports (one question per label; -1 for the others), else empty.
   std::vector<double> labelVlmScores(const core::Observation& observation,
