@@ -27,7 +27,6 @@ void SonarAgent::logLock(const std::string& outcome) {
 void SonarAgent::rejectLock(const char* why, double radius_m) {
   ++reject_reasons_[why];
   logLock(why);
-  if (radius_m < 0.0) radius_m = config_.reject_radius_m;
   const core::GridGeometry& g = builder_.maps().geometry;
   const int radius = static_cast<int>(std::ceil(radius_m / g.resolution()));
   const core::CellIndex c = g.index(lock_.target->centre_m);
@@ -52,8 +51,9 @@ void SonarAgent::rejectLock(const char* why, double radius_m) {
 }
 
 void SonarAgent::rejectLockByVlm() {
-  rejectLock("the VLM does not see it",
-             config_.vlm_reject_radius_m > 0.0 ? config_.vlm_reject_radius_m : -1.0);
+  rejectLock("the VLM does not see it", config_.vlm_reject_radius_m > 0.0
+                                            ? config_.vlm_reject_radius_m
+                                            : config_.reject_radius_m);
 }
 
 bool SonarAgent::vlmDoubtsLock(int frames) const {

@@ -314,9 +314,9 @@ class SonarAgent : public Agent {
   double lockViewDistance() const;
   /// From `distance_m` the lock's heights lie wholly above or below the frame.
   bool lockOutOfVerticalView(double distance_m) const;
-  /// Gives the lock up: logged with `why`, and cells within `radius_m` of it (reject_radius_m
-  /// when negative) never lock again.
-  void rejectLock(const char* why, double radius_m = -1.0);
+  /// Gives the lock up: logged with `why`, and cells within `radius_m` of it never lock again.
+  void rejectLock(const char* why, double radius_m);
+  void rejectLock(const char* why) { rejectLock(why, config_.reject_radius_m); }
   /// The VLM's rejection: "the VLM does not see it", over vlm_reject_radius_m.
   void rejectLockByVlm();
   /// map.vlm_checked_semantics: the VLM's score on this frame for each label some detection
