@@ -177,11 +177,13 @@ class HallucinatingDetector : public perception::Detector {
   int frames_ = 0, frame_ = 0;
 };
 
-/// A bathroom with no toilet, a cabinet at its far wall (the test detectors see it as one).
-sim::Scene bathroomWithACabinet() {
+/// A bathroom with no toilet, a cabinet `length_m` long along its far wall (the test detectors
+/// see it as one).
+sim::Scene bathroomWithACabinet(double length_m = 0.9) {
   sim::Scene room = sim::test::boxRoom(8.0, 5.0);
   room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 0.9, 0.9}));
+  room.objects.push_back(
+      sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, length_m, 0.9}));
   return room;
 }
 
@@ -261,9 +263,7 @@ TEST(AgentPhases, AVlmRejectionCoversTheLookAlikeOverItsOwnRadius) {
   // part the agent locked, and with the usual 0.75 m the rest of it locks again; with
   // vlm_reject_radius_m covering the cabinet, one rejection is the end of it (until the end
   // game gives every rejected lock its second chance).
-  sim::Scene room = sim::test::boxRoom(8.0, 5.0);
-  room.rooms[0].type = sim::RoomType::kBathroom;
-  room.objects.push_back(sim::test::boxObject(1, "cabinet", {4.6, 2.5, 0.45}, {0.5, 2.4, 0.9}));
+  const sim::Scene room = bathroomWithACabinet(2.4);
   core::Pose2 start;
   start.position_m = {1.0, 2.5};
   auto vlmRejectionsBeforeTheEndGame = [&](const SonarAgentConfig& config) {
