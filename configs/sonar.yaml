@@ -56,6 +56,9 @@ map:
   value_max_range_m: 5.0
   vlm_check_min_score: 0.0
   vlm_checked_semantics: false
+look_around_every_m: 0.0
+look_around_min_unseen_m2: 0.0
+look_around_range_m: 3.0
 max_approach_steps: 150
 narrow:
   cells_per_planning_cell: 1

@@ -555,6 +555,12 @@ TEST(Cli, SonarAgentOptionsAreCheckedBeforeRunning) {
           "standoff_view_m: must be 0 (off) or a distance in metres");
   rejects("vlm_reject", "vlm_reject_radius_m: -0.5\n",
           "vlm_reject_radius_m: must be 0 (reject_radius_m) or a distance in metres");
+  rejects("look_every", "look_around_every_m: -3\n",
+          "look_around_every_m: must be 0 (off) or a distance in metres");
+  rejects("look_unseen", "look_around_every_m: 3\nlook_around_min_unseen_m2: -1\n",
+          "look_around_min_unseen_m2: must be 0 (the whole turn) or an area in square metres");
+  rejects("look_range", "look_around_range_m: 0\n",
+          "look_around_range_m: must be a distance in metres above 0");
   // A YAML error that quotes a line break (found by config_fuzzer) still gives one line.
   const CliRun e2 =
       run("eval --dataset " + ds + " --agent sonar --config " + std::string(SONAR_SOURCE_DIR) +

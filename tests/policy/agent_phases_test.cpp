@@ -88,6 +88,86 @@ TEST(AgentPhases, WithoutTheTargetItLooksAroundExploresRecoversOnceAndEndsTheGam
   expectPhaseStepsMatch(log);
 }
 
+/// The lengths of the runs of look-around steps, in order.
+std::vector<int> lookAroundRuns(const std::vector<Phase>& phases) {
+  std::vector<int> runs;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    if (phases[i] != Phase::kLookAround) continue;
+    if (i == 0 || phases[i - 1] != Phase::kLookAround) runs.push_back(0);
+    ++runs.back();
+  }
+  return runs;
+}
+
+TEST(AgentPhases, ALookAroundEveryFewMetresTurnsInPlaceAtAReachedFrontierGoal) {
+  SonarAgentConfig config;
+  core::Pose2 start;
+  start.position_m = {1.0, 2.0};
+  const auto episode = [&](const SonarAgentConfig& c) {
+    auto agent = makeAgent(
+        c, std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("clean")));
+    return runLogged(*agent, emptyRoom(), start, "toilet", 400);
+  };
+  // Off (the default): the one look-around of the start.
+  const PhaseLog off = episode(config);
+  EXPECT_EQ(lookAroundRuns(off.phases), std::vector<int>{config.initial_spin_turns});
+
+  config.look_around_every_m = 3.0;
+  const PhaseLog on = episode(config);
+  const std::vector<int> runs = lookAroundRuns(on.phases);
+  // The 14 m room is walked along: at least one more look-around, each a whole turn, each
+  // after exploring and none before the agent has walked 3 m.
+  ASSERT_GE(runs.size(), 2u);
+  for (const int r : runs) EXPECT_EQ(r, config.initial_spin_turns);
+  const auto second =
+      std::find(on.phases.begin() + config.initial_spin_turns, on.phases.end(), Phase::kLookAround);
+  EXPECT_EQ(*(second - 1), Phase::kExplore);
+  const int forwards_before =
+      static_cast<int>(std::count(on.phases.begin(), second, Phase::kExplore));
+  EXPECT_GE(forwards_before * config.local_planner.step_m, config.look_around_every_m);
+  EXPECT_EQ(on.info["stop_reason"], "no_frontier");
+  expectPhaseStepsMatch(on);
+}
+
+/// A corridor [0, 12] x [0, 2] with a 3 m x 3 m room off its north side over x in [7, 10].
+sim::Scene corridorWithASideRoom() {
+  sim::Scene s = sim::test::emptyScene("corridor_side_room");
+  sim::Room room;
+  room.id = 0;
+  room.type = sim::RoomType::kHallway;
+  room.polygon = {{0, 0}, {12, 0}, {12, 2}, {10, 2}, {10, 5}, {7, 5}, {7, 2}, {0, 2}};
+  s.rooms.push_back(room);
+  s.walls = sim::test::wallsAround(room.polygon, 0, 0.1);
+  return s;
+}
+
+TEST(AgentPhases, APartialLookAroundTurnsOnlyTowardUnseenFloor) {
+  SonarAgentConfig config;
+  config.look_around_every_m = 3.0;
+  core::Pose2 start;
+  start.position_m = {1.0, 1.0};
+  const auto runs = [&](double min_unseen_m2) {
+    SonarAgentConfig c = config;
+    c.look_around_min_unseen_m2 = min_unseen_m2;
+    auto agent = makeAgent(
+        c, std::make_unique<perception::SimulatedDetector>(perception::detectorPreset("clean")));
+    const PhaseLog log = runLogged(*agent, corridorWithASideRoom(), start, "toilet", 400);
+    expectPhaseStepsMatch(log);
+    return lookAroundRuns(log.phases);
+  };
+  // More unseen floor than a 3 m sector holds (2.4 m²): never worth a turn.
+  EXPECT_EQ(runs(10.0), std::vector<int>{config.initial_spin_turns});
+  // Any unseen floor: turns, but never the whole way round (the frame already shows three of
+  // the twelve sectors, so at most 9 turns either way).
+  const std::vector<int> any = runs(1e-6);
+  ASSERT_GE(any.size(), 2u);
+  EXPECT_EQ(any.front(), config.initial_spin_turns);
+  for (std::size_t i = 1; i < any.size(); ++i) {
+    EXPECT_GE(any[i], 1);
+    EXPECT_LE(any[i], 9);
+  }
+}
+
 /// The toilet episode of test::bathroomWithToilet from x = 1 m, with `config`.
 PhaseLog toiletEpisode(const SonarAgentConfig& config) {
   auto agent = makeAgent(config);

@@ -20,6 +20,9 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"lock.neighbourhood_radius_m", &c.lock.neighbourhood_radius_m},
       {"lock.trigger_radius_m", &c.lock.trigger_radius_m},
       {"initial_spin_turns", &c.initial_spin_turns},
+      {"look_around_every_m", &c.look_around_every_m},
+      {"look_around_min_unseen_m2", &c.look_around_min_unseen_m2},
+      {"look_around_range_m", &c.look_around_range_m},
       {"rechoose_interval_steps", &c.rechoose_interval_steps},
       {"rechoose_keeps_weights", &c.rechoose_keeps_weights},
       {"rechoose_margin", &c.rechoose_margin},
@@ -111,6 +114,13 @@ void applyAgentConfigFile(const std::string& path, policy::SonarAgentConfig& con
   if (!(config.vlm_reject_radius_m >= 0.0))
     throw core::InputError(path, "vlm_reject_radius_m",
                            "must be 0 (reject_radius_m) or a distance in metres");
+  if (!(config.look_around_every_m >= 0.0))
+    throw core::InputError(path, "look_around_every_m", "must be 0 (off) or a distance in metres");
+  if (!(config.look_around_min_unseen_m2 >= 0.0))
+    throw core::InputError(path, "look_around_min_unseen_m2",
+                           "must be 0 (the whole turn) or an area in square metres");
+  if (!(config.look_around_range_m > 0.0))
+    throw core::InputError(path, "look_around_range_m", "must be a distance in metres above 0");
 }
 
 nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
@@ -123,6 +133,11 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
   if (config.standoff_view_m == 0.0) out.erase("standoff_view_m");
   if (config.vlm_reject_radius_m == 0.0) out.erase("vlm_reject_radius_m");
+  if (config.look_around_every_m == 0.0) {
+    out.erase("look_around_every_m");
+    out.erase("look_around_min_unseen_m2");
+    out.erase("look_around_range_m");
+  }
   if (!config.map.vlm_checked_semantics) {
     out.erase("map.vlm_checked_semantics");
     out.erase("map.vlm_check_min_score");

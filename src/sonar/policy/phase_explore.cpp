@@ -3,9 +3,11 @@
 // along the A* path; goals that cannot be reached are blacklisted.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "sonar/policy/sonar_agent.hpp"
 #include "sonar/policy/sonar_agent_detail.hpp"
@@ -27,6 +29,42 @@ bool SonarAgent::goalIsStale() const {
     }
   }
   return true;
+}
+
+std::pair<int, core::Action> SonarAgent::lookAroundTurns(const core::Pose2& pose) const {
+  constexpr int kSectors = 12;  // one per 30° turn
+  if (!(config_.look_around_min_unseen_m2 > 0.0))
+    return {config_.initial_spin_turns, core::Action::kTurnLeft};
+  // The unseen floor in each sector (sector j faces yaw + 30° j), integrated along rays that end
+  // at the first mapped obstacle: each sample at range t stands for t dθ dt of floor.
+  const auto& m = builder_.maps();
+  const core::GridGeometry& g = m.geometry;
+  constexpr int kRays = 360;
+  const double dtheta = 2.0 * M_PI / kRays, dt = 0.5 * g.resolution();
+  std::array<double, kSectors> unseen{};
+  for (int i = 0; i < kRays; ++i) {
+    const double a = i * dtheta;
+    const int sector = static_cast<int>(std::lround(a / (2.0 * M_PI / kSectors))) % kSectors;
+    const Eigen::Vector2d dir(std::cos(pose.yaw_rad + a), std::sin(pose.yaw_rad + a));
+    for (double t = dt; t <= config_.look_around_range_m; t += dt) {
+      const core::CellIndex c = g.index(pose.position_m + t * dir);
+      if (!g.contains(c) || m.obstacle(c.row, c.col)) break;
+      if (!m.explored(c.row, c.col)) unseen[sector] += t * dtheta * dt;
+    }
+  }
+  // The frame shows the sectors whose centres it spans (79°: 11, 0 and 1); turning k steps left
+  // shows up to sector k + shown, k steps right down to 12 - shown - k.
+  const int shown = static_cast<int>(std::floor(0.5 * config_.map.camera.hfov_deg / 30.0));
+  int lo = kSectors, hi = -1;
+  for (int j = shown + 1; j < kSectors - shown; ++j) {
+    if (unseen[j] < config_.look_around_min_unseen_m2) continue;
+    lo = std::min(lo, j);
+    hi = std::max(hi, j);
+  }
+  if (hi < 0) return {0, core::Action::kTurnLeft};
+  const int left = hi - shown, right = kSectors - shown - lo;
+  return left <= right ? std::pair{left, core::Action::kTurnLeft}
+                       : std::pair{right, core::Action::kTurnRight};
 }
 
 bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
@@ -138,9 +176,23 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
       explore_.blacklist_m.push_back(goal->position_m);
       ++blacklisted_;
     }
-    const bool done = no_progress ||
-                      (goal->position_m - pose.position_m).norm() <= config_.goal_reached_m ||
-                      goalIsStale();
+    const bool reached =
+        (goal->position_m - pose.position_m).norm() <= config_.goal_reached_m || goalIsStale();
+    if (reached && config_.look_around_every_m > 0.0 &&
+        walked_since_look_m_ >= config_.look_around_every_m) {
+      // At the edge of what it has seen, after a walk: a turn in place shows the sides and the
+      // back before the next choice (the first turn is this step's).
+      walked_since_look_m_ = 0.0;
+      const auto [turns, direction] = lookAroundTurns(pose);
+      if (turns > 0) {
+        look_until_ = step_ + turns;
+        look_turn_ = direction;
+        goal.reset();
+        trace_.planning_ms += msSince(t0);
+        return in(Phase::kLookAround, direction);
+      }
+    }
+    const bool done = no_progress || reached;
     rechoose = done || step_ - goal->chosen_step >= config_.rechoose_interval_steps;
     if (!done && config_.rechoose_keeps_weights) weights = goal->weights;
     if (rechoose && !done && config_.rechoose_margin != 0.0) incumbent = goal->position_m;

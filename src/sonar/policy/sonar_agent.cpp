@@ -94,6 +94,8 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   narrow_step_ = first_narrow_step_ = -1;
   end_ = {};
   look_until_ = config_.initial_spin_turns;
+  look_turn_ = core::Action::kTurnLeft;
+  walked_since_look_m_ = 0.0;
   floors_.clear();
   floors_.emplace_back();
   floors_.back().stairs = StairMap(config_.floors.exits);
@@ -163,6 +165,7 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   trace_.on_stairs =
       floorsOn() && std::abs(obs.gps_height_m - floorHeight()) > config_.floors.on_floor_m;
   if (!trace_.on_stairs) {
+    if (!visited_m_.empty()) walked_since_look_m_ += (pose.position_m - visited_m_.back()).norm();
     visited_m_.push_back(pose.position_m);
     if (exit_) walked_m_.push_back(pose.position_m);
   }
@@ -252,7 +255,7 @@ core::Action SonarAgent::decide(const core::Observation& obs,
   if (lock_.target) {
     if (const auto action = approachLock(ctx)) return *action;
   }
-  if (step_ < look_until_) return in(Phase::kLookAround, core::Action::kTurnLeft);
+  if (step_ < look_until_) return in(Phase::kLookAround, look_turn_);
   if (const auto action = changeFloor(ctx)) return *action;
   if (const auto action = explore(ctx)) return *action;
   if (const auto action = recoverOnNarrowMap()) return *action;

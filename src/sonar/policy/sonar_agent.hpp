@@ -108,6 +108,16 @@ struct SonarAgentConfig {
   /// few steps apart), and with it the choice between a near and a far frontier. Not in the
   /// paper.
   int sci_window_steps = 1;
+  /// Look around again (initial_spin_turns turns in place) on reaching a frontier goal once the
+  /// agent has walked this far since it last did. A turn adds a step but no path length (all
+  /// that SPL counts). 0: only at the start and on a new floor, as in the paper.
+  double look_around_every_m = 0.0;
+  /// With look_around_every_m: > 0, turn only as far as needed, left or right, whichever is
+  /// fewer turns, to face every 30° sector beyond the three in the frame that holds at least
+  /// this much unseen floor [m²] within look_around_range_m along rays the map leaves open, and
+  /// not at all where none does; 0: the whole turn.
+  double look_around_min_unseen_m2 = 0.0;
+  double look_around_range_m = 3.0;
   double goal_reached_m = 0.5;          ///< An exploration goal this close is reached.
   double still_frontier_m = 0.3;        ///< A goal with no frontier cell this close is stale.
   double waypoint_distance_m = 1.0;     ///< Paper §3.5: the local target 1 m along the path.
@@ -348,6 +358,9 @@ class SonarAgent : public Agent {
   bool chooseFrontier(const core::Pose2& pose, const std::vector<float>& reach,
                       const DarWeights& weights, const Eigen::Vector2d* incumbent = nullptr);
   bool goalIsStale() const;
+  /// The turns in place (and which way) of a look-around from `pose`: initial_spin_turns, or
+  /// with look_around_min_unseen_m2 > 0 those that face the unseen floor around it (0: none).
+  std::pair<int, core::Action> lookAroundTurns(const core::Pose2& pose) const;
 
   // Recovery on the narrow-passage map (phase_recover.cpp).
   /// With no frontier reachable on the usual map: the narrow-passage map from the next step, or
@@ -411,7 +424,9 @@ class SonarAgent : public Agent {
   int narrow_step_ = -1;        // when the narrow-passage mode was switched on; -1: not (yet)
   int first_narrow_step_ = -1;  // the episode's first switch (narrow_step_ is per floor)
   EndGameState end_;
-  int look_until_ = 0;  // turn in place until this step (the start, a new floor)
+  int look_until_ = 0;  // turn in place until this step (the start, a new floor, a goal reached)
+  core::Action look_turn_ = core::Action::kTurnLeft;  // which way
+  double walked_since_look_m_ = 0.0;  // path length since the last look-around began
 
   /// One floor's memory. The current floor's maps, visited cells, rejected cells and
   /// blacklist are the agent's members; the others' are parked here.
