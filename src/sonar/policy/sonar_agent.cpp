@@ -96,6 +96,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   look_until_ = config_.initial_spin_turns;
   look_turn_ = core::Action::kTurnLeft;
   walked_since_look_m_ = 0.0;
+  last_position_m_.reset();
   floors_.clear();
   floors_.emplace_back();
   floors_.back().stairs = StairMap(config_.floors.exits);
@@ -165,7 +166,9 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   trace_.on_stairs =
       floorsOn() && std::abs(obs.gps_height_m - floorHeight()) > config_.floors.on_floor_m;
   if (!trace_.on_stairs) {
-    if (!visited_m_.empty()) walked_since_look_m_ += (pose.position_m - visited_m_.back()).norm();
+    // Off a flight the odometer takes up again from where it left off (visited_m_ is per floor).
+    if (last_position_m_) walked_since_look_m_ += (pose.position_m - *last_position_m_).norm();
+    last_position_m_ = pose.position_m;
     visited_m_.push_back(pose.position_m);
     if (exit_) walked_m_.push_back(pose.position_m);
   }

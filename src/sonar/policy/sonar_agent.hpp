@@ -426,7 +426,8 @@ class SonarAgent : public Agent {
   EndGameState end_;
   int look_until_ = 0;  // turn in place until this step (the start, a new floor, a goal reached)
   core::Action look_turn_ = core::Action::kTurnLeft;  // which way
-  double walked_since_look_m_ = 0.0;  // path length since the last look-around began
+  double walked_since_look_m_ = 0.0;                // path length since the last look-around began
+  std::optional<Eigen::Vector2d> last_position_m_;  // the odometer's last reading, off flights
 
   /// One floor's memory. The current floor's maps, visited cells, rejected cells and
   /// blacklist are the agent's members; the others' are parked here.
