@@ -210,9 +210,7 @@ void SonarAgent::arrive(const core::Pose2& pose) {
     floors_.back().elevation_m = h;
     floors_.back().stairs = StairMap(c.exits);
     to = static_cast<int>(floors_.size()) - 1;
-    look_until_ = step_ + config_.initial_spin_turns;
-    look_turn_ = core::Action::kTurnLeft;
-    walked_since_look_m_ = 0.0;
+    lookAround(config_.initial_spin_turns, core::Action::kTurnLeft);
   }
   floors_[from].exhausted = e.exhausted;
   floors_[from].links.push_back({e.exit.entry_m, pose.position_m, to});

@@ -182,11 +182,9 @@ std::optional<core::Action> SonarAgent::explore(const StepContext& ctx) {
         walked_since_look_m_ >= config_.look_around_every_m) {
       // At the edge of what it has seen, after a walk: a turn in place shows the sides and the
       // back before the next choice (the first turn is this step's).
-      walked_since_look_m_ = 0.0;
       const auto [turns, direction] = lookAroundTurns(pose);
+      lookAround(turns, direction);  // none at all (0 turns) still restarts the odometer
       if (turns > 0) {
-        look_until_ = step_ + turns;
-        look_turn_ = direction;
         goal.reset();
         trace_.planning_ms += msSince(t0);
         return in(Phase::kLookAround, direction);

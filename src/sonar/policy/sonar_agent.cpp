@@ -93,9 +93,7 @@ void SonarAgent::reset(int goal_category, std::uint64_t seed) {
   explore_ = {};
   narrow_step_ = first_narrow_step_ = -1;
   end_ = {};
-  look_until_ = config_.initial_spin_turns;
-  look_turn_ = core::Action::kTurnLeft;
-  walked_since_look_m_ = 0.0;
+  lookAround(config_.initial_spin_turns, core::Action::kTurnLeft);
   last_position_m_.reset();
   floors_.clear();
   floors_.emplace_back();
@@ -227,6 +225,12 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   ++step_;
   last_action_ = action;
   return action;
+}
+
+void SonarAgent::lookAround(int turns, core::Action direction) {
+  look_until_ = step_ + turns;
+  look_turn_ = direction;
+  walked_since_look_m_ = 0.0;
 }
 
 core::Action SonarAgent::in(Phase phase, core::Action action) {

@@ -361,6 +361,8 @@ class SonarAgent : public Agent {
   /// The turns in place (and which way) of a look-around from `pose`: initial_spin_turns, or
   /// with look_around_min_unseen_m2 > 0 those that face the unseen floor around it (0: none).
   std::pair<int, core::Action> lookAroundTurns(const core::Pose2& pose) const;
+  /// Turn in place `turns` times from this step on and restart the look-around odometer.
+  void lookAround(int turns, core::Action direction);
 
   // Recovery on the narrow-passage map (phase_recover.cpp).
   /// With no frontier reachable on the usual map: the narrow-passage map from the next step, or
