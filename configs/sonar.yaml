@@ -72,6 +72,7 @@ navigation:
   near_obstacle_cost: 2.0
   near_obstacle_m: 0.15
   unknown_cost: 1.0
+nearest_frontier_vlm_checks: false
 no_frontier_patience_steps: 12
 no_progress_steps: 30
 rechoose_interval_steps: 20

@@ -338,6 +338,39 @@ TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   EXPECT_EQ(log.info["lock_rejections"].value("the VLM does not see it", 0), 0);
 }
 
+TEST(AgentPhases, FrontierWithTheVlmChecksRejectsWhatTheVlmDoesNotSee) {
+  // The cabinet seen as a toilet in every frame (above): `frontier` asks no VLM and stops at it;
+  // with nearest_frontier_vlm_checks it asks, and the VLM rejects the lock as SONAR's does. The
+  // FBE baseline never asks, whatever the option says.
+  const sim::Scene room = bathroomWithACabinet();
+  core::Pose2 start;
+  start.position_m = {1.0, 2.5};
+  SonarAgentConfig frontier;
+  frontier.exploration = Exploration::kNearestFrontier;
+  ASSERT_FALSE(frontier.nearest_frontier_vlm_checks);
+  SonarAgentConfig checks = frontier;
+  checks.nearest_frontier_vlm_checks = true;
+  SonarAgentConfig fbe = checks;
+  fbe.targeting = Targeting::kFirstDetection;
+  for (const SonarAgentConfig* config : {&frontier, &checks, &fbe}) {
+    SonarAgent agent(*config, std::make_unique<HallucinatingDetector>(1000000), quietVlm(),
+                     test::committedTpm());
+    const PhaseLog log = runLogged(agent, room, start, "toilet", 300);
+    const int vlm_rejections = log.info["lock_rejections"].value("the VLM does not see it", 0);
+    if (config == &checks) {
+      EXPECT_GE(vlm_rejections, 1) << log.info.dump();
+      EXPECT_NE(log.info["stop_reason"], "target_reached");
+      EXPECT_NE(log.info["stop_reason"], "closest_reachable_point");
+    } else {
+      EXPECT_EQ(vlm_rejections, 0) << log.info.dump();
+      EXPECT_TRUE(log.info["stop_reason"] == "target_reached" ||
+                  log.info["stop_reason"] == "closest_reachable_point")
+          << log.info.dump();
+    }
+    expectPhaseStepsMatch(log);
+  }
+}
+
 TEST(AgentPhases, AVlmRejectionCoversTheLookAlikeOverItsOwnRadius) {
   // A 2.4 m cabinet along the far wall, seen as a toilet in every frame: the VLM rejects the
   // part the agent locked, and with the usual 0.75 m the rest of it locks again; with

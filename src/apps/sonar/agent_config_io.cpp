@@ -47,6 +47,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"vertical_view_check", &c.vertical_view_check},
       {"standoff_view_m", &c.standoff_view_m},
       {"vlm_keep_min_score", &c.vlm_keep_min_score},
+      {"nearest_frontier_vlm_checks", &c.nearest_frontier_vlm_checks},
       {"vlm_stop_at_closest_point", &c.vlm_stop_at_closest_point},
       {"vlm_verify_min_score", &c.vlm_verify_min_score},
       {"vlm_verify_frames", &c.vlm_verify_frames},
@@ -133,6 +134,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
   if (config.standoff_view_m == 0.0) out.erase("standoff_view_m");
   if (config.vlm_reject_radius_m == 0.0) out.erase("vlm_reject_radius_m");
+  if (!config.nearest_frontier_vlm_checks) out.erase("nearest_frontier_vlm_checks");
   if (config.look_around_every_m == 0.0) {
     out.erase("look_around_every_m");
     out.erase("look_around_min_unseen_m2");

@@ -180,7 +180,7 @@ core::Action SonarAgent::act(const core::Observation& obs) {
   double score = 0.0;
   bool vlm_failed = false;
   vlm_score_.reset();
-  if (config_.components.vm && config_.exploration == Exploration::kDar) {
+  if (asksVlm()) {
     const perception::VlmResult r = vlm_->score(obs, target_);
     if (r.status == core::PerceptionStatus::kOk) {
       score = r.score;

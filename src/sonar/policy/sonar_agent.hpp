@@ -157,6 +157,11 @@ struct SonarAgentConfig {
   /// bearing); the VLM sees the target in the frame. Negative: every miss counts. Chosen on
   /// `dev_hard` in stop 32 (docs/results.md).
   double vlm_keep_min_score = 0.5;
+  /// The `frontier` baseline asks no VLM (it has no value map to fill), so it goes without the
+  /// two checks above. On: it asks the VLM every frame for them too (the value map it fills is
+  /// not read), so that `frontier` and `sonar` differ in the exploration choice alone. Not a
+  /// component of the paper; off by default (docs/results.md, stop 40).
+  bool nearest_frontier_vlm_checks = false;
   /// At the closest reachable point, facing the lock: a lock the detector confirmed before
   /// (from within verify range) that the VLM scores at vlm_keep_min_score in this frame is
   /// stopped at, rather than faced until the no-progress rule gives it up. Tried on `dev_hard`
@@ -337,6 +342,12 @@ class SonarAgent : public Agent {
   /// threshold, placed by its mask's depth (pixels near the median depth), outside rejected cells.
   std::optional<TargetLock> firstDetection(const StepContext& ctx) const;
   bool firstDetectionTargeting() const { return config_.targeting == Targeting::kFirstDetection; }
+  /// The VLM is asked every frame by the value-map agent (and by `frontier` for its lock checks
+  /// with nearest_frontier_vlm_checks); never by the FBE baseline.
+  bool asksVlm() const {
+    return config_.components.vm && !firstDetectionTargeting() &&
+           (config_.exploration == Exploration::kDar || config_.nearest_frontier_vlm_checks);
+  }
   /// At the closest point the map lets the body reach: STOP if the lock is in the frame, else
   /// face it; nullopt when it was rejected.
   std::optional<core::Action> verifyFromClosestPoint(const StepContext& ctx, double distance_m);
