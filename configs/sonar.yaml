@@ -83,6 +83,7 @@ sci_window_steps: 1
 standoff_view_m: 0.0
 still_frontier_m: 0.3
 stop_distance_m: 0.8
+tpm_ignores_rejected: false
 verify_bearing_deg: 10.0
 verify_confidence: 0.65
 verify_distance_m: 2.0

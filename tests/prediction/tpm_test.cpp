@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,55 @@ TEST(MapEncoding, SymmetriesMoveMapsAndLabelsTogether) {
   }
 }
 
+TEST(MapEncoding, ExcludedCellsLeaveOutTheirLabelOnly) {
+  // A toilet and a sink on one 0.4 m crop cell's 5 cm cells, another toilet 2 m away. Excluding
+  // the first cell's fine cells (a rejected lock there) drops its toilet and keeps its sink and
+  // the other toilet; excluding the sink's label drops nothing of the toilets.
+  mapping::FusionMaps m;
+  const int n = 200;
+  m.geometry = core::GridGeometry(Eigen::Vector2d::Zero(), 0.05, n, n);
+  m.obstacle = mapping::FusionMaps::ByteLayer::Zero(n, n);
+  m.explored = mapping::FusionMaps::ByteLayer::Ones(n, n);
+  m.multi_label = mapping::FusionMaps::LabelLayer::Constant(n, n, mapping::kNoLabel);
+  m.multi_confidence = mapping::FusionMaps::FloatLayer::Zero(n, n);
+  const int toilet = *core::labelId("toilet"), sink = *core::labelId("sink");
+  const Eigen::Vector2d agent(5.0, 5.0), rejected(6.1, 5.1), other(5.1, 7.1);
+  const auto put = [&](const Eigen::Vector2d& p, int label) {
+    const core::CellIndex c = m.geometry.index(p);
+    m.multi_label(c.row, c.col) = static_cast<std::int16_t>(label);
+    m.multi_confidence(c.row, c.col) = 0.9f;
+  };
+  put(rejected, toilet);
+  put(rejected + Eigen::Vector2d(0.05, 0.0), sink);
+  put(other, toilet);
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(m.geometry.size()), 0);
+  const core::CellIndex rc = m.geometry.index(rejected);
+  for (int dr = -3; dr <= 3; ++dr) {
+    for (int dc = -3; dc <= 3; ++dc) cells[m.geometry.linear({rc.row + dr, rc.col + dc})] = 1;
+  }
+  const TpmInputConfig cfg;
+  const auto cellOf = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d o = (p - agent) / cfg.cell_size_m;
+    return std::pair<int, int>(static_cast<int>(std::floor(o.y() + 0.5 * cfg.crop_cells)),
+                               static_cast<int>(std::floor(o.x() + 0.5 * cfg.crop_cells)));
+  };
+  const auto [rr, rcol] = cellOf(rejected);
+  const auto [orow, ocol] = cellOf(other);
+  const EncodedMap all = encodeMaps(m, agent, cfg);
+  EXPECT_GT(all.at(2 + toilet, rr, rcol), 0.85f);
+  EXPECT_GT(all.at(2 + sink, rr, rcol), 0.85f);
+  const EncodedMap without = encodeMaps(m, agent, cfg, {&cells, toilet});
+  EXPECT_EQ(without.at(2 + toilet, rr, rcol), 0.0f);
+  EXPECT_GT(without.at(2 + sink, rr, rcol), 0.85f);
+  EXPECT_GT(without.at(2 + toilet, orow, ocol), 0.85f);
+  const EncodedMap sinks_out = encodeMaps(m, agent, cfg, {&cells, sink});
+  EXPECT_GT(sinks_out.at(2 + toilet, rr, rcol), 0.85f);
+  EXPECT_EQ(sinks_out.at(2 + sink, rr, rcol), 0.0f);
+  EXPECT_EQ(std::count(without.data.begin(), without.data.end(), 0) -
+                std::count(all.data.begin(), all.data.end(), 0),
+            1);
+}
+
 TEST(MapEncoding, ASampleStartsWithZeroOffsetsWhateverTheMemoryHeld) {
   // Sample files once carried whatever the stack held for the categories a house lacks; a
   // non-finite one made the file unreadable. Build a sample over memory full of NaN bytes.
@@ -106,8 +156,9 @@ TEST(MapEncoding, CorruptSampleHeadersAreRejectedBeforeAnyAllocation) {
   };
   // A count of 2^62 samples in a file of 36 bytes: refused, not allocated (it was).
   EXPECT_EQ(errorFor(sampleHeader(channels, 64, 0.4, std::uint64_t{1} << 62)),
-            path + ": header.count: 4611686018427387904 samples do not fit in the file "
-                   "(truncated?)");
+            path +
+                ": header.count: 4611686018427387904 samples do not fit in the file "
+                "(truncated?)");
   EXPECT_EQ(errorFor(sampleHeader(channels + 1, 64, 0.4, 0)),
             path + ": header.channels: expected " + std::to_string(channels));
   EXPECT_EQ(errorFor(sampleHeader(channels, 4000000000u, 0.4, 0)),

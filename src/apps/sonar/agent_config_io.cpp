@@ -27,6 +27,7 @@ std::vector<Setting> params(policy::SonarAgentConfig& c) {
       {"rechoose_keeps_weights", &c.rechoose_keeps_weights},
       {"rechoose_margin", &c.rechoose_margin},
       {"sci_window_steps", &c.sci_window_steps},
+      {"tpm_ignores_rejected", &c.tpm_ignores_rejected},
       {"goal_reached_m", &c.goal_reached_m},
       {"still_frontier_m", &c.still_frontier_m},
       {"waypoint_distance_m", &c.waypoint_distance_m},
@@ -132,6 +133,7 @@ nlohmann::json agentConfigJson(const policy::SonarAgentConfig& config) {
   // Recorded only off the default, so runs from before it existed resume unchanged.
   if (config.rechoose_margin == 0.0) out.erase("rechoose_margin");
   if (config.sci_window_steps == 1) out.erase("sci_window_steps");
+  if (!config.tpm_ignores_rejected) out.erase("tpm_ignores_rejected");
   if (config.standoff_view_m == 0.0) out.erase("standoff_view_m");
   if (config.vlm_reject_radius_m == 0.0) out.erase("vlm_reject_radius_m");
   if (!config.nearest_frontier_vlm_checks) out.erase("nearest_frontier_vlm_checks");

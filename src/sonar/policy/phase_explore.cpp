@@ -98,7 +98,8 @@ bool SonarAgent::chooseFrontier(const core::Pose2& pose, const std::vector<float
     auto t0 = Clock::now();
     std::vector<Eigen::Vector2d> predicted;
     if (config_.components.tpm)
-      predicted.push_back(predictor_->predictTarget(maps, pose.position_m, target_));
+      predicted.push_back(predictor_->predictTarget(
+          maps, pose.position_m, target_, config_.tpm_ignores_rejected ? &rejected_ : nullptr));
     trace_.tpm_ms = msSince(t0);
     t0 = Clock::now();
     const auto [lo, hi] = builder_.touchedBounds();

@@ -108,6 +108,10 @@ struct SonarAgentConfig {
   /// few steps apart), and with it the choice between a near and a far frontier. Not in the
   /// paper.
   int sci_window_steps = 1;
+  /// The TPM reads the multi-object map without the target's cells that a rejected lock covers
+  /// (the agent went to see and found no target there), so that the prediction does not keep
+  /// pointing at a look-alike already given up. Not in the paper (docs/agent.md, DAR).
+  bool tpm_ignores_rejected = false;
   /// Look around again (initial_spin_turns turns in place) on reaching a frontier goal once the
   /// agent has walked this far since it last did. A turn adds a step but no path length (all
   /// that SPL counts). 0: only at the start and on a new floor, as in the paper.

@@ -29,7 +29,7 @@ TpmInputConfig TpmInputConfig::fromFile(double crop_cells, double cell_size_m,
 }
 
 EncodedMap encodeMaps(const mapping::FusionMaps& maps, const Eigen::Vector2d& agent_m,
-                      const TpmInputConfig& config) {
+                      const TpmInputConfig& config, const LabelExclusion& excluded) {
   const int n = config.crop_cells, channels = TpmInputConfig::channels();
   const int n_labels = static_cast<int>(core::objectLabels().size());
   EncodedMap out;
@@ -57,6 +57,9 @@ EncodedMap encodeMaps(const mapping::FusionMaps& maps, const Eigen::Vector2d& ag
           occ += maps.obstacle(fr, fc);
           exp += maps.explored(fr, fc) | maps.obstacle(fr, fc);
           const int l = maps.multi_label(fr, fc);
+          if (l == excluded.label && excluded.cells != nullptr &&
+              (*excluded.cells)[g.linear({fr, fc})] != 0)
+            continue;
           if (l >= 0 && l < n_labels)
             best[l] = std::max(best[l], maps.checkedMultiConfidence(fr, fc));
         }

@@ -43,9 +43,17 @@ struct EncodedMap {
   }
 };
 
-/// Encodes the builder's maps around `agent_m` (map frame [m]).
+/// Cells whose `label` the encoding leaves out: where the agent went to see an object of that
+/// label and found none (a rejected lock), the map's evidence for it is known to be false.
+struct LabelExclusion {
+  const std::vector<std::uint8_t>* cells = nullptr;  ///< Per map cell; non-zero: left out.
+  int label = -1;
+};
+
+/// Encodes the builder's maps around `agent_m` (map frame [m]), without `excluded`'s cells of
+/// its label when given.
 EncodedMap encodeMaps(const mapping::FusionMaps& maps, const Eigen::Vector2d& agent_m,
-                      const TpmInputConfig& config = {});
+                      const TpmInputConfig& config = {}, const LabelExclusion& excluded = {});
 
 /// One training or evaluation example.
 struct TpmSample {

@@ -299,8 +299,8 @@ TargetPredictor::TargetPredictor(const std::string& path, int threads)
     throw core::InputError(path, "sonar_input",
                            "checkpoint expects another number of map channels");
   }
-  impl_->input = TpmInputConfig::fromFile(meta[1].item<double>(), meta[2].item<double>(), path,
-                                          "sonar_input");
+  impl_->input =
+      TpmInputConfig::fromFile(meta[1].item<double>(), meta[2].item<double>(), path, "sonar_input");
   impl_->net = TpmNet(TpmInputConfig::channels());
   // Loading replaces tensors wholesale, so compare every shape with a freshly built network.
   std::map<std::string, std::vector<int64_t>> expected;
@@ -354,8 +354,9 @@ std::array<Eigen::Vector2d, core::kNumGoalCategories> TargetPredictor::predictOf
 }
 
 Eigen::Vector2d TargetPredictor::predictTarget(const mapping::FusionMaps& maps,
-                                               const Eigen::Vector2d& agent_m, int category) const {
-  const EncodedMap input = encodeMaps(maps, agent_m, impl_->input);
+                                               const Eigen::Vector2d& agent_m, int category,
+                                               const std::vector<std::uint8_t>* excluded) const {
+  const EncodedMap input = encodeMaps(maps, agent_m, impl_->input, {excluded, category});
   return agent_m + predictOffsets(input)[category];
 }
 

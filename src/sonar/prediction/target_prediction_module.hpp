@@ -59,9 +59,11 @@ class TargetPredictor {
   /// Predicted offset of each goal category's nearest instance from the agent, map frame [m].
   std::array<Eigen::Vector2d, core::kNumGoalCategories> predictOffsets(
       const EncodedMap& input) const;
-  /// Predicted target position of `category` in the map frame, from the current maps.
+  /// Predicted target position of `category` in the map frame, from the current maps (without
+  /// the cells of the category `excluded` holds, when given: encodeMaps).
   Eigen::Vector2d predictTarget(const mapping::FusionMaps& maps, const Eigen::Vector2d& agent_m,
-                                int category) const;
+                                int category,
+                                const std::vector<std::uint8_t>* excluded = nullptr) const;
   /// The same for a batch of inputs (evaluation).
   std::vector<std::array<Eigen::Vector2d, core::kNumGoalCategories>> predictBatch(
       const std::vector<const EncodedMap*>& inputs) const;
