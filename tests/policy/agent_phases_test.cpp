@@ -338,6 +338,21 @@ TEST(AgentPhases, TheVlmRejectsALockItDoesNotSeeAndConfirmsOneItSees) {
   EXPECT_EQ(log.info["lock_rejections"].value("the VLM does not see it", 0), 0);
 }
 
+/// A VLM that counts the frames it is asked about.
+class CountingVlm : public perception::VlmScorer {
+ public:
+  explicit CountingVlm(int* calls) : inner_(quietVlm()), calls_(calls) {}
+  perception::VlmResult score(const core::Observation& obs, int target) override {
+    ++*calls_;
+    return inner_->score(obs, target);
+  }
+  std::string name() const override { return "counting"; }
+
+ private:
+  std::unique_ptr<perception::VlmScorer> inner_;
+  int* calls_;
+};
+
 TEST(AgentPhases, FrontierWithTheVlmChecksRejectsWhatTheVlmDoesNotSee) {
   // The cabinet seen as a toilet in every frame (above): `frontier` asks no VLM and stops at it;
   // with nearest_frontier_vlm_checks it asks, and the VLM rejects the lock as SONAR's does. The
@@ -353,15 +368,18 @@ TEST(AgentPhases, FrontierWithTheVlmChecksRejectsWhatTheVlmDoesNotSee) {
   SonarAgentConfig fbe = checks;
   fbe.targeting = Targeting::kFirstDetection;
   for (const SonarAgentConfig* config : {&frontier, &checks, &fbe}) {
-    SonarAgent agent(*config, std::make_unique<HallucinatingDetector>(1000000), quietVlm(),
-                     test::committedTpm());
+    int vlm_calls = 0;
+    SonarAgent agent(*config, std::make_unique<HallucinatingDetector>(1000000),
+                     std::make_unique<CountingVlm>(&vlm_calls), test::committedTpm());
     const PhaseLog log = runLogged(agent, room, start, "toilet", 300);
     const int vlm_rejections = log.info["lock_rejections"].value("the VLM does not see it", 0);
     if (config == &checks) {
+      EXPECT_EQ(vlm_calls, static_cast<int>(log.phases.size()));  // every frame acted on
       EXPECT_GE(vlm_rejections, 1) << log.info.dump();
       EXPECT_NE(log.info["stop_reason"], "target_reached");
       EXPECT_NE(log.info["stop_reason"], "closest_reachable_point");
     } else {
+      EXPECT_EQ(vlm_calls, 0);
       EXPECT_EQ(vlm_rejections, 0) << log.info.dump();
       EXPECT_TRUE(log.info["stop_reason"] == "target_reached" ||
                   log.info["stop_reason"] == "closest_reachable_point")
