@@ -22,10 +22,16 @@ TEST(JsonReader, ErrorsNameFileAndField) {
 }
 
 TEST(JsonReader, TypeChecks) {
-  const auto j = nlohmann::json::parse(R"({"a": "x", "b": 1.5, "c": [1, 2]})");
+  const auto j = nlohmann::json::parse(
+      R"({"a": "x", "b": 1.5, "c": [1, 2], "big": 4294967296, "huge": 18446744073709551615,
+          "low": -2147483648})");
   const JsonReader r(j, "f.json");
   EXPECT_EQ(errorOf([&] { r.field("a").number(); }), "f.json: a: expected a number");
   EXPECT_EQ(errorOf([&] { r.field("b").integer(); }), "f.json: b: expected an integer");
+  // Integers an int cannot hold are rejected, not cut to another value.
+  EXPECT_EQ(errorOf([&] { r.field("big").integer(); }), "f.json: big: expected an integer");
+  EXPECT_EQ(errorOf([&] { r.field("huge").integer(); }), "f.json: huge: expected an integer");
+  EXPECT_EQ(r.field("low").integer(), -2147483648LL);
   EXPECT_EQ(errorOf([&] { r.field("c").point3(); }),
             "f.json: c: expected 3 numbers within 200 m of the origin");
   EXPECT_DOUBLE_EQ(r.field("b").positiveNumber(), 1.5);

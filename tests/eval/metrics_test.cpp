@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 namespace sonar::eval {
 namespace {
 
@@ -141,6 +143,37 @@ TEST(Metrics, ResultLineRoundTripsAndOldLinesStillParse) {
   EXPECT_DOUBLE_EQ(old.end_x_m, 0.0);
   EXPECT_FALSE(old.target_in_view_at_end);
   EXPECT_EQ(old.failure_reason, "stopped_too_far");
+}
+
+// Found by the results fuzzer: "steps": 1e30 reached nlohmann's float-to-int conversion, which is
+// undefined for a value an int cannot hold. Counts must be integers in an int's range.
+TEST(Metrics, ResultLinesWithCountsNoIntHoldsAreRejectedByLine) {
+  EpisodeResult r;
+  r.episode_id = "house_1_3";
+  r.scene_id = "scenes/house_1.json";
+  r.object_category = "sink";
+  r.failure_reason = "success";
+  r.lock_anatomy = {{"confirmed", {{"at_goal", 1}, {"elsewhere", 0}}}};
+  const nlohmann::json good = resultToJson(r);
+  EXPECT_EQ(resultFromLine(good.dump(), "e.jsonl", 1).lock_anatomy, r.lock_anatomy);
+  const auto errorWith = [&](const char* key, const nlohmann::json& value) {
+    nlohmann::json bad = good;
+    bad[key] = value;
+    return sonar::test::errorOf([&] { resultFromLine(bad.dump(), "e.jsonl", 7); });
+  };
+  const std::string count = "expected a count (an integer from 0 to 2147483647))";
+  EXPECT_EQ(errorWith("steps", 1e30), "e.jsonl: line 7: not an episode result (steps: " + count);
+  EXPECT_EQ(errorWith("steps", 3.5), "e.jsonl: line 7: not an episode result (steps: " + count);
+  EXPECT_EQ(errorWith("collisions", -1),
+            "e.jsonl: line 7: not an episode result (collisions: " + count);
+  EXPECT_EQ(errorWith("steps", 4294967296LL),
+            "e.jsonl: line 7: not an episode result (steps: " + count);
+  EXPECT_EQ(errorWith("lock_anatomy", {{"confirmed", {{"at_goal", 1e30}}}}),
+            "e.jsonl: line 7: not an episode result (lock_anatomy.confirmed.at_goal: " + count);
+  EXPECT_EQ(errorWith("lock_anatomy", {{"confirmed", 2}}),
+            "e.jsonl: line 7: not an episode result (lock_anatomy.confirmed: expected an object)");
+  EXPECT_EQ(errorWith("spl", true),
+            "e.jsonl: line 7: not an episode result (spl: expected a number)");
 }
 
 }  // namespace

@@ -70,6 +70,9 @@ TEST(SceneIo, RejectsBadFieldsNamingTheFirst) {
   EXPECT_EQ(with([](auto& c) { c["format_version"] = 7; }),
             "house.json: format_version: unsupported version (this build reads 1 and 2)");
   EXPECT_EQ(with([](auto& c) { c["colour"] = 1; }), "house.json: colour: unknown field");
+  // 2^32 + 5 would wrap to 5 read as an int.
+  EXPECT_EQ(with([](auto& c) { c["objects"][0]["color"][1] = 4294967301LL; }),
+            "house.json: objects[0].color: expected 3 integers in [0, 255]");
   EXPECT_EQ(with([](auto& c) { c["objects"][0]["room_id"] = 999; }),
             "house.json: objects[0].room_id: unknown room id");
   EXPECT_EQ(with([](auto& c) { c["rooms"][1]["id"] = c["rooms"][0]["id"]; }),

@@ -1,5 +1,6 @@
 #include "sonar/core/json_reader.hpp"
 
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -71,8 +72,12 @@ double JsonReader::nonNegativeNumber() const {
 }
 
 int JsonReader::integer() const {
-  if (!value_->is_number_integer()) fail("expected an integer");
-  return value_->get<int>();
+  // An integer beyond an int's range would be cut to a different value; reject it instead.
+  if (!value_->is_number_integer() || value_->get<long long>() < INT_MIN ||
+      value_->get<long long>() > INT_MAX ||
+      (value_->is_number_unsigned() && value_->get<unsigned long long>() > INT_MAX))
+    fail("expected an integer");
+  return static_cast<int>(value_->get<long long>());
 }
 
 bool JsonReader::boolean() const {

@@ -1,9 +1,11 @@
 #include "sonar/eval/metrics.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "sonar/core/error.hpp"
 
@@ -52,26 +54,64 @@ nlohmann::json resultToJson(const EpisodeResult& r) {
   return j;
 }
 
+namespace {
+
+/// A field of a result line that has the right JSON type but a value no result can hold.
+struct BadField : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+double numberAt(const nlohmann::json& j, const char* key) {
+  const auto& v = j.at(key);
+  if (!v.is_number()) throw BadField(std::string(key) + ": expected a number");
+  return v.get<double>();
+}
+
+/// A count (steps, collisions, lock tallies): an integer in 0..INT_MAX. A float such as 1e30
+/// would not fit an int, and converting it would be undefined behaviour.
+int countOf(const nlohmann::json& v, const std::string& what) {
+  if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > INT_MAX)
+    throw BadField(what + ": expected a count (an integer from 0 to " + std::to_string(INT_MAX) +
+                   ")");
+  return static_cast<int>(v.get<long long>());
+}
+
+/// lock_anatomy: {outcome: {place: count}}, as episode_session writes it and summarize sums it.
+nlohmann::json lockAnatomyAt(const nlohmann::json& j) {
+  if (!j.contains("lock_anatomy")) return nlohmann::json::object();
+  const auto& a = j.at("lock_anatomy");
+  if (!a.is_object()) throw BadField("lock_anatomy: expected an object");
+  for (const auto& outcome : a.items()) {
+    if (!outcome.value().is_object())
+      throw BadField("lock_anatomy." + outcome.key() + ": expected an object");
+    for (const auto& place : outcome.value().items())
+      countOf(place.value(), "lock_anatomy." + outcome.key() + "." + place.key());
+  }
+  return a;
+}
+
+}  // namespace
+
 EpisodeResult resultFromJson(const nlohmann::json& j) {
   EpisodeResult r;
   r.episode_id = j.at("episode_id").get<std::string>();
   r.scene_id = j.at("scene_id").get<std::string>();
   r.object_category = j.at("object_category").get<std::string>();
   r.scores.success = j.at("success").get<bool>();
-  r.scores.spl = j.at("spl").get<double>();
-  r.scores.soft_spl = j.at("soft_spl").get<double>();
-  r.scores.dts = j.at("dts").get<double>();
-  r.steps = j.at("steps").get<int>();
-  r.path_length_m = j.at("path_length_m").get<double>();
-  r.geodesic_start_m = j.at("geodesic_start_m").get<double>();
-  r.collisions = j.at("collisions").get<int>();
+  r.scores.spl = numberAt(j, "spl");
+  r.scores.soft_spl = numberAt(j, "soft_spl");
+  r.scores.dts = numberAt(j, "dts");
+  r.steps = countOf(j.at("steps"), "steps");
+  r.path_length_m = numberAt(j, "path_length_m");
+  r.geodesic_start_m = numberAt(j, "geodesic_start_m");
+  r.collisions = countOf(j.at("collisions"), "collisions");
   r.stop_called = j.at("stop_called").get<bool>();
   r.target_seen = j.value("target_seen", false);
   if (j.contains("end_pose")) {  // absent in files from before it was recorded
     const auto& e = j.at("end_pose");
-    r.end_x_m = e.at("x_m").get<double>();
-    r.end_y_m = e.at("y_m").get<double>();
-    r.end_yaw_deg = e.at("yaw_deg").get<double>();
+    r.end_x_m = numberAt(e, "x_m");
+    r.end_y_m = numberAt(e, "y_m");
+    r.end_yaw_deg = numberAt(e, "yaw_deg");
   }
   r.target_in_view_at_end = j.value("target_in_view_at_end", false);
   r.failure_reason = j.at("failure_reason").get<std::string>();
@@ -79,20 +119,25 @@ EpisodeResult resultFromJson(const nlohmann::json& j) {
   if (j.contains("same_floor")) r.same_floor = j.at("same_floor").get<bool>();
   if (j.contains("goal_on_start_floor"))
     r.goal_on_start_floor = j.at("goal_on_start_floor").get<bool>();
-  r.lock_anatomy = j.value("lock_anatomy", nlohmann::json::object());
+  r.lock_anatomy = lockAnatomyAt(j);
   return r;
 }
 
 EpisodeResult resultFromLine(const std::string& line, const std::string& path, int number,
                              const std::string& advice) {
+  const auto reject = [&](const std::string& what) {
+    return core::InputError(path, "line " + std::to_string(number),
+                            "not an episode result (" + what + ")" + advice);
+  };
   try {
     return resultFromJson(nlohmann::json::parse(line));
   } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();
     const auto bracket = what.find("] ");  // drop nlohmann's "[json.exception...] " prefix
     if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw core::InputError(path, "line " + std::to_string(number),
-                           "not an episode result (" + what + ")" + advice);
+    throw reject(what);
+  } catch (const BadField& e) {
+    throw reject(e.what());
   }
 }
 

@@ -67,7 +67,9 @@ inline bool isFalsePositiveStop(const EpisodeResult& r) {
 }
 
 nlohmann::json resultToJson(const EpisodeResult& result);
-/// Parses a line written by resultToJson (throws nlohmann::json exceptions on bad input).
+/// Parses a line written by resultToJson. Throws nlohmann::json exceptions on a missing field or a
+/// wrong type, and std::runtime_error on a value no result holds (a count that is not an integer
+/// in 0..INT_MAX, a lock_anatomy that is not {outcome: {place: count}}).
 EpisodeResult resultFromJson(const nlohmann::json& json);
 /// Line `number` of the episodes.jsonl at `path`. Throws core::InputError
 /// "<path>: line <number>: not an episode result (<what is wrong>)<advice>" when it is not one.

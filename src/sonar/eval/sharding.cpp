@@ -65,10 +65,14 @@ ShardRun readShardRun(const std::string& dir) {
     throw core::InputError(path, "shard", "not a shard (run without --shard)");
   const nlohmann::json s = run.identity["shard"];
   try {
-    run.shard.index = s.at("index").get<int>();
-    run.shard.count = s.at("count").get<int>();
-    for (const auto& e : s.at("episodes"))
-      run.expected.emplace_back(e.at(0).get<std::size_t>(), e.at(1).get<std::string>());
+    // Integers through JsonReader: a float such as 1e30 would not convert to an int.
+    run.shard.index = core::JsonReader(s.at("index"), path, "shard.index").integer();
+    run.shard.count = core::JsonReader(s.at("count"), path, "shard.count").integer();
+    for (const auto& e : s.at("episodes")) {
+      const int index = core::JsonReader(e.at(0), path, "shard.episodes").integer();
+      if (index < 0) throw core::InputError(path, "shard.episodes", "negative dataset index");
+      run.expected.emplace_back(static_cast<std::size_t>(index), e.at(1).get<std::string>());
+    }
   } catch (const nlohmann::json::exception&) {
     throw core::InputError(path, "shard", "expected index, count and episodes");
   }
