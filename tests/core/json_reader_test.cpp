@@ -37,6 +37,21 @@ TEST(JsonReader, TypeChecks) {
   EXPECT_DOUBLE_EQ(r.field("b").positiveNumber(), 1.5);
 }
 
+TEST(JsonReader, IntegerInTakesOnlyIntegersWithinTheRange) {
+  using nlohmann::json;
+  EXPECT_EQ(integerIn(json(0), 0, 255), 0);
+  EXPECT_EQ(integerIn(json(255), 0, 255), 255);
+  EXPECT_EQ(integerIn(json(-7), -7, -1), -7);
+  EXPECT_FALSE(integerIn(json(256), 0, 255));
+  EXPECT_FALSE(integerIn(json(-1), 0, 255));
+  EXPECT_FALSE(integerIn(json(3.0), 0, 255));   // a float, even a whole one
+  EXPECT_FALSE(integerIn(json(1e30), 0, 255));  // what reached get<int> in the results fuzzer
+  EXPECT_FALSE(integerIn(json("3"), 0, 255));
+  EXPECT_FALSE(integerIn(json(18446744073709551615ULL), 0, 255));  // reads as −1 as a long long
+  EXPECT_FALSE(integerIn(json(18446744073709551615ULL), -5, -1));
+  EXPECT_EQ(integerIn(json(4294967296LL), 0, 1LL << 40), 4294967296LL);
+}
+
 // Found by the procthor fuzzer: a room vertex at 3.4e24 m overflowed the navigation grid's int
 // cell count. Points and sizes of a house are bounded where they are read.
 TEST(JsonReader, PointsAndLengthsAreBounded) {

@@ -1,5 +1,6 @@
 #include "sonar/core/json_reader.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -71,13 +72,21 @@ double JsonReader::nonNegativeNumber() const {
   return value_->get<double>();
 }
 
+std::optional<long long> integerIn(const nlohmann::json& value, long long lo, long long hi) {
+  if (!value.is_number_integer()) return std::nullopt;
+  // An unsigned above LLONG_MAX would read as a negative long long.
+  if (value.is_number_unsigned() &&
+      value.get<unsigned long long>() > static_cast<unsigned long long>(std::max(hi, 0LL)))
+    return std::nullopt;
+  const long long v = value.get<long long>();
+  if (v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
 int JsonReader::integer() const {
-  // An integer beyond an int's range would be cut to a different value; reject it instead.
-  if (!value_->is_number_integer() || value_->get<long long>() < INT_MIN ||
-      value_->get<long long>() > INT_MAX ||
-      (value_->is_number_unsigned() && value_->get<unsigned long long>() > INT_MAX))
-    fail("expected an integer");
-  return static_cast<int>(value_->get<long long>());
+  const auto v = integerIn(*value_, INT_MIN, INT_MAX);
+  if (!v) fail("expected an integer");
+  return static_cast<int>(*v);
 }
 
 bool JsonReader::boolean() const {

@@ -14,6 +14,11 @@ namespace sonar::core {
 /// the grids laid over a house in memory and their cell indices in an int.
 inline constexpr double kMaxCoordinateM = 200.0;
 
+/// The value when it is a JSON integer within [lo, hi], else nullopt: a float (whole or not) or
+/// an integer outside the range, which converting to the caller's type would cut to another value
+/// or, from a float, make undefined.
+std::optional<long long> integerIn(const nlohmann::json& value, long long lo, long long hi);
+
 /// Read-only view of one JSON value that knows where it sits ("objects[3].size") and
 /// in which file, so every validation failure throws an InputError naming both:
 /// "house.json: objects[3].size: expected 3 positive numbers".

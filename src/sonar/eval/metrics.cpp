@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sonar/core/error.hpp"
+#include "sonar/core/json_reader.hpp"
 
 namespace sonar::eval {
 
@@ -70,10 +71,11 @@ double numberAt(const nlohmann::json& j, const char* key) {
 /// A count (steps, collisions, lock tallies): an integer in 0..INT_MAX. A float such as 1e30
 /// would not fit an int, and converting it would be undefined behaviour.
 int countOf(const nlohmann::json& v, const std::string& what) {
-  if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > INT_MAX)
+  const auto count = core::integerIn(v, 0, INT_MAX);
+  if (!count)
     throw BadField(what + ": expected a count (an integer from 0 to " + std::to_string(INT_MAX) +
                    ")");
-  return static_cast<int>(v.get<long long>());
+  return static_cast<int>(*count);
 }
 
 /// lock_anatomy: {outcome: {place: count}}, as episode_session writes it and summarize sums it.

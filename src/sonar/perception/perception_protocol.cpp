@@ -12,6 +12,7 @@
 #include "sonar/core/categories.hpp"
 #include "sonar/core/error.hpp"
 #include "sonar/core/gzip_io.hpp"
+#include "sonar/core/json_reader.hpp"
 #include "sonar/perception/base64.hpp"
 
 namespace sonar::perception {
@@ -44,11 +45,9 @@ double number(const json& value, const std::string& what) {
 
 long long integer(const json& value, const std::string& what, long long lo, long long hi) {
   if (!value.is_number_integer()) throw Reject(what + ": expected an integer");
-  if (value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-    throw Reject(what + ": out of range");
-  const long long v = value.get<long long>();
-  if (v < lo || v > hi) throw Reject(what + ": out of range");
-  return v;
+  const auto v = core::integerIn(value, lo, hi);
+  if (!v) throw Reject(what + ": out of range");
+  return *v;
 }
 
 const std::string& text(const json& value, const std::string& what) {

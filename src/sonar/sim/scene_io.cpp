@@ -178,12 +178,9 @@ SceneObject readObject(const JsonReader& r, const std::set<int>& room_ids) {
   if (color.arraySize() != 3) color.fail("expected 3 integers in [0, 255]");
   for (std::size_t k = 0; k < 3; ++k) {
     const auto c = color.at(k);
-    // As a long long: 4294967301 read as an int would wrap to 5 and pass.
-    if (!c.value().is_number_integer() || c.value().get<long long>() < 0 ||
-        c.value().get<long long>() > 255) {
-      color.fail("expected 3 integers in [0, 255]");
-    }
-    object.color[k] = static_cast<int>(c.value().get<long long>());
+    const auto value = core::integerIn(c.value(), 0, 255);  // 4294967301 is not 5
+    if (!value) color.fail("expected 3 integers in [0, 255]");
+    object.color[k] = static_cast<int>(*value);
   }
   object.support_id = r.field("support_id").integer();
   return object;
